@@ -1,0 +1,10 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>hf_common</name>
+  <version>0.1.0</version>
+  <description>ROS-free Python helpers shared by the stack: strict parameter validation, geometry.</description>
+  <maintainer email="dev@example.com">hf developers</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>rospy</exec_depend>
+</package>

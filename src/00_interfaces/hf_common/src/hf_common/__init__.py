@@ -1,0 +1,1 @@
+"""ROS-free helpers shared by the human-following packages."""

@@ -1,0 +1,3 @@
+# header.frame_id = map
+Header header
+SimPerson[] people

@@ -1,0 +1,14 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>hf_msgs</name>
+  <version>0.1.0</version>
+  <description>Messages, services and actions of the human-following stack.</description>
+  <maintainer email="dev@example.com">hf developers</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
+  <depend>std_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>actionlib_msgs</depend>
+  <exec_depend>message_runtime</exec_depend>
+</package>

@@ -1,0 +1,7 @@
+cmake_minimum_required(VERSION 3.10)
+project(hf_following)
+find_package(catkin REQUIRED)
+catkin_python_setup()
+catkin_package()
+file(GLOB NODE_SCRIPTS nodes/*)
+catkin_install_python(PROGRAMS ${NODE_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

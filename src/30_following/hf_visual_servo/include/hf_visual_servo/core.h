@@ -1,0 +1,2 @@
+#pragma once
+namespace hf_visual_servo { const char* version(); }

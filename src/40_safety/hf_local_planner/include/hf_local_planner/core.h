@@ -1,0 +1,2 @@
+#pragma once
+namespace hf_local_planner { const char* version(); }

@@ -1,0 +1,2 @@
+#pragma once
+namespace hf_obstacle_map { const char* version(); }

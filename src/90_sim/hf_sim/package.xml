@@ -1,0 +1,17 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>hf_sim</name>
+  <version>0.1.0</version>
+  <description>MuJoCo simulator of the robot, its sensors and the people, publishing the robot's real topics.</description>
+  <maintainer email="dev@example.com">hf developers</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <depend>rospy</depend>
+  <depend>hf_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>tf2_ros</depend>
+  <depend>rosgraph_msgs</depend>
+  <test_depend>rostest</test_depend>
+</package>

@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<package format="2">
+  <name>hf_bringup</name>
+  <version>0.1.0</version>
+  <description>Launch files, parameters and rviz configuration of the human-following stack.</description>
+  <maintainer email="dev@example.com">hf developers</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>catkin</buildtool_depend>
+  <exec_depend>hf_msgs</exec_depend>
+  <exec_depend>hf_perception</exec_depend>
+  <exec_depend>hf_tracking</exec_depend>
+  <exec_depend>hf_following</exec_depend>
+  <exec_depend>hf_visual_servo</exec_depend>
+  <exec_depend>hf_obstacle_map</exec_depend>
+  <exec_depend>hf_local_planner</exec_depend>
+  <exec_depend>hf_sim</exec_depend>
+  <test_depend>rostest</test_depend>
+</package>
