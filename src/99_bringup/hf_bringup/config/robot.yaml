@@ -20,7 +20,7 @@ sensors:
     rpy: [0.0, 0.0, 0.0]
     width: 640
     height: 480
-    fov_deg: 185.0                # equidistant model: r = f * theta
+    focal_px: 262.0             # equidistant r = f*theta: ~175 deg diagonal FOV; a 1.75 m person fills 45 % of the height at ~2 m
     rate: 15.0
   rgbd:
     frame: rgbd_optical_frame
