@@ -1,0 +1,300 @@
+"""ROS-free decision layer of the paper's following system.
+
+`FollowingController.update(now, target, servo_cmd, odom_pose)` is called once per control cycle
+(20 Hz) with the latest `hf_common.types.TargetInfo` from tracking, the latest visual-servo request and
+the robot pose in odom. It decides
+
+* which camera is active (fisheye for short range, RGBD for long range, with hysteresis and a minimum
+  dwell time so it does not chatter),
+* how the robot is driven: SERVO (the visual servo's (v, omega) is forwarded as following/cmd_request)
+  or GOAL (a local goal in odom `follow_distance` short of the target, for the local planner),
+* what to do when the target is lost: HOLD_GOAL (RGBD: keep the last goal for `hold_goal_time`),
+  then SEARCH (zero forward speed, rotate toward the side where the target was last seen), GAVE_UP
+  after `give_up_time`,
+* and stops the base (zero request) with a reason when the target is not registered, the target
+  information is stale or the servo command is missing.
+
+The node (`following_node`) and the in-process evaluation call exactly this class.
+"""
+import math
+from dataclasses import dataclass
+from typing import Optional, Tuple
+
+from hf_common import types as T
+from hf_common.params import Param, non_negative, one_of, positive, validate
+
+ACTION_MODES = ('both', 'servo_only', 'planner_only')
+CAMERAS = ('fisheye', 'rgbd')
+
+SCHEMA = {
+    'action_mode': Param('both', str, 'ablation: both | servo_only (w/o path planning) | planner_only '
+                         '(w/o visual servo)', one_of(*ACTION_MODES)),
+    'initial_camera': Param('fisheye', str, 'camera active at start', one_of(*CAMERAS)),
+    'switch_to_rgbd_box_fraction': Param(0.45, float, 'fisheye -> rgbd when the target box height is below '
+                                         'this fraction of the image height (paper: 45 %)', positive),
+    'switch_to_fisheye_distance': Param(1.5, float, 'rgbd -> fisheye when the target is closer than this '
+                                        '(m, from the RGBD camera; paper: 1.5 m)', positive),
+    'switch_to_rgbd_min_distance': Param(2.0, float, 'fisheye -> rgbd also needs the target at least this '
+                                         'far (m) when its position is known: hysteresis band', non_negative),
+    'rgbd_hfov_deg': Param(70.0, float, 'RGBD horizontal field of view (robot.yaml)', positive),
+    'rgbd_fov_margin_deg': Param(8.0, float, 'switch to rgbd only if the target bearing is this far inside '
+                                 'the RGBD field of view; leave rgbd when it gets closer to the edge',
+                                 non_negative),
+    'rgbd_camera_x': Param(0.18, float, 'RGBD camera x in base_link (robot.yaml), for its distance'),
+    'min_dwell_time': Param(1.0, float, 's a camera stays active before another switch', non_negative),
+    'follow_distance': Param(1.2, float, 'm: local goal placed this far short of the target', positive),
+    'hold_goal_time': Param(2.0, float, 's the last goal is kept when the target is lost on rgbd (paper: 2 s)',
+                            non_negative),
+    'lost_grace_time': Param(0.3, float, 's the last command is kept on fisheye before searching '
+                             '(bridges single missed frames)', non_negative),
+    'search_omega': Param(0.8, float, 'rad/s rotation while searching', positive),
+    'search_camera': Param('fisheye', str, 'camera used while searching (the fisheye sees ~180 deg)',
+                           one_of(*CAMERAS)),
+    'give_up_time': Param(20.0, float, 's of searching after which the robot stops (GAVE_UP)', positive),
+    'target_timeout': Param(0.5, float, 's after which tracking/target is stale: stop', positive),
+    'servo_timeout': Param(0.3, float, 's after which visual_servo/cmd_request is stale: stop', positive),
+    'fisheye_focal_px': Param(262.0, float, 'fisheye equidistant focal (robot.yaml), for bearings and the '
+                              'ground-plane fallback', positive),
+    'fisheye_camera_height': Param(0.90, float, 'fisheye height above the floor (robot.yaml), ground-plane '
+                                   'fallback', positive),
+    'fisheye_camera_x': Param(0.20, float, 'fisheye x in base_link (robot.yaml)'),
+}
+
+
+@dataclass
+class Decision:
+    mode: int                                   # hf_common.types.F_* (FollowingState.mode)
+    active_camera: str
+    cmd_request: Optional[Tuple[float, float]]  # (v, omega) for following/cmd_request, or None
+    local_goal: Optional[Tuple[float, float, float]]  # (x, y, yaw) in odom for following/local_goal, or None
+    reason: str
+    target_distance: float = T.NAN              # m in base_link, NaN when unknown
+    camera_switched: bool = False
+
+    @property
+    def mode_name(self):
+        return T.FOLLOW_MODE_NAMES[self.mode]
+
+
+@dataclass
+class ServoCommand:
+    v: float
+    omega: float
+    stamp: float
+
+
+def _finite(*vals):
+    return all(v is not None and math.isfinite(v) for v in vals)
+
+
+def fisheye_ground_point(box, image_w, image_h, focal, cam_height, cam_x, cx=None, cy=None):
+    """Target (x, y) in base_link from the foot point of its fisheye box (equidistant model, camera
+    looking forward, horizontal). Returns None when the feet are not below the horizon."""
+    if not T.box_valid(box) or focal <= 0:
+        return None
+    cx = image_w / 2.0 if cx is None else cx
+    cy = image_h / 2.0 if cy is None else cy
+    u = box[0] + box[2] / 2.0 - cx
+    w = box[1] + box[3] - cy
+    r = math.hypot(u, w)
+    theta = r / focal
+    if theta >= math.pi / 2 - 1e-3:
+        return None
+    if r < 1e-9:
+        return None
+    # optical ray: x right, y down, z forward
+    s = math.sin(theta)
+    ray = (s * u / r, s * w / r, math.cos(theta))
+    if ray[1] <= 1e-3:
+        return None
+    t = cam_height / ray[1]
+    fwd, left = t * ray[2], -t * ray[0]
+    return cam_x + fwd, left
+
+
+class FollowingController:
+    def __init__(self, config=None):
+        self.cfg = validate(SCHEMA, dict(config or {}), where='FollowingController')
+        self.reset()
+
+    # ------------------------------------------------------------------ state
+    def reset(self):
+        self.active_camera = self.cfg['initial_camera']
+        self._last_switch = -math.inf
+        self._last_seen_time = None          # last cycle with state TRACKING
+        self._last_goal = None
+        self._last_cmd = (0.0, 0.0)
+        self._last_side = T.SIDE_UNKNOWN
+        self._last_distance = T.NAN
+
+    @property
+    def action_mode(self):
+        return self.cfg['action_mode']
+
+    # ------------------------------------------------------------------ helpers
+    def _switch(self, now, camera):
+        if camera == self.active_camera:
+            return False
+        self.active_camera = camera
+        self._last_switch = now
+        return True
+
+    def _dwell_ok(self, now):
+        return now - self._last_switch >= self.cfg['min_dwell_time']
+
+    def _target_xy(self, target: T.TargetInfo):
+        """(x, y) of the target in base_link, or None."""
+        if target.position_valid:
+            return float(target.position[0]), float(target.position[1])
+        if target.camera == 'fisheye' and target.bbox is not None and target.image_height > 0:
+            c = self.cfg
+            return fisheye_ground_point(target.bbox, target.image_width, target.image_height,
+                                        c['fisheye_focal_px'], c['fisheye_camera_height'],
+                                        c['fisheye_camera_x'])
+        return None
+
+    def _bearing(self, target: T.TargetInfo, xy):
+        if xy is not None:
+            return math.atan2(xy[1], xy[0] - self.cfg['rgbd_camera_x'])
+        if target.camera == 'fisheye' and T.box_valid(target.bbox) and target.image_width > 0:
+            u = target.bbox[0] + target.bbox[2] / 2.0 - target.image_width / 2.0
+            return -u / self.cfg['fisheye_focal_px']
+        return None
+
+    def _goal_from(self, xy, odom_pose):
+        """Local goal in odom, follow_distance short of the target on the robot-target line."""
+        tx, ty = xy
+        d = math.hypot(tx, ty)
+        heading = math.atan2(ty, tx)
+        k = max(0.0, d - self.cfg['follow_distance']) / d if d > 1e-6 else 0.0
+        gx, gy = tx * k, ty * k
+        ox, oy, oyaw = odom_pose
+        c, s = math.cos(oyaw), math.sin(oyaw)
+        return (ox + c * gx - s * gy, oy + s * gx + c * gy, oyaw + heading)
+
+    def _camera_rules(self, now, target, xy, bearing):
+        """Camera switching while the target is tracked. Returns True if switched."""
+        c = self.cfg
+        half_fov = math.radians(c['rgbd_hfov_deg'] / 2.0)
+        margin = math.radians(c['rgbd_fov_margin_deg'])
+        if not self._dwell_ok(now):
+            return False
+        if self.active_camera == 'fisheye' and target.camera == 'fisheye':
+            if not (T.box_valid(target.bbox) and target.image_height > 0):
+                return False
+            small = target.bbox[3] / float(target.image_height) < c['switch_to_rgbd_box_fraction']
+            far_enough = True
+            if xy is not None:
+                far_enough = math.hypot(xy[0] - c['rgbd_camera_x'], xy[1]) >= c['switch_to_rgbd_min_distance']
+            in_fov = bearing is not None and abs(bearing) < half_fov - margin
+            if small and far_enough and in_fov:
+                return self._switch(now, 'rgbd')
+        elif self.active_camera == 'rgbd' and target.camera == 'rgbd':
+            near = xy is not None and math.hypot(xy[0] - c['rgbd_camera_x'], xy[1]) < c['switch_to_fisheye_distance']
+            edge = bearing is not None and abs(bearing) > half_fov - margin / 2.0
+            if near or edge:
+                return self._switch(now, 'fisheye')
+        return False
+
+    # ------------------------------------------------------------------ main
+    def update(self, now: float, target: Optional[T.TargetInfo], servo_cmd=None,
+               odom_pose: Optional[Tuple[float, float, float]] = None) -> Decision:
+        """One control cycle.
+
+        now: seconds (sim/ROS time); target: latest TargetInfo or None; servo_cmd: ServoCommand, a tuple
+        (v, omega, stamp) or (v, omega) (taken as fresh), or None; odom_pose: (x, y, yaw) of base_link in
+        odom, None when tf is missing.
+        """
+        c = self.cfg
+        cam = self.active_camera
+
+        def stop(mode, reason):
+            self._last_cmd = (0.0, 0.0)
+            return Decision(mode, self.active_camera, (0.0, 0.0), None, reason, self._last_distance)
+
+        if target is None:
+            return stop(T.F_IDLE, 'no tracking/target received')
+        if not _finite(now, target.stamp):
+            return stop(T.F_IDLE, 'invalid time stamp')
+        if now - target.stamp > c['target_timeout']:
+            return stop(T.F_IDLE, 'tracking/target is stale (%.2f s old)' % (now - target.stamp))
+        if target.state in (T.IDLE, T.REGISTERING):
+            self._last_seen_time = None
+            self._last_goal = None
+            why = 'registering the target' if target.state == T.REGISTERING else \
+                ('target not registered' + (': ' + target.message if target.message else ''))
+            return stop(T.F_IDLE, why)
+
+        servo = None
+        if servo_cmd is not None:
+            if isinstance(servo_cmd, ServoCommand):
+                servo = servo_cmd
+            elif len(servo_cmd) == 3:
+                servo = ServoCommand(*servo_cmd)
+            else:
+                servo = ServoCommand(servo_cmd[0], servo_cmd[1], now)
+            if not _finite(servo.v, servo.omega, servo.stamp) or now - servo.stamp > c['servo_timeout']:
+                servo = None
+
+        tracked = target.state == T.TRACKING and target.camera == cam
+        if tracked:
+            xy = self._target_xy(target)
+            bearing = self._bearing(target, xy)
+            if bearing is not None:
+                self._last_side = T.SIDE_LEFT if bearing > 0 else T.SIDE_RIGHT
+            if target.last_seen_side != T.SIDE_UNKNOWN:
+                self._last_side = target.last_seen_side
+            self._last_distance = math.hypot(*xy) if xy is not None else T.NAN
+            self._last_seen_time = now
+            switched = self._camera_rules(now, target, xy, bearing)
+            if switched:
+                # the tracker needs a frame of the new camera: keep the last command for this cycle
+                d = Decision(T.F_SERVO if self._last_goal is None else T.F_HOLD_GOAL, self.active_camera,
+                             self._last_cmd if self._last_goal is None else None,
+                             self._last_goal, 'switched camera %s -> %s' % (cam, self.active_camera),
+                             self._last_distance, camera_switched=True)
+                return d
+            use_servo = (c['action_mode'] == 'servo_only'
+                         or (c['action_mode'] == 'both' and cam == 'fisheye'))
+            if use_servo:
+                self._last_goal = None
+                if servo is None:
+                    return stop(T.F_SERVO, 'visual_servo/cmd_request missing or stale')
+                self._last_cmd = (servo.v, servo.omega)
+                return Decision(T.F_SERVO, cam, self._last_cmd, None,
+                                'servo on %s' % cam, self._last_distance)
+            if xy is None:
+                if odom_pose is not None and self._last_goal is not None:
+                    return Decision(T.F_HOLD_GOAL, cam, None, self._last_goal,
+                                    'target position unknown: keeping the last goal', self._last_distance)
+                return stop(T.F_GOAL, 'target position unknown (no depth / ground point)')
+            if odom_pose is None or not _finite(*odom_pose):
+                return stop(T.F_GOAL, 'no odom -> base_link transform')
+            self._last_goal = self._goal_from(xy, odom_pose)
+            return Decision(T.F_GOAL, cam, None, self._last_goal, 'local goal on %s' % cam,
+                            self._last_distance)
+
+        # ---------------- target not seen in the active camera: search behaviour
+        if self._last_seen_time is None:
+            self._last_seen_time = now  # never seen since registration: start the search clock now
+        lost_for = now - self._last_seen_time
+        side = target.last_seen_side if target.last_seen_side != T.SIDE_UNKNOWN else self._last_side
+        if lost_for > c['give_up_time']:
+            return stop(T.F_GAVE_UP, 'target lost for %.1f s: gave up' % lost_for)
+        if cam == 'rgbd' and self._last_goal is not None and lost_for <= c['hold_goal_time'] \
+                and c['action_mode'] != 'servo_only':
+            return Decision(T.F_HOLD_GOAL, cam, None, self._last_goal,
+                            'target lost %.1f s: keeping the last goal' % lost_for, self._last_distance)
+        if cam == 'fisheye' and lost_for <= c['lost_grace_time']:
+            return Decision(T.F_SEARCH, cam, self._last_cmd, None,
+                            'target lost %.2f s: keeping the last command' % lost_for, self._last_distance)
+        switched = False
+        if cam != c['search_camera'] and self._dwell_ok(now):
+            switched = self._switch(now, c['search_camera'])
+        self._last_goal = None
+        w = c['search_omega'] * (1.0 if side == T.SIDE_LEFT else -1.0 if side == T.SIDE_RIGHT else 1.0)
+        self._last_cmd = (0.0, w)
+        return Decision(T.F_SEARCH, self.active_camera, self._last_cmd, None,
+                        'target lost %.1f s (%s): rotating %s' % (
+                            lost_for, T.STATE_NAMES[target.state] if 0 <= target.state < 5 else '?',
+                            'left' if w > 0 else 'right'), self._last_distance, camera_switched=switched)

@@ -1,0 +1,120 @@
+"""Unit tests of the ROS-free following controller (no ROS master, no shared data)."""
+import math
+
+import pytest
+
+from hf_common import types as T
+from hf_common.params import ParamError
+from hf_following.controller import FollowingController, fisheye_ground_point
+
+W, H = 640, 480
+
+
+def tgt(now, state=T.TRACKING, camera='fisheye', box=(300, 100, 60, 300), pos=None, side=T.SIDE_UNKNOWN):
+    return T.TargetInfo(stamp=now, state=state, camera=camera, target_track_id=3, bbox=box,
+                        image_width=W, image_height=H,
+                        position=pos if pos is not None else (T.NAN,) * 3, last_seen_side=side)
+
+
+def test_unknown_parameter_names_closest():
+    with pytest.raises(ParamError, match='follow_distance'):
+        FollowingController({'follow_distanse': 1.0})
+    with pytest.raises(ParamError):
+        FollowingController({'action_mode': 'servo'})
+
+
+def test_stops_when_not_registered_or_stale_or_missing():
+    c = FollowingController()
+    d = c.update(0.0, None, (0.5, 0.0), (0, 0, 0))
+    assert d.mode == T.F_IDLE and d.cmd_request == (0.0, 0.0) and 'no tracking' in d.reason
+    d = c.update(1.0, tgt(1.0, state=T.IDLE), (0.5, 0.0), (0, 0, 0))
+    assert d.mode == T.F_IDLE and d.cmd_request == (0.0, 0.0) and 'not registered' in d.reason
+    d = c.update(5.0, tgt(1.0), (0.5, 0.0), (0, 0, 0))
+    assert d.cmd_request == (0.0, 0.0) and 'stale' in d.reason
+    d = c.update(5.0, tgt(5.0), None, (0, 0, 0))
+    assert d.cmd_request == (0.0, 0.0) and 'servo' in d.reason
+    d = c.update(5.0, tgt(5.0), (0.5, 0.1, 4.0), (0, 0, 0))   # stale servo stamp
+    assert d.cmd_request == (0.0, 0.0)
+
+
+def test_fisheye_forwards_servo():
+    c = FollowingController()
+    d = c.update(0.0, tgt(0.0), (0.7, -0.2, 0.0), (0, 0, 0))
+    assert d.mode == T.F_SERVO and d.active_camera == 'fisheye' and d.cmd_request == (0.7, -0.2)
+    assert d.local_goal is None
+
+
+def test_switch_hysteresis_and_dwell():
+    c = FollowingController({'min_dwell_time': 1.0})
+    # large box (close): stays fisheye
+    d = c.update(0.0, tgt(0.0, box=(290, 20, 80, 400)), (0.3, 0, 0.0), (0, 0, 0))
+    assert d.active_camera == 'fisheye'
+    # small box centred, 3 m away: switch to rgbd
+    d = c.update(2.0, tgt(2.0, box=(305, 150, 30, 150), pos=(3.0, 0.0, 0.0)), (0.3, 0, 2.0), (0, 0, 0))
+    assert d.active_camera == 'rgbd' and d.camera_switched
+    # rgbd: 1.8 m inside the band -> stays rgbd, goal mode, goal 1.2 m short of the target
+    d = c.update(3.5, tgt(3.5, camera='rgbd', pos=(1.8, 0.0, 0.0)), None, (1.0, 2.0, math.pi / 2))
+    assert d.active_camera == 'rgbd' and d.mode == T.F_GOAL
+    gx, gy, gyaw = d.local_goal
+    assert gx == pytest.approx(1.0, abs=1e-6) and gy == pytest.approx(2.6, abs=1e-6)
+    assert gyaw == pytest.approx(math.pi / 2)
+    # closer than 1.5 m -> fisheye
+    d = c.update(5.0, tgt(5.0, camera='rgbd', pos=(1.4, 0.0, 0.0)), None, (0, 0, 0))
+    assert d.active_camera == 'fisheye'
+    # dwell: an immediate small box does not switch back
+    d = c.update(5.2, tgt(5.2, box=(305, 150, 30, 150), pos=(3.0, 0, 0)), (0.3, 0, 5.2), (0, 0, 0))
+    assert d.active_camera == 'fisheye'
+
+
+def test_no_switch_to_rgbd_when_target_outside_its_fov():
+    c = FollowingController({'min_dwell_time': 0.0})
+    # small box far to the right of the fisheye image: bearing ~ -60 deg
+    d = c.update(1.0, tgt(1.0, box=(600, 150, 30, 150)), (0.3, -0.5, 1.0), (0, 0, 0))
+    assert d.active_camera == 'fisheye'
+
+
+def test_rgbd_lost_holds_goal_then_searches_toward_last_side_then_gives_up():
+    c = FollowingController({'min_dwell_time': 0.0, 'give_up_time': 10.0, 'initial_camera': 'rgbd'})
+    d = c.update(0.0, tgt(0.0, camera='rgbd', pos=(3.0, 0.5, 0)), None, (0, 0, 0))
+    assert d.mode == T.F_GOAL
+    goal = d.local_goal
+    d = c.update(1.0, tgt(1.0, state=T.REIDENTIFYING, camera='rgbd', box=None, side=T.SIDE_LEFT), None, (0.5, 0, 0))
+    assert d.mode == T.F_HOLD_GOAL and d.local_goal == goal
+    d = c.update(2.5, tgt(2.5, state=T.SEARCHING, camera='rgbd', box=None, side=T.SIDE_LEFT), None, (0.5, 0, 0))
+    assert d.mode == T.F_SEARCH and d.cmd_request[0] == 0.0 and d.cmd_request[1] > 0
+    assert d.active_camera == 'fisheye'          # the wide camera searches
+    d = c.update(11.0, tgt(11.0, state=T.SEARCHING, camera='fisheye', box=None, side=T.SIDE_LEFT), None, (0.5, 0, 0))
+    assert d.mode == T.F_GAVE_UP and d.cmd_request == (0.0, 0.0)
+
+
+def test_fisheye_lost_searches_immediately_after_grace_to_the_right():
+    c = FollowingController({'lost_grace_time': 0.2})
+    c.update(0.0, tgt(0.0, box=(600, 50, 40, 300)), (0.2, -0.6, 0.0), (0, 0, 0))
+    d = c.update(0.1, tgt(0.1, state=T.REIDENTIFYING, box=None), None, (0, 0, 0))
+    assert d.cmd_request == (0.2, -0.6)       # grace: keep the last command
+    d = c.update(0.4, tgt(0.4, state=T.REIDENTIFYING, box=None), None, (0, 0, 0))
+    assert d.mode == T.F_SEARCH and d.cmd_request[0] == 0.0 and d.cmd_request[1] < 0
+
+
+def test_planner_only_uses_ground_point_on_fisheye():
+    c = FollowingController({'action_mode': 'planner_only'})
+    # feet at the image centre column, below the horizon
+    d = c.update(0.0, tgt(0.0, box=(300, 100, 40, 300)), (0.9, 0.0, 0.0), (0, 0, 0))
+    assert d.mode == T.F_GOAL and d.cmd_request is None
+    assert d.local_goal[1] == pytest.approx(0.0, abs=1e-6) and d.local_goal[0] > 0
+
+
+def test_servo_only_forwards_servo_on_rgbd():
+    c = FollowingController({'action_mode': 'servo_only', 'initial_camera': 'rgbd'})
+    d = c.update(0.0, tgt(0.0, camera='rgbd', pos=(3.0, 0, 0)), (1.0, 0.1, 0.0), (0, 0, 0))
+    assert d.mode == T.F_SERVO and d.cmd_request == (1.0, 0.1) and d.local_goal is None
+
+
+def test_ground_point_geometry():
+    # camera 0.9 m high, feet 2 m ahead: equidistant theta = atan(0.9/2)
+    f = 262.0
+    theta = math.atan2(0.9, 2.0)
+    foot_v = 240 + f * theta
+    xy = fisheye_ground_point((300, foot_v - 200, 40, 200), W, H, f, 0.9, 0.2)
+    assert xy[0] == pytest.approx(2.2, abs=1e-6) and xy[1] == pytest.approx(0.0, abs=1e-6)
+    assert fisheye_ground_point((300, 0, 40, 100), W, H, f, 0.9, 0.2) is None   # feet above horizon
