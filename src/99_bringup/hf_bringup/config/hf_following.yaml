@@ -1,0 +1,26 @@
+# following_node (hf_following): camera switching, servo / local-goal arbitration, search when lost.
+# Every key is validated (a misspelled key is fatal); see docs/hf_following.md.
+rate: 20.0
+odom_frame: odom
+base_frame: base_link
+tf_timeout: 0.2
+action_mode: both                  # both | servo_only (w/o path planning) | planner_only (w/o visual servo)
+initial_camera: fisheye
+switch_to_rgbd_box_fraction: 0.45  # paper: fisheye -> rgbd when the box is < 45 % of the image height
+switch_to_fisheye_distance: 1.5    # paper: rgbd -> fisheye when the target is closer than 1.5 m
+switch_to_rgbd_min_distance: 2.0   # hysteresis band 1.5 .. 2.0 m
+rgbd_hfov_deg: 70.0
+rgbd_fov_margin_deg: 8.0
+rgbd_camera_x: 0.18
+min_dwell_time: 1.0
+follow_distance: 1.2
+hold_goal_time: 2.0                # paper: keep the last goal 2 s on rgbd
+lost_grace_time: 0.3
+search_omega: 0.8
+search_camera: fisheye
+give_up_time: 20.0
+target_timeout: 0.5
+servo_timeout: 0.3
+fisheye_focal_px: 262.0
+fisheye_camera_height: 0.90
+fisheye_camera_x: 0.20

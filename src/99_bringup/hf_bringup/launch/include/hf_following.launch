@@ -1,0 +1,13 @@
+<!-- following_node: decision layer (camera switch, servo / local goal, search). Relative topics. -->
+<launch>
+  <arg name="action_mode" default="both"/>
+  <arg name="config" default="$(find hf_bringup)/config/hf_following.yaml"/>
+  <arg name="target_topic" default="tracking/target"/>
+  <arg name="servo_topic" default="visual_servo/cmd_request"/>
+  <node pkg="hf_following" type="following_node" name="following_node" output="screen" required="false">
+    <rosparam command="load" file="$(arg config)"/>
+    <param name="action_mode" value="$(arg action_mode)"/>
+    <remap from="tracking/target" to="$(arg target_topic)"/>
+    <remap from="visual_servo/cmd_request" to="$(arg servo_topic)"/>
+  </node>
+</launch>
