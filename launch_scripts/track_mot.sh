@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Run the hf_tracking SORT tracker on a MOTChallenge detection file.
+#   launch_scripts/track_mot.sh DET_TXT OUT_TXT [--original-sort]
+# DET_TXT rows: frame,-1,x,y,w,h,score,...   OUT_TXT rows: frame,id,x,y,w,h,1,-1,-1,-1
+set -eo pipefail
+if [ $# -lt 2 ]; then
+  echo "usage: $0 DET_TXT OUT_TXT [--original-sort]" >&2
+  exit 2
+fi
+HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+source "$HERE/env.bash" >/dev/null
+exec python3 -m hf_tracking.mot "$@"

@@ -1,2 +1,0 @@
-#pragma once
-namespace hf_obstacle_map { const char* version(); }
