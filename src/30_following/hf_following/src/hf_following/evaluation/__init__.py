@@ -1,0 +1,1 @@
+"""In-process evaluation of the paper's Table: sensor-level lockstep trials of the real cores."""

@@ -1,0 +1,229 @@
+"""evaluate: the paper's Table in simulation (launch_scripts/evaluate.sh wraps this).
+
+    python -m hf_following.evaluation.cli --condition markers,courses --variants ours,wo_reid \
+        --trials N --seed S --world NAME[,NAME] --mode sensor --jobs J --out DIR
+
+Writes DIR/results.json ({variant: {condition: {...}}}), DIR/trials.jsonl (one line per trial),
+DIR/table.md (our figures beside the paper's) and DIR/*.png plots. Each trial of a condition uses the
+same seed for every variant (paired comparison): trial i runs with seed S*1000 + i on world i mod len(worlds).
+"""
+import argparse
+import json
+import math
+import multiprocessing as mp
+import os
+import sys
+import time
+
+from hf_following.evaluation import metrics as M
+from hf_following.evaluation.paper import CONDITIONS, LABELS, PAPER, PAPER_TRIALS, VARIANTS
+from hf_following.evaluation.runner import TrialSpec, run_trial
+
+
+def _csv(s):
+    return [x.strip() for x in s.split(',') if x.strip()]
+
+
+def parse_args(argv=None):
+    ap = argparse.ArgumentParser(prog='evaluate.sh', description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('--condition', default='markers,courses', help='markers, courses or both (comma list)')
+    ap.add_argument('--variants', default=','.join(VARIANTS), help='comma list of ' + ', '.join(VARIANTS))
+    ap.add_argument('--trials', type=int, default=0, help='trials per condition (default: the paper\'s 75 / 15)')
+    ap.add_argument('--seed', type=int, default=0)
+    ap.add_argument('--world', default='', help='world name(s), comma list; default: every world of hf_sim')
+    ap.add_argument('--mode', default='sensor', choices=('sensor', 'rendered'))
+    ap.add_argument('--jobs', type=int, default=max(1, (os.cpu_count() or 2)))
+    ap.add_argument('--out', default='evaluation_output')
+    ap.add_argument('--max-time', type=float, default=240.0, help='sim-time cap per trial (s)')
+    ap.add_argument('--no-plots', action='store_true')
+    args = ap.parse_args(argv)
+    args.condition = _csv(args.condition)
+    args.variants = _csv(args.variants)
+    bad = [c for c in args.condition if c not in CONDITIONS]
+    if bad:
+        ap.error('unknown condition(s) %s; known: %s' % (', '.join(bad), ', '.join(CONDITIONS)))
+    bad = [v for v in args.variants if v not in VARIANTS]
+    if bad:
+        ap.error('unknown variant(s) %s; known: %s' % (', '.join(bad), ', '.join(VARIANTS)))
+    if args.trials < 0 or args.jobs < 1:
+        ap.error('--trials must be >= 0 and --jobs >= 1')
+    return args
+
+
+def default_worlds():
+    try:
+        from hf_sim.world import list_worlds
+    except ImportError as err:
+        raise SystemExit('evaluate: hf_sim is not importable (%s); run launch_scripts/setup.sh and '
+                         'source launch_scripts/env.bash' % err)
+    worlds = list_worlds()
+    if not worlds:
+        raise SystemExit('evaluate: hf_sim ships no worlds')
+    return worlds
+
+
+def make_specs(args, worlds):
+    specs = []
+    for cond in args.condition:
+        n = args.trials or PAPER_TRIALS[cond]
+        for i in range(n):
+            for v in args.variants:
+                specs.append(TrialSpec(variant=v, condition=cond, trial=i, seed=args.seed * 1000 + i,
+                                       world=worlds[i % len(worlds)], mode=args.mode, max_time=args.max_time))
+    return specs
+
+
+def _worker(spec):
+    os.environ.setdefault('OMP_NUM_THREADS', '1')
+    return run_trial(spec)
+
+
+def fmt(x, nd=2):
+    return '–' if x is None or (isinstance(x, float) and not math.isfinite(x)) else ('%.*f' % (nd, x))
+
+
+def table_markdown(results, variants, conditions):
+    lines = []
+    for cond in conditions:
+        lines.append('\n### %s (%s)\n' % ('Target walking to random markers' if cond == 'markers'
+                                          else 'Target following courses', cond))
+        lines.append('| Variant | Avg. speed (m/s) ours / paper | Avg. following dist. (m) ours / paper | '
+                     'Avg. dist. to obstacles (m) ours / paper | Min. dist. to obstacles (m) | Collisions | '
+                     '# losing target ours / paper | # following wrong person ours / paper |')
+        lines.append('|---|---|---|---|---|---|---|---|')
+        for v in [x for x in VARIANTS if x in variants]:
+            r = results.get(v, {}).get(cond)
+            p = PAPER[cond][v]
+            pt = PAPER_TRIALS[cond]
+            if r is None:
+                continue
+            n = r['trials']
+            lines.append('| %s | %s / %.2f | %s / %.1f | %s / %.2f | %s | %d | %d/%d / %d/%d | %d/%d / %d/%d |' % (
+                LABELS[v], fmt(r['avg_speed']), p[0], fmt(r['avg_follow_dist']), p[1],
+                fmt(r['avg_obstacle_dist']), p[2], fmt(r['min_obstacle_dist']), r['collisions'],
+                r['lost'], n, p[3], pt, r['wrong_person'], n, p[4], pt))
+    return '\n'.join(lines) + '\n'
+
+
+def plots(results, trials, variants, conditions, out):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    vs = [x for x in VARIANTS if x in variants]
+    keys = [('avg_speed', 'avg. speed (m/s)', 0), ('avg_follow_dist', 'avg. following distance (m)', 1),
+            ('avg_obstacle_dist', 'avg. distance to obstacles (m)', 2), ('lost', '# lost', 3),
+            ('wrong_person', '# wrong person', 4)]
+    for cond in conditions:
+        fig, axes = plt.subplots(1, len(keys), figsize=(4 * len(keys), 4))
+        for ax, (k, label, pi) in zip(axes, keys):
+            ours = [results.get(v, {}).get(cond, {}).get(k, math.nan) for v in vs]
+            paper = [PAPER[cond][v][pi] for v in vs]
+            if k in ('lost', 'wrong_person'):
+                ours = [o / max(1, results.get(v, {}).get(cond, {}).get('trials', 1)) for o, v in zip(ours, vs)]
+                paper = [p / PAPER_TRIALS[cond] for p in paper]
+                label = label + ' (fraction of trials)'
+            x = range(len(vs))
+            ax.bar([i - 0.2 for i in x], ours, 0.4, label='simulation')
+            ax.bar([i + 0.2 for i in x], paper, 0.4, label='paper')
+            ax.set_xticks(list(x))
+            ax.set_xticklabels([LABELS[v].replace('Ours_', '') for v in vs], rotation=60, fontsize=8)
+            ax.set_title(label, fontsize=9)
+        axes[0].legend(fontsize=8)
+        fig.suptitle('condition: %s' % cond)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, 'table_%s.png' % cond), dpi=90)
+        plt.close(fig)
+    # per-trial distributions of speed and following distance
+    for cond in conditions:
+        fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+        for ax, k in zip(axes, ('avg_speed', 'avg_follow_dist')):
+            data = [[t[k] for t in trials if t.get('ok') and t['variant'] == v and t['condition'] == cond
+                     and math.isfinite(t[k])] for v in vs]
+            ax.boxplot([d if d else [math.nan] for d in data], labels=[LABELS[v].replace('Ours_', '') for v in vs])
+            ax.tick_params(axis='x', rotation=60, labelsize=8)
+            ax.set_title('%s per trial (%s)' % (k, cond), fontsize=9)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, 'trials_%s.png' % cond), dpi=90)
+        plt.close(fig)
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    worlds = _csv(args.world) if args.world else default_worlds()
+    if args.world:
+        try:
+            from hf_sim.world import load_world
+            for w in worlds:
+                load_world(w)
+        except ImportError as err:
+            raise SystemExit('evaluate: hf_sim is not importable (%s)' % err)
+        except Exception as err:
+            raise SystemExit('evaluate: world %r: %s' % (args.world, err))
+    os.makedirs(args.out, exist_ok=True)
+    specs = make_specs(args, worlds)
+    print('evaluate: %d trials (%s x %s, worlds %s, mode %s) on %d job(s) -> %s' % (
+        len(specs), ','.join(args.variants), ','.join(args.condition), ','.join(worlds), args.mode,
+        args.jobs, args.out), flush=True)
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        tqdm = None
+    t0 = time.time()
+    trials = []
+    with open(os.path.join(args.out, 'trials.jsonl'), 'w') as log:
+        if args.jobs == 1:
+            it = map(_worker, specs)
+            pool = None
+        else:
+            pool = mp.get_context('fork').Pool(args.jobs, maxtasksperchild=20)
+            it = pool.imap_unordered(_worker, specs, chunksize=1)
+        bar = tqdm(total=len(specs), unit='trial', file=sys.stderr) if tqdm else None
+        try:
+            for r in it:
+                trials.append(r)
+                log.write(json.dumps({k: v for k, v in r.items() if k != 'trace'}) + '\n')
+                log.flush()
+                if bar:
+                    bar.update(1)
+                    bar.set_postfix_str('%s/%s #%d %s' % (r['variant'], r['condition'], r['trial'],
+                                                          'ok' if r['ok'] else 'FAILED'))
+                if not r['ok']:
+                    print('\nevaluate: trial %s/%s #%d failed: %s' % (r['variant'], r['condition'], r['trial'],
+                                                                     r['error']), file=sys.stderr, flush=True)
+        finally:
+            if bar:
+                bar.close()
+            if pool is not None:
+                pool.close()
+                pool.join()
+    wall = time.time() - t0
+    failed = [t for t in trials if not t['ok']]
+    results = {}
+    for v in args.variants:
+        for c in args.condition:
+            ok = [t for t in trials if t['ok'] and t['variant'] == v and t['condition'] == c]
+            if ok:
+                results.setdefault(v, {})[c] = M.aggregate(ok)
+    with open(os.path.join(args.out, 'results.json'), 'w') as f:
+        json.dump(results, f, indent=2, sort_keys=True)
+    md = ['# Evaluation: simulation vs. paper', '',
+          'Command: `launch_scripts/evaluate.sh %s`' % ' '.join(argv if argv is not None else sys.argv[1:]),
+          'Wall time: %.0f s on %d job(s); %d trials, %d failed.' % (wall, args.jobs, len(trials), len(failed)),
+          table_markdown(results, args.variants, args.condition)]
+    with open(os.path.join(args.out, 'table.md'), 'w') as f:
+        f.write('\n'.join(md))
+    if not args.no_plots and results:
+        plots(results, trials, args.variants, args.condition, args.out)
+    print('\n'.join(md))
+    print('evaluate: wrote %s/results.json, table.md%s (%.0f s)' % (
+        args.out, '' if args.no_plots else ', plots', wall))
+    if failed:
+        print('evaluate: %d trial(s) failed; first error: %s' % (len(failed), failed[0]['error']),
+              file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,133 @@
+"""The paper's metrics, computed from ground truth only (see docs/evaluation.md).
+
+A `TrialRecorder` collects one row per control step of the walking phase; `trial_metrics()` turns the
+rows into one trial's figures and `aggregate()` sums trials into a results.json cell.
+
+Definitions (constants below):
+* followed(t): the true target is within LOST_DISTANCE of the robot and within +-FOLLOW_FOV_DEG/2 of
+  its heading (the wide fisheye sees it) - the robot is keeping up with the target.
+* wrong(t): the stack claims TRACKING and its target estimate (TargetState.position, base_link ->
+  map through the true robot pose) lies closer to the interferer than to the true target and within
+  WRONG_MATCH_DISTANCE of the interferer - the stack is following the interferer.
+* lost trial: followed(t) is false for more than LOST_TIME seconds in a row (or at the end of the
+  walking phase, the target is not followed).
+* wrong_person trial: wrong(t) holds for more than WRONG_TIME seconds in a row.
+* avg_speed: mean true robot speed over the steps where followed(t) and not wrong(t).
+* avg_follow_dist: mean robot-target centre distance over the same steps.
+* avg_obstacle_dist / min_obstacle_dist: mean / minimum distance from the robot footprint to the nearest
+  static obstacle over the walking phase (the simulator's ground truth; the paper measured it with the
+  lidar).
+* collisions: new contacts of the robot with obstacles or people.
+"""
+import math
+
+import numpy as np
+
+LOST_DISTANCE = 4.0        # m
+FOLLOW_FOV_DEG = 180.0     # deg, fisheye field of view
+LOST_TIME = 5.0            # s
+WRONG_MATCH_DISTANCE = 1.0  # m
+WRONG_TIME = 2.0           # s
+
+METRIC_KEYS = ('trials', 'avg_speed', 'avg_follow_dist', 'avg_obstacle_dist', 'min_obstacle_dist',
+               'collisions', 'lost', 'wrong_person')
+
+
+def _wrap(a):
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def _longest_run(flags, dt):
+    best = cur = 0.0
+    for f, d in zip(flags, dt):
+        cur = cur + d if f else 0.0
+        best = max(best, cur)
+    return best
+
+
+class TrialRecorder:
+    """Rows of ground truth and stack claims, one per walking-phase control step."""
+
+    def __init__(self):
+        self.rows = []
+        self.collisions = 0
+        self.collision_log = []
+
+    def add(self, t, robot_xy, robot_yaw, robot_speed, target_xy, interferers_xy, stack_tracking,
+            stack_target_map_xy, obstacle_dist, new_collisions=0, extra=None):
+        self.rows.append(dict(t=float(t), rx=float(robot_xy[0]), ry=float(robot_xy[1]), ryaw=float(robot_yaw),
+                              v=float(robot_speed), tx=float(target_xy[0]), ty=float(target_xy[1]),
+                              ints=[(float(p[0]), float(p[1])) for p in interferers_xy],
+                              tracking=bool(stack_tracking),
+                              sx=float(stack_target_map_xy[0]) if stack_target_map_xy is not None else math.nan,
+                              sy=float(stack_target_map_xy[1]) if stack_target_map_xy is not None else math.nan,
+                              od=float(obstacle_dist), extra=extra or {}))
+        if new_collisions:
+            self.collisions += int(new_collisions)
+            self.collision_log.append(float(t))
+
+
+def step_flags(rows):
+    """Per-row (followed, wrong) booleans."""
+    followed, wrong = [], []
+    half = math.radians(FOLLOW_FOV_DEG) / 2.0
+    for r in rows:
+        dx, dy = r['tx'] - r['rx'], r['ty'] - r['ry']
+        d = math.hypot(dx, dy)
+        bearing = abs(_wrap(math.atan2(dy, dx) - r['ryaw']))
+        followed.append(d <= LOST_DISTANCE and bearing <= half)
+        w = False
+        if r['tracking'] and math.isfinite(r['sx']) and r['ints']:
+            dt_ = math.hypot(r['sx'] - r['tx'], r['sy'] - r['ty'])
+            di = min(math.hypot(r['sx'] - ix, r['sy'] - iy) for ix, iy in r['ints'])
+            w = di < dt_ and di <= WRONG_MATCH_DISTANCE
+        wrong.append(w)
+    return followed, wrong
+
+
+def trial_metrics(rec: TrialRecorder):
+    rows = rec.rows
+    if not rows:
+        raise ValueError('trial recorded no walking-phase steps')
+    t = np.array([r['t'] for r in rows])
+    dt = np.diff(t, prepend=t[0] - (t[1] - t[0] if len(t) > 1 else 0.05))
+    followed, wrong = step_flags(rows)
+    followed, wrong = np.array(followed), np.array(wrong)
+    ok = followed & ~wrong
+    v = np.array([abs(r['v']) for r in rows])
+    fd = np.array([math.hypot(r['tx'] - r['rx'], r['ty'] - r['ry']) for r in rows])
+    od = np.array([r['od'] for r in rows])
+    od = od[np.isfinite(od)]
+    lost_run = _longest_run(~followed, dt)
+    wrong_run = _longest_run(wrong, dt)
+    return {
+        'duration': float(t[-1] - t[0]),
+        'avg_speed': float(v[ok].mean()) if ok.any() else math.nan,
+        'avg_follow_dist': float(fd[ok].mean()) if ok.any() else math.nan,
+        'avg_obstacle_dist': float(od.mean()) if od.size else math.nan,
+        'min_obstacle_dist': float(od.min()) if od.size else math.nan,
+        'collisions': int(rec.collisions),
+        'lost': bool(lost_run > LOST_TIME or not followed[-1]),
+        'wrong_person': bool(wrong_run > WRONG_TIME),
+        'followed_fraction': float(followed.mean()),
+        'longest_unfollowed_s': float(lost_run),
+        'longest_wrong_s': float(wrong_run),
+    }
+
+
+def aggregate(trials):
+    """results.json cell from a list of trial_metrics() dicts (failed trials must be dropped by caller)."""
+    def mean(key):
+        vals = [x[key] for x in trials if math.isfinite(x[key])]
+        return float(np.mean(vals)) if vals else math.nan
+    mins = [x['min_obstacle_dist'] for x in trials if math.isfinite(x['min_obstacle_dist'])]
+    return {
+        'trials': len(trials),
+        'avg_speed': mean('avg_speed'),
+        'avg_follow_dist': mean('avg_follow_dist'),
+        'avg_obstacle_dist': mean('avg_obstacle_dist'),
+        'min_obstacle_dist': float(min(mins)) if mins else math.nan,
+        'collisions': int(sum(x['collisions'] for x in trials)),
+        'lost': int(sum(bool(x['lost']) for x in trials)),
+        'wrong_person': int(sum(bool(x['wrong_person']) for x in trials)),
+    }

@@ -1,0 +1,44 @@
+"""The paper's Table (tbl:results), for side-by-side reporting. Copied from
+../shared/paper/human_following_reid.tex (tbl_tex/results)."""
+
+VARIANTS = ('wo_reid', 'wo_motion', 'wo_torso', 'wo_face', 'wo_visualservo', 'wo_pathplanning', 'ours')
+LABELS = {'wo_reid': 'Ours_w/o_reid', 'wo_motion': 'Ours_w/o_motion', 'wo_torso': 'Ours_w/o_torso',
+          'wo_face': 'Ours_w/o_face', 'wo_visualservo': 'Ours_w/o_visualservo',
+          'wo_pathplanning': 'Ours_w/o_pathplanning', 'ours': 'Ours'}
+CONDITIONS = ('markers', 'courses')
+PAPER_TRIALS = {'markers': 75, 'courses': 15}
+
+# avg_speed, avg_follow_dist, avg_obstacle_dist, lost, wrong_person
+PAPER = {
+    'markers': {
+        'wo_reid': (0.87, 1.3, 0.86, 12, 7),
+        'wo_motion': (0.63, 1.4, 0.81, 5, 2),
+        'wo_torso': (0.79, 1.9, 0.79, 9, 2),
+        'wo_face': (0.93, 1.3, 0.77, 5, 5),
+        'wo_visualservo': (0.71, 1.5, 1.15, 4, 1),
+        'wo_pathplanning': (0.97, 1.7, 0.48, 6, 1),
+        'ours': (0.92, 1.2, 0.83, 3, 1),
+    },
+    'courses': {
+        'wo_reid': (1.16, 1.6, 0.82, 7, 5),
+        'wo_motion': (0.83, 2.3, 0.78, 4, 1),
+        'wo_torso': (0.92, 2.1, 0.69, 5, 3),
+        'wo_face': (1.19, 1.4, 0.77, 3, 2),
+        'wo_visualservo': (1.03, 1.7, 0.91, 3, 0),
+        'wo_pathplanning': (0.81, 1.9, 0.39, 4, 1),
+        'ours': (1.24, 1.5, 0.74, 2, 0),
+    },
+}
+
+# Variant -> switches (paper Table tbl:baselines)
+VARIANT_SWITCHES = {
+    'ours': dict(use_reid=True, use_motion=True, use_torso=True, use_face=True, action_mode='both'),
+    'wo_reid': dict(use_reid=False, use_motion=True, use_torso=False, use_face=False, action_mode='both'),
+    'wo_motion': dict(use_reid=True, use_motion=False, use_torso=True, use_face=True, action_mode='both'),
+    'wo_torso': dict(use_reid=True, use_motion=True, use_torso=False, use_face=True, action_mode='both'),
+    'wo_face': dict(use_reid=True, use_motion=True, use_torso=True, use_face=False, action_mode='both'),
+    'wo_visualservo': dict(use_reid=True, use_motion=True, use_torso=True, use_face=True,
+                           action_mode='planner_only'),
+    'wo_pathplanning': dict(use_reid=True, use_motion=True, use_torso=True, use_face=True,
+                            action_mode='servo_only'),
+}

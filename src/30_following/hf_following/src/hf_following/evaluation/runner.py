@@ -1,0 +1,263 @@
+"""One closed-loop trial, in process and in lockstep: simulator -> tracker -> following controller ->
+visual servo -> local planner -> simulator. No ROS; the cores are the same code the nodes wrap.
+
+`run_trial(spec)` builds the real cores (`make_components`) unless components are injected (unit tests
+use small fakes), runs the registration phase and the walking phase and returns the trial's metrics
+(`hf_following.evaluation.metrics`) plus a trace for plots.
+"""
+import math
+import os
+import time
+import traceback
+from dataclasses import dataclass, field
+from typing import Optional
+
+import numpy as np
+
+from hf_common import types as T
+from hf_following.controller import FollowingController
+from hf_following.evaluation import metrics as M
+from hf_following.evaluation.paper import VARIANT_SWITCHES
+
+CONTROL_DT = 0.05
+
+
+@dataclass
+class TrialSpec:
+    variant: str
+    condition: str           # 'markers' | 'courses'
+    trial: int
+    seed: int
+    world: str
+    mode: str = 'sensor'
+    max_time: float = 240.0  # s of sim time (registration + walking), safety cap
+    registration_time: float = 20.0
+    record_trace: bool = False
+    overrides: dict = field(default_factory=dict)   # {'tracker': {...}, 'controller': {...}, ...}
+
+
+def _robot_yaml():
+    import yaml
+    here = os.path.dirname(os.path.abspath(__file__))
+    candidates = [os.path.join(os.environ.get('HF_ROOT', ''), 'src/99_bringup/hf_bringup/config/robot.yaml'),
+                  os.path.join(here, '../../../../../99_bringup/hf_bringup/config/robot.yaml')]
+    for c in candidates:
+        if os.path.isfile(c):
+            with open(c) as f:
+                return yaml.safe_load(f)
+    raise FileNotFoundError('robot.yaml not found (set HF_ROOT): tried ' + ', '.join(candidates))
+
+
+def _load_yaml(name):
+    import yaml
+    path = os.path.join(os.environ.get('HF_ROOT', ''), 'src/99_bringup/hf_bringup/config', name)
+    if not os.path.isfile(path):
+        return {}
+    with open(path) as f:
+        return yaml.safe_load(f) or {}
+
+
+def camera_intrinsics(robot):
+    """(fx, fy, cx, cy, width, height, model) per camera from robot.yaml."""
+    s = robot['sensors']
+    fe, rg = s['fisheye'], s['rgbd']
+    f_rgbd = (rg['width'] / 2.0) / math.tan(math.radians(rg['hfov_deg']) / 2.0)
+    return {
+        'fisheye': (fe['focal_px'], fe['focal_px'], fe['width'] / 2.0, fe['height'] / 2.0,
+                    fe['width'], fe['height'], 'equidistant'),
+        'rgbd': (f_rgbd, f_rgbd, rg['width'] / 2.0, rg['height'] / 2.0, rg['width'], rg['height'], 'pinhole'),
+    }
+
+
+@dataclass
+class Components:
+    sim: object
+    tracker: object
+    controller: FollowingController
+    servo: object               # callable(target: TargetInfo, camera) -> (v, omega) or None
+    planner: object             # callable(pose, vel, request, obstacles, now) -> (v, omega, status)
+    intrinsics: dict
+
+
+def make_components(spec: TrialSpec) -> Components:
+    """The real cores: hf_sim, hf_tracking, hf_following, hf_visual_servo, hf_local_planner."""
+    from hf_sim.simulation import Simulation
+    from hf_sim.world import load_world
+    from hf_tracking.target_tracker import TargetTracker
+    from hf_visual_servo import servo_core
+    from hf_local_planner import planner_core
+
+    sw = VARIANT_SWITCHES[spec.variant]
+    robot = _robot_yaml()
+    intr = camera_intrinsics(robot)
+    world = load_world(spec.world)
+    sim = Simulation(world, seed=spec.seed, mode=spec.mode, scenario=spec.condition)
+
+    tcfg = dict(_load_yaml('hf_tracking.yaml').get('core', {}))
+    tcfg.update(use_reid=sw['use_reid'], use_motion=sw['use_motion'], use_face=sw['use_face'],
+                use_torso=sw['use_torso'])
+    tcfg.update(spec.overrides.get('tracker', {}))
+    tracker = TargetTracker(tcfg)
+
+    ccfg = {k: v for k, v in _load_yaml('hf_following.yaml').items()
+            if k not in ('rate', 'odom_frame', 'base_frame', 'tf_timeout')}
+    ccfg['action_mode'] = sw['action_mode']
+    ccfg.update(spec.overrides.get('controller', {}))
+    controller = FollowingController(ccfg)
+
+    vs = servo_core.VisualServo(dict(spec.overrides.get('servo', {})))
+
+    def servo(target, camera):
+        fx, fy, cx, cy, w, h, model = intr[camera]
+        b = target.bbox
+        return vs.compute(float(b[0]), float(b[1]), float(b[2]), float(b[3]), int(target.image_width or w),
+                          int(target.image_height or h), fx, fy, cx, cy, model)
+
+    pcfg = dict(spec.overrides.get('planner', {}))
+    if sw['action_mode'] == 'servo_only':
+        pcfg['mode'] = 'passthrough'
+    pl = planner_core.Planner(pcfg)
+
+    def planner(pose, vel, request, obstacles, now):
+        return pl.plan(pose, vel, request, obstacles, now)
+
+    return Components(sim, tracker, controller, servo, planner, intr)
+
+
+# ------------------------------------------------------------------ observation accessors
+def _get(obj, *names, default=None):
+    for n in names:
+        if isinstance(obj, dict) and n in obj:
+            return obj[n]
+        if hasattr(obj, n):
+            return getattr(obj, n)
+    return default
+
+
+def _pose3(p):
+    """(x, y, yaw) from a tuple / array / object with x, y, yaw."""
+    if p is None:
+        return None
+    if hasattr(p, 'x') and hasattr(p, 'yaw'):
+        return float(p.x), float(p.y), float(p.yaw)
+    a = np.asarray(p, float).ravel()
+    return float(a[0]), float(a[1]), float(a[2]) if a.size > 2 else 0.0
+
+
+def _to_map(robot_map, robot_odom, xy_base):
+    """base_link (x, y) -> map, through the true robot pose (the odom drift does not matter for
+    identifying who the stack follows)."""
+    x, y, yaw = robot_map
+    c, s = math.cos(yaw), math.sin(yaw)
+    return x + c * xy_base[0] - s * xy_base[1], y + s * xy_base[0] + c * xy_base[1]
+
+
+def run_trial(spec: TrialSpec, components: Optional[Components] = None):
+    t_wall = time.time()
+    try:
+        comp = components or make_components(spec)
+        out = _run(spec, comp)
+        out['ok'] = True
+    except Exception as err:  # one broken trial must not kill the whole evaluation: report it
+        out = {'ok': False, 'error': '%s: %s' % (type(err).__name__, err), 'traceback': traceback.format_exc()}
+    out.update(variant=spec.variant, condition=spec.condition, trial=spec.trial, seed=spec.seed,
+               wall_s=time.time() - t_wall)
+    return out
+
+
+def _run(spec, comp):
+    sim, tracker, ctrl = comp.sim, comp.tracker, comp.controller
+    rec = M.TrialRecorder()
+    trace = []
+    v_cmd = w_cmd = 0.0
+    reg_started = False
+    reg_done = False
+    info = None
+    state_counts = {}
+    interventions = 0
+    steps = 0
+    obs = sim.step(0.0, 0.0)
+    while True:
+        steps += 1
+        gt = _get(obs, 'ground_truth', 'gt', default=obs)
+        phase = _get(gt, 'phase', default='walking')
+        now = float(_get(obs, 'time', 't', 'stamp'))
+        if now > spec.max_time:
+            raise RuntimeError('trial exceeded %.0f s of sim time in phase %s' % (spec.max_time, phase))
+        if phase == 'done':
+            break
+        if phase == 'registration' and not reg_started:
+            tracker.start_registration(spec.registration_time, 100, 100, 'fisheye')
+            reg_started = True
+        active = ctrl.active_camera
+        tracker.set_active_camera(active)
+        frames = _get(obs, 'frames', default={}) or {}
+        c2b = _get(obs, 'camera_to_base', default={}) or {}
+        if active in frames and frames[active] is not None:
+            info = tracker.update(frames[active], np.asarray(c2b[active], float))
+        if hasattr(sim, 'need_embeddings'):
+            sim.need_embeddings = bool(tracker.need_embeddings)
+        if reg_started and not reg_done:
+            res = tracker.registration_result() if hasattr(tracker, 'registration_result') else None
+            if res is not None:
+                ok = _get(res, 'success', default=bool(res))
+                if not ok:
+                    raise RuntimeError('registration failed: %s' % _get(res, 'message', default=res))
+                reg_done = True
+        odom = _pose3(_get(obs, 'odom'))
+        odom_v = _get(obs, 'odom_velocity', default=None)
+        if odom_v is None:
+            od = _get(obs, 'odom')
+            odom_v = (float(_get(od, 'v', default=v_cmd)), float(_get(od, 'omega', default=w_cmd)))
+        servo_cmd = None
+        if info is not None and info.state == T.TRACKING and info.bbox is not None and info.camera == active:
+            r = comp.servo(info, active)
+            if r is not None:
+                servo_cmd = (float(r[0]), float(r[1]), now)
+        d = ctrl.update(now, info, servo_cmd, odom)
+        if d.local_goal is not None:
+            request = ('goal', d.local_goal)
+        else:
+            request = ('velocity', d.cmd_request if d.cmd_request is not None else (0.0, 0.0))
+        if phase == 'registration':
+            request = ('velocity', (0.0, 0.0))
+        obstacles = np.asarray(_get(obs, 'obstacle_points', default=np.zeros((0, 2))), float).reshape(-1, 2)
+        v_cmd, w_cmd, status = comp.planner(odom, odom_v, request, obstacles, now)
+        if _get(status, 'intervened', default=False):
+            interventions += 1
+        if phase == 'walking':
+            rp = _pose3(_get(gt, 'robot_pose', 'robot'))
+            people = _get(gt, 'people', default=[])
+            tgt = [p for p in people if _get(p, 'role') == 'target']
+            ints = [p for p in people if _get(p, 'role') == 'interferer']
+            if not tgt:
+                raise RuntimeError('ground truth has no target person')
+            txy = _pose3(_get(tgt[0], 'pose'))[:2]
+            ixy = [_pose3(_get(p, 'pose'))[:2] for p in ints]
+            tracking = info is not None and info.state == T.TRACKING
+            sxy = None
+            if tracking:
+                bxy = ctrl._target_xy(info)
+                if bxy is not None:
+                    sxy = _to_map(rp, odom, bxy)
+            rv = _get(gt, 'robot_velocity', 'robot_speed', default=None)
+            speed = float(np.hypot(*np.asarray(rv, float).ravel()[:2])) if rv is not None and \
+                np.size(rv) >= 2 else float(abs(rv if rv is not None else odom_v[0]))
+            new_coll = _get(gt, 'new_collisions', 'collisions', default=[]) or []
+            rec.add(now, rp[:2], rp[2], speed, txy, ixy, tracking, sxy,
+                    _get(gt, 'min_obstacle_distance', 'obstacle_distance', default=math.nan),
+                    len(new_coll) if hasattr(new_coll, '__len__') else int(new_coll))
+            state_counts[d.mode_name] = state_counts.get(d.mode_name, 0) + 1
+            if spec.record_trace:
+                trace.append(dict(t=now, robot=rp, target=txy, interferers=ixy, mode=d.mode_name,
+                                  camera=d.active_camera, state=T.STATE_NAMES[info.state] if info else 'none',
+                                  face=info.face_similarity if info else math.nan,
+                                  torso=info.torso_similarity if info else math.nan, v=v_cmd, w=w_cmd))
+        obs = sim.step(v_cmd, w_cmd)
+    m = M.trial_metrics(rec)
+    m['mode_steps'] = state_counts
+    m['planner_interventions'] = interventions
+    m['steps'] = steps
+    if spec.record_trace:
+        m['trace'] = trace
+    return m

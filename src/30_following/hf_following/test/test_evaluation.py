@@ -1,0 +1,179 @@
+"""The evaluation harness (metrics + lockstep loop) against small fakes: no ROS, no shared data.
+The real cores are exercised by tests/evaluation (CI subset) and the closed-loop rostest."""
+import json
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from hf_common import types as T
+from hf_following.controller import FollowingController
+from hf_following.evaluation import metrics as M
+from hf_following.evaluation.cli import table_markdown
+from hf_following.evaluation.runner import Components, TrialSpec, run_trial
+
+
+def rows_rec(n=200, dt=0.05, dist=1.5, tracking=True, stack_on='target', behind_after=None):
+    rec = M.TrialRecorder()
+    for i in range(n):
+        t = i * dt
+        tx, ty = 2.0 + t, 0.0
+        rx = tx - dist
+        if behind_after is not None and t > behind_after:
+            rx = tx - 6.0
+        ix, iy = tx, 3.0
+        s = (tx, ty) if stack_on == 'target' else (ix, iy)
+        rec.add(t, (rx, 0.0), 0.0, 1.0, (tx, ty), [(ix, iy)], tracking, s, 0.8 + 0.1 * math.sin(t))
+    return rec
+
+
+def test_metrics_follow_ok():
+    m = M.trial_metrics(rows_rec())
+    assert m['avg_speed'] == pytest.approx(1.0)
+    assert m['avg_follow_dist'] == pytest.approx(1.5)
+    assert not m['lost'] and not m['wrong_person']
+    assert m['min_obstacle_dist'] == pytest.approx(0.7, abs=0.02)
+
+
+def test_metrics_lost_and_wrong():
+    m = M.trial_metrics(rows_rec(n=400, behind_after=8.0))    # 12 s far behind
+    assert m['lost']
+    m = M.trial_metrics(rows_rec(stack_on='interferer'))
+    assert m['wrong_person']
+    m = M.trial_metrics(rows_rec(stack_on='interferer', tracking=False))   # not claiming tracking
+    assert not m['wrong_person']
+
+
+def test_aggregate_and_table():
+    a = M.aggregate([M.trial_metrics(rows_rec()), M.trial_metrics(rows_rec(stack_on='interferer'))])
+    assert a['trials'] == 2 and a['wrong_person'] == 1 and a['lost'] == 0
+    assert set(a) == set(M.METRIC_KEYS)
+    md = table_markdown({'ours': {'markers': a}}, ['ours'], ['markers'])
+    assert '| Ours |' in md and '/ 0.92' in md
+    json.dumps(a)
+
+
+# ---------------------------------------------------------------- fakes for the lockstep loop
+class FakeSim:
+    """Target walks along +x at 1.4 m/s after a 1 s registration phase; an interferer crosses."""
+
+    def __init__(self, walk_time=15.0, wall_y=-1.5):
+        self.t = 0.0
+        self.robot = [0.0, 0.0, 0.0]
+        self.v = self.w = 0.0
+        self.walk_time = walk_time
+        self.wall_y = wall_y
+        self.need_embeddings = False
+
+    def people(self):
+        tw = max(0.0, self.t - 1.0)
+        target = (1.8 + 1.4 * tw, 0.0, 0.0)
+        inter = (10.0, 4.0 - 0.8 * tw, -math.pi / 2)
+        return target, inter
+
+    def step(self, v, w):
+        dt = 0.05
+        self.t += dt
+        self.v, self.w = v, w
+        x, y, yaw = self.robot
+        self.robot = [x + v * math.cos(yaw) * dt, y + v * math.sin(yaw) * dt, yaw + w * dt]
+        target, inter = self.people()
+        phase = 'registration' if self.t < 1.0 else ('walking' if self.t < 1.0 + self.walk_time else 'done')
+        x, y, yaw = self.robot
+        persons = []
+        for name, p in (('target', target), ('interferer', inter)):
+            dx, dy = p[0] - x, p[1] - y
+            bx = math.cos(yaw) * dx + math.sin(yaw) * dy
+            by = -math.sin(yaw) * dx + math.cos(yaw) * dy
+            d = math.hypot(bx, by)
+            if bx <= 0.1:
+                continue
+            h = min(470.0, 262.0 * 1.75 / d)
+            u = 320 - 262.0 * math.atan2(by, bx)
+            persons.append(T.Person(bbox=(u - h / 6, 240 - h / 2, h / 3, h), position=(bx, by, 0.0),
+                                    track_id=1 if name == 'target' else 2))
+        frame = T.PersonFrame(stamp=self.t, camera='fisheye', frame_id='fisheye_optical_frame',
+                              image_width=640, image_height=480, persons=persons)
+        rgbd = T.PersonFrame(stamp=self.t, camera='rgbd', frame_id='rgbd_optical_frame',
+                             image_width=640, image_height=480, persons=persons)
+        gt = SimpleNamespace(phase=phase, robot_pose=tuple(self.robot), robot_velocity=(v, 0.0),
+                             people=[dict(name='t', role='target', pose=target),
+                                     dict(name='i', role='interferer', pose=inter)],
+                             new_collisions=[], min_obstacle_distance=abs(y - self.wall_y) - 0.3)
+        return SimpleNamespace(time=self.t, frames={'fisheye': frame, 'rgbd': rgbd},
+                               camera_to_base={'fisheye': np.eye(4), 'rgbd': np.eye(4)},
+                               odom=(x, y, yaw), odom_velocity=(v, w), obstacle_points=np.zeros((0, 2)),
+                               ground_truth=gt)
+
+
+class FakeTracker:
+    """Perfect tracker: person with track_id 1 is the target (or 2 when `swap`)."""
+
+    def __init__(self, swap=False):
+        self.camera = 'fisheye'
+        self.registered = False
+        self.want = 2 if swap else 1
+        self.need_embeddings = False
+
+    def start_registration(self, *a):
+        self.registered = True
+
+    def registration_result(self):
+        return {'success': True} if self.registered else None
+
+    def set_active_camera(self, cam):
+        self.camera = cam
+
+    def update(self, frame, c2b):
+        for p in frame.persons:
+            if p.track_id == self.want:
+                return T.TargetInfo(stamp=frame.stamp, state=T.TRACKING, camera=frame.camera, target_track_id=1,
+                                    bbox=p.bbox, image_width=640, image_height=480, position=p.position)
+        return T.TargetInfo(stamp=frame.stamp, state=T.REIDENTIFYING, camera=frame.camera)
+
+
+def fake_servo(info, camera):
+    d = math.hypot(info.position[0], info.position[1])
+    return (max(0.0, min(1.6, 1.2 * (d - 1.3))), 1.5 * math.atan2(info.position[1], info.position[0]))
+
+
+def fake_planner(pose, vel, request, obstacles, now):
+    kind, val = request
+    if kind == 'velocity':
+        return val[0], val[1], {'intervened': False}
+    dx, dy = val[0] - pose[0], val[1] - pose[1]
+    err = math.atan2(dy, dx) - pose[2]
+    err = (err + math.pi) % (2 * math.pi) - math.pi
+    d = math.hypot(dx, dy)
+    return min(1.6, 1.2 * d) * max(0.0, math.cos(err)), 2.0 * err, {'intervened': False}
+
+
+def comps(swap=False, action_mode='both'):
+    return Components(FakeSim(), FakeTracker(swap), FollowingController({'action_mode': action_mode}),
+                      fake_servo, fake_planner, {})
+
+
+@pytest.mark.parametrize('action_mode', ['both', 'servo_only', 'planner_only'])
+def test_closed_loop_with_fakes_follows(action_mode):
+    r = run_trial(TrialSpec('ours', 'markers', 0, 0, 'fake', record_trace=True), comps(action_mode=action_mode))
+    assert r['ok'], r.get('traceback')
+    assert not r['lost'] and not r['wrong_person'] and r['collisions'] == 0
+    assert 0.8 < r["avg_speed"] < 1.6
+    assert 0.8 < r['avg_follow_dist'] < 3.0
+    if action_mode == 'both':
+        cams = {s['camera'] for s in r['trace']}
+        assert cams == {'fisheye', 'rgbd'}          # it switched to rgbd as the target walked away
+
+
+def test_closed_loop_detects_wrong_person():
+    r = run_trial(TrialSpec('ours', 'markers', 0, 0, 'fake'), comps(swap=True))
+    assert r['ok'], r.get('traceback')
+    assert r['wrong_person']
+
+
+def test_broken_component_is_reported_not_raised():
+    c = comps()
+    c.tracker = None
+    r = run_trial(TrialSpec('ours', 'markers', 0, 0, 'fake'), c)
+    assert not r['ok'] and 'AttributeError' in r['error']
