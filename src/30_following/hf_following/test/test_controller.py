@@ -118,3 +118,20 @@ def test_ground_point_geometry():
     xy = fisheye_ground_point((300, foot_v - 200, 40, 200), W, H, f, 0.9, 0.2)
     assert xy[0] == pytest.approx(2.2, abs=1e-6) and xy[1] == pytest.approx(0.0, abs=1e-6)
     assert fisheye_ground_point((300, 0, 40, 100), W, H, f, 0.9, 0.2) is None   # feet above horizon
+
+
+def test_static_tfs_optical_rotation():
+    from hf_following.static_tfs import sensor_transforms
+    cfg = {'robot': {'base_frame': 'base_link'},
+           'sensors': {'fisheye': {'frame': 'fisheye_optical_frame', 'xyz': [0.2, 0, 0.9], 'rpy': [0, 0, 0]},
+                       'lidar': {'frame': 'livox_frame', 'xyz': [0, 0, 0.55], 'rpy': [0, 0, 0]}}}
+    tfs = {child: (xyz, q) for _, child, xyz, q in sensor_transforms(cfg)}
+    # optical z axis must be base x: rotate (0,0,1) by q
+    import numpy as np
+    x, y, z, w = tfs['fisheye_optical_frame'][1]
+    R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                  [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                  [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    assert np.allclose(R @ [0, 0, 1], [1, 0, 0], atol=1e-9)
+    assert np.allclose(R @ [1, 0, 0], [0, -1, 0], atol=1e-9)   # optical x right = base -y
+    assert tfs['livox_frame'][1] == pytest.approx((0, 0, 0, 1))

@@ -1,0 +1,42 @@
+<!-- Replay a rosbag.
+     stack:=true (default): play the bag's sensor topics (images, camera_info, depth, lidar, odom, tf)
+       with clock and run the whole stack on them; the stack's own outputs in the bag are not played
+       (they would clash with the live ones). cmd_vel goes nowhere (no base).
+     stack:=false: only visualise a bag that already holds the stack's outputs (e.g. demo_output/run.bag).
+       roslaunch hf_bringup replay.launch bag:=demo_output/run.bag stack:=false rviz:=true -->
+<launch>
+  <arg name="bag" doc="absolute path of the bag file"/>
+  <arg name="stack" default="true"/>
+  <arg name="rate" default="1.0"/>
+  <arg name="start" default="0"/>
+  <arg name="action_mode" default="both"/>
+  <arg name="variant" default="ours"/>
+  <arg name="bank_file" default=""/>
+  <arg name="rviz" default="true"/>
+  <arg name="sensor_mode" default="false" doc="true: the bag is from sensor-level simulation (perception/*/persons, no images)"/>
+  <arg name="check_topics" default="true" doc="stop with a clear message when the bag lacks the needed topics"/>
+  <arg name="sensor_topics" value="/fisheye/image_raw /fisheye/camera_info /rgbd/rgb/image_raw /rgbd/rgb/camera_info /rgbd/depth/image_raw"/>
+  <arg name="persons_topics" value="/perception/fisheye/persons /perception/rgbd/persons"/>
+  <!-- bags recorded in the root namespace: rosbag play matches names exactly -->
+  <arg name="common_topics" value="/lidar/points /odom /tf /tf_static /sim/ground_truth/people /sim/ground_truth/robot /sim/ground_truth/phase /sim/ground_truth/collisions"/>
+  <param name="use_sim_time" value="true"/>
+
+  <node if="$(arg check_topics)" pkg="hf_following" type="check_bag" name="check_bag" output="screen"
+        required="true" args="$(arg bag) --for $(eval ('sensor' if arg('sensor_mode') else 'stack') if arg('stack') else 'visualise')"/>
+
+  <group if="$(arg stack)">
+    <node pkg="rosbag" type="play" name="rosbag_play" output="screen" required="true"
+          args="--clock --rate $(arg rate) --start $(arg start) $(arg bag) --topics $(arg common_topics) $(eval arg('persons_topics') if arg('sensor_mode') else arg('sensor_topics'))"/>
+    <include file="$(find hf_bringup)/launch/stack.launch">
+      <arg name="sensor_mode" value="$(arg sensor_mode)"/>
+      <arg name="action_mode" value="$(arg action_mode)"/>
+      <arg name="variant" value="$(arg variant)"/>
+      <arg name="bank_file" value="$(arg bank_file)"/>
+      <arg name="cmd_vel_topic" value="replay/cmd_vel"/>
+    </include>
+  </group>
+  <node unless="$(arg stack)" pkg="rosbag" type="play" name="rosbag_play" output="screen" required="true"
+        args="--clock --rate $(arg rate) --start $(arg start) $(arg bag)"/>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find hf_bringup)/rviz/hf.rviz"/>
+</launch>
