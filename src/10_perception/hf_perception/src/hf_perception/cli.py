@@ -1,0 +1,87 @@
+"""perceive_images: run the full pipeline on image files and write JSON.
+
+    launch_scripts/perceive_images.sh --out OUT.json IMAGE...
+
+Schema: {"thresholds": {"face": F, "torso": T}, "face_model": ..., "torso_model": ...,
+"images": [{"path", "width", "height", "error" (only when unreadable), "persons": [{"bbox": [x, y, w, h],
+"score", "keypoints": [[x, y, conf] x17], "face_bbox": [x, y, w, h] | null, "face_embedding": [...] | null,
+"torso_bbox": [x, y, w, h] | null, "torso_embedding": [...] | null, "viewpoint_deg": v | null}]}]}.
+Exit status 0 when every image was read, 1 when some could not be read (they are listed with "error"),
+2 on bad arguments or missing models.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+
+def _box(b):
+    return None if b is None else [round(float(v), 2) for v in b]
+
+
+def _vec(v):
+    return None if v is None else [round(float(x), 6) for x in v]
+
+
+def person_json(p):
+    return {'bbox': _box(p.bbox), 'score': round(float(p.score), 4),
+            'keypoints': [[round(float(x), 2), round(float(y), 2), round(float(c), 4)] for x, y, c in p.keypoints],
+            'face_bbox': _box(p.face_bbox), 'face_embedding': _vec(p.face_embedding),
+            'torso_bbox': _box(p.torso_bbox), 'torso_embedding': _vec(p.torso_embedding),
+            'viewpoint_deg': None if not math.isfinite(p.viewpoint_deg) else round(float(p.viewpoint_deg), 1)}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog='perceive_images.sh', description='Run hf_perception on image files.')
+    ap.add_argument('--out', required=True, help='output JSON file ("-" = stdout)')
+    ap.add_argument('--param', action='append', default=[], metavar='KEY=VALUE',
+                    help='pipeline parameter (see docs/hf_perception.md), e.g. pose_input_size=640')
+    ap.add_argument('images', nargs='+', help='PNG/JPG files')
+    args = ap.parse_args(argv)
+    import cv2
+    import yaml
+    from hf_common.params import ParamError
+    from hf_perception.models import ModelError
+    from hf_perception.pipeline import PerceptionPipeline
+    cfg = {}
+    for kv in args.param:
+        if '=' not in kv:
+            ap.error('--param needs KEY=VALUE, got %r' % kv)
+        k, v = kv.split('=', 1)
+        cfg[k.strip()] = yaml.safe_load(v)
+    try:
+        pipe = PerceptionPipeline(cfg, where='perceive_images')
+    except (ParamError, ModelError) as err:
+        print('perceive_images: ERROR: %s' % err, file=sys.stderr)
+        return 2
+    result = {'thresholds': dict(pipe.thresholds), 'face_model': pipe.face_model,
+              'torso_model': pipe.torso_model, 'images': []}
+    bad = 0
+    for path in args.images:
+        entry = {'path': path, 'width': 0, 'height': 0, 'persons': []}
+        img = cv2.imread(path, cv2.IMREAD_COLOR) if os.path.isfile(path) else None
+        if img is None:
+            entry['error'] = 'cannot read image (missing file or not a PNG/JPG)'
+            print('perceive_images: %s: %s' % (path, entry['error']), file=sys.stderr)
+            bad += 1
+        else:
+            entry['height'], entry['width'] = img.shape[:2]
+            frame = pipe.process(img, compute_embeddings=True)
+            entry['persons'] = [person_json(p) for p in frame.persons]
+        result['images'].append(entry)
+    text = json.dumps(result)
+    if args.out == '-':
+        sys.stdout.write(text + '\n')
+    else:
+        d = os.path.dirname(os.path.abspath(args.out))
+        os.makedirs(d, exist_ok=True)
+        with open(args.out, 'w') as f:
+            f.write(text)
+        print('perceive_images: %d image(s), %d person(s) -> %s'
+              % (len(args.images), sum(len(e['persons']) for e in result['images']), args.out))
+    return 1 if bad else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

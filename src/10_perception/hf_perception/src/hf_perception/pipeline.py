@@ -1,0 +1,182 @@
+"""The ROS-free perception pipeline: image (+ depth / camera model) -> hf_common.types.PersonFrame.
+
+    pipe = PerceptionPipeline({'pose_input_size': 416})      # validated with hf_common.params
+    frame = pipe.process(bgr, stamp=t, camera='rgbd', frame_id='rgbd_optical_frame',
+                         compute_embeddings=True, depth_m=depth, camera_model=cam)
+
+Per frame: body + pose detection; pose-induced face and torso boxes; position (rgbd: torso median depth;
+fisheye: ground plane, needs `cam_to_base`); viewpoint. With compute_embeddings: face detection around the
+pose face boxes, IoU matching (one-to-one, > face_match_iou), dlib face embeddings of the matched faces and
+hf_torso_v1 torso embeddings.
+"""
+import math
+import time
+from typing import Dict, Optional
+
+import cv2
+import numpy as np
+
+from hf_common.params import Param, non_negative, one_of, positive, unit_interval, validate
+from hf_common.types import Person, PersonFrame, box_valid
+from hf_perception import geometry as G
+from hf_perception.camera import CameraModel, ground_position, rgbd_position
+from hf_perception.detector import PoseDetector
+from hf_perception.face import FACE_MODEL_ID, FaceDetector, FaceEmbedder
+from hf_perception.torso import TORSO_MODEL_ID, TorsoEmbedder
+
+# Cosine-similarity thresholds at which re-identification should accept a match (see docs/hf_perception.md:
+# face from dlib's 0.6 Euclidean distance rule, torso calibrated on MOT15 TUD-Campus tuning identities).
+FACE_THRESHOLD = 0.90
+TORSO_THRESHOLD = 0.82
+THRESHOLDS = {'face': FACE_THRESHOLD, 'torso': TORSO_THRESHOLD}
+
+
+def _mult32(x):
+    return x % 32 == 0 and 64 <= x <= 1280
+
+
+SCHEMA = {
+    'model_dir': Param('', str, 'model folder; empty = $HF_MODEL_DIR'),
+    'threads': Param(2, int, 'onnxruntime intra-op threads per model', lambda x: 1 <= x <= 64, '1..64'),
+    'pose_input_size': Param(416, int, 'letterbox long side for YOLO11n-pose (multiple of 32)', _mult32,
+                             'multiple of 32 in [64, 1280]'),
+    'person_score_threshold': Param(0.35, float, 'minimum person detection score', unit_interval),
+    'nms_iou': Param(0.5, float, 'person NMS IoU', unit_interval),
+    'max_persons': Param(20, int, 'most persons per frame', lambda x: x >= 1, '>= 1'),
+    'min_person_height': Param(16.0, float, 'drop person boxes lower than this (pixels)', non_negative),
+    'keypoint_threshold': Param(0.5, float, 'keypoint confidence needed for the face/torso boxes',
+                                unit_interval),
+    'face_detector': Param('crop', str, "'crop': RetinaFace on a square around each pose face box; "
+                           "'full': on the whole image", one_of('crop', 'full')),
+    'face_crop_scale': Param(2.0, float, 'crop side / pose face box side (crop mode)', lambda x: x >= 1.0,
+                             '>= 1'),
+    'face_crop_size': Param(128, int, 'crop resized to this side for RetinaFace', lambda x: 32 <= x <= 1024,
+                            '32..1024'),
+    'face_score_threshold': Param(0.8, float, 'RetinaFace score threshold', unit_interval),
+    'face_match_iou': Param(0.3, float, 'detected face assigned to a person when IoU with the pose face box '
+                            'is above this (paper: 0.75, see docs)', unit_interval),
+    'min_face_size': Param(20.0, float, 'no face embedding for detected faces smaller than this (pixels)',
+                           non_negative),
+    'use_face': Param(True, bool, 'compute face embeddings'),
+    'use_torso': Param(True, bool, 'compute torso embeddings'),
+    'torso_cnn_weight': Param(0.5, float, 'weight of the CNN part of hf_torso_v1 (colour: sqrt(1-w^2))',
+                              unit_interval),
+    'depth_inner_fraction': Param(0.5, float, 'central fraction of the torso box used for the median depth',
+                                  lambda x: 0 < x <= 1, '(0, 1]'),
+    'min_depth': Param(0.2, float, 'valid depth range, metres', non_negative),
+    'max_depth': Param(10.0, float, 'valid depth range, metres', positive),
+    'border_px': Param(2.0, float, 'fisheye: no ground position when the box bottom is this close to the '
+                       'image bottom', non_negative),
+    'ground_max_range': Param(15.0, float, 'fisheye: farthest ground position, metres', positive),
+    'torso_height': Param(1.0, float, 'fisheye: height above the floor reported as the torso centre, metres',
+                          non_negative),
+}
+
+
+class PerceptionPipeline:
+    face_model = FACE_MODEL_ID
+    torso_model = TORSO_MODEL_ID
+    thresholds = THRESHOLDS
+
+    def __init__(self, config: Optional[Dict] = None, where: str = 'hf_perception'):
+        self.cfg = c = validate(SCHEMA, dict(config or {}), where)
+        self.detector = PoseDetector(c['model_dir'], c['pose_input_size'], c['person_score_threshold'],
+                                     c['nms_iou'], c['max_persons'], c['threads'])
+        self.face_detector = FaceDetector(c['model_dir'], c['face_score_threshold'], 0.4,
+                                          c['face_crop_size'], c['threads']) if c['use_face'] else None
+        self.face_embedder = FaceEmbedder(c['model_dir']) if c['use_face'] else None
+        self.torso_embedder = TorsoEmbedder(c['model_dir'], cnn_weight=c['torso_cnn_weight'],
+                                            threads=c['threads']) if c['use_torso'] else None
+        self.timings: Dict[str, float] = {}
+
+    # ---------------------------------------------------------------- stages
+    def detect(self, bgr: np.ndarray):
+        """Persons with box, score, keypoints, pose face box (in face_bbox's place: not set) and torso box."""
+        c = self.cfg
+        persons, pose_faces = [], []
+        for d in self.detector.detect(bgr):
+            if d.bbox[3] < c['min_person_height']:
+                continue
+            p = Person(bbox=d.bbox, score=d.score, keypoints=d.keypoints)
+            p.torso_bbox = G.pose_torso_box(d.keypoints, d.bbox, c['keypoint_threshold'])
+            p.viewpoint_deg = G.viewpoint_deg(d.keypoints, c['keypoint_threshold'])
+            persons.append(p)
+            pose_faces.append(G.pose_face_box(d.keypoints, c['keypoint_threshold']))
+        return persons, pose_faces
+
+    def faces(self, bgr, persons, pose_faces):
+        """Detect faces, assign them to persons (sets face_bbox), return the assigned boxes per person."""
+        c = self.cfg
+        if self.face_detector is None or not any(b is not None for b in pose_faces):
+            return
+        if c['face_detector'] == 'crop':
+            regions = [G.scale_box(b, c['face_crop_scale']) for b in pose_faces if b is not None]
+            found = self.face_detector.detect(bgr, regions)
+        else:
+            found = self.face_detector.detect(bgr)
+        match = G.match_faces(pose_faces, [f[0] for f in found], c['face_match_iou'])
+        H, W = bgr.shape[:2]
+        for p, j in zip(persons, match):
+            if j is not None:
+                b = G.clip_box(found[j][0], W, H)
+                if b is not None and min(b[2], b[3]) >= c['min_face_size']:
+                    p.face_bbox = b
+
+    def embed(self, bgr, persons):
+        t0 = time.perf_counter()
+        if self.face_embedder is not None:
+            idx = [i for i, p in enumerate(persons) if p.face_bbox is not None]
+            if idx:
+                rgb = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
+                for i, e in zip(idx, self.face_embedder.embed(rgb, [persons[i].face_bbox for i in idx])):
+                    persons[i].face_embedding = e
+                    persons[i].face_model = self.face_model
+        t1 = time.perf_counter()
+        if self.torso_embedder is not None:
+            H, W = bgr.shape[:2]
+            boxes = [G.clip_box(p.torso_bbox, W, H) if box_valid(p.torso_bbox) else None for p in persons]
+            for p, e in zip(persons, self.torso_embedder.embed(bgr, boxes)):
+                if e is not None:
+                    p.torso_embedding = e
+                    p.torso_model = self.torso_model
+        self.timings['face_embed'] = t1 - t0
+        self.timings['torso_embed'] = time.perf_counter() - t1
+
+    # ---------------------------------------------------------------- whole frame
+    def process(self, bgr: np.ndarray, stamp: float = 0.0, camera: str = 'rgbd', frame_id: str = '',
+                compute_embeddings: bool = True, depth_m: Optional[np.ndarray] = None,
+                camera_model: Optional[CameraModel] = None,
+                cam_to_base: Optional[np.ndarray] = None) -> PersonFrame:
+        """Run the pipeline on one BGR uint8 image (H, W, 3). `depth_m` (rgbd): float metres registered to
+        the image; `camera_model`: from camera_info (positions are NaN without it); `cam_to_base` (fisheye):
+        4x4 optical frame -> base_link."""
+        if not isinstance(bgr, np.ndarray) or bgr.ndim != 3 or bgr.shape[2] != 3 or bgr.dtype != np.uint8:
+            raise ValueError('process() needs a BGR uint8 image of shape (H, W, 3), got %s %s'
+                             % (getattr(bgr, 'shape', None), getattr(bgr, 'dtype', type(bgr).__name__)))
+        H, W = bgr.shape[:2]
+        frame = PersonFrame(stamp=stamp, camera=camera, frame_id=frame_id, image_width=W, image_height=H)
+        if H < 32 or W < 32:
+            return frame   # too small to hold a person: an empty frame, not an error
+        c = self.cfg
+        t0 = time.perf_counter()
+        persons, pose_faces = self.detect(bgr)
+        t1 = time.perf_counter()
+        cam = camera_model.scaled_to(W, H) if camera_model is not None else None
+        if cam is not None:
+            for p in persons:
+                if camera == 'fisheye' or (depth_m is None and cam_to_base is not None):
+                    p.position = ground_position(p.bbox, cam, cam_to_base, c['border_px'],
+                                                 c['ground_max_range'], c['torso_height'])
+                elif depth_m is not None:
+                    p.position = rgbd_position(depth_m, p.torso_bbox, cam, c['depth_inner_fraction'],
+                                               c['min_depth'], c['max_depth'])
+        self.timings = {'detect': t1 - t0}
+        if compute_embeddings and persons:
+            t2 = time.perf_counter()
+            self.faces(bgr, persons, pose_faces)
+            self.timings['face_detect'] = time.perf_counter() - t2
+            self.embed(bgr, persons)
+        frame.embeddings_computed = bool(compute_embeddings)
+        frame.persons = persons
+        self.timings['total'] = time.perf_counter() - t0
+        return frame

@@ -1,2 +1,0 @@
-#pragma once
-namespace hf_local_planner { const char* version(); }
