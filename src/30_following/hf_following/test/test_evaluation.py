@@ -97,14 +97,14 @@ class FakeSim:
                               image_width=640, image_height=480, persons=persons)
         rgbd = T.PersonFrame(stamp=self.t, camera='rgbd', frame_id='rgbd_optical_frame',
                              image_width=640, image_height=480, persons=persons)
-        gt = SimpleNamespace(phase=phase, robot_pose=tuple(self.robot), robot_velocity=(v, 0.0),
-                             people=[dict(name='t', role='target', pose=target),
-                                     dict(name='i', role='interferer', pose=inter)],
-                             new_collisions=[], min_obstacle_distance=abs(y - self.wall_y) - 0.3)
-        return SimpleNamespace(time=self.t, frames={'fisheye': frame, 'rgbd': rgbd},
+        # same field names as hf_sim.simulation.Observation / GroundTruth
+        gt = SimpleNamespace(phase=phase, robot_pose=tuple(self.robot), robot_twist=(v, w),
+                             people=[dict(name='t', role='target', x=target[0], y=target[1], yaw=target[2]),
+                                     dict(name='i', role='interferer', x=inter[0], y=inter[1], yaw=inter[2])],
+                             collisions=[], min_obstacle_distance=abs(y - self.wall_y) - 0.3)
+        return SimpleNamespace(t=self.t, frames={'fisheye': frame, 'rgbd': rgbd},
                                camera_to_base={'fisheye': np.eye(4), 'rgbd': np.eye(4)},
-                               odom=(x, y, yaw), odom_velocity=(v, w), obstacle_points=np.zeros((0, 2)),
-                               ground_truth=gt)
+                               odom=(x, y, yaw, v, w), obstacle_points=np.zeros((0, 2)), truth=gt)
 
 
 class FakeTracker:

@@ -31,7 +31,8 @@ class TrialSpec:
     world: str
     mode: str = 'sensor'
     max_time: float = 240.0  # s of sim time (registration + walking), safety cap
-    registration_time: float = 20.0
+    registration_time: float = 20.0   # s given to the tracker's registration (the sim's turn lasts 20 s)
+    registration_start: float = 2.0   # s: the sim's target stands still this long before turning
     record_trace: bool = False
     overrides: dict = field(default_factory=dict)   # {'tracker': {...}, 'controller': {...}, ...}
 
@@ -135,9 +136,11 @@ def _get(obj, *names, default=None):
 
 
 def _pose3(p):
-    """(x, y, yaw) from a tuple / array / object with x, y, yaw."""
+    """(x, y, yaw) from a tuple / array / dict or object with x, y, yaw."""
     if p is None:
         return None
+    if isinstance(p, dict) and 'x' in p:
+        return float(p['x']), float(p['y']), float(p.get('yaw', 0.0))
     if hasattr(p, 'x') and hasattr(p, 'yaw'):
         return float(p.x), float(p.y), float(p.yaw)
     a = np.asarray(p, float).ravel()
@@ -179,14 +182,14 @@ def _run(spec, comp):
     obs = sim.step(0.0, 0.0)
     while True:
         steps += 1
-        gt = _get(obs, 'ground_truth', 'gt', default=obs)
+        gt = _get(obs, 'truth', 'ground_truth', 'gt', default=obs)
         phase = _get(gt, 'phase', default='walking')
-        now = float(_get(obs, 'time', 't', 'stamp'))
+        now = float(_get(obs, 't', 'time', 'stamp'))
         if now > spec.max_time:
             raise RuntimeError('trial exceeded %.0f s of sim time in phase %s' % (spec.max_time, phase))
         if phase == 'done':
             break
-        if phase == 'registration' and not reg_started:
+        if phase == 'registration' and not reg_started and now >= spec.registration_start:
             tracker.start_registration(spec.registration_time, 100, 100, 'fisheye')
             reg_started = True
         active = ctrl.active_camera
@@ -205,10 +208,8 @@ def _run(spec, comp):
                     raise RuntimeError('registration failed: %s' % _get(res, 'message', default=res))
                 reg_done = True
         odom = _pose3(_get(obs, 'odom'))
-        odom_v = _get(obs, 'odom_velocity', default=None)
-        if odom_v is None:
-            od = _get(obs, 'odom')
-            odom_v = (float(_get(od, 'v', default=v_cmd)), float(_get(od, 'omega', default=w_cmd)))
+        od = _get(obs, 'odom')
+        odom_v = (float(od[3]), float(od[4])) if od is not None and len(od) >= 5 else (v_cmd, w_cmd)
         servo_cmd = None
         if info is not None and info.state == T.TRACKING and info.bbox is not None and info.camera == active:
             r = comp.servo(info, active)
@@ -225,6 +226,10 @@ def _run(spec, comp):
         v_cmd, w_cmd, status = comp.planner(odom, odom_v, request, obstacles, now)
         if _get(status, 'intervened', default=False):
             interventions += 1
+        new_coll = _get(gt, 'collisions', default=[]) or []
+        for c in new_coll:       # counted in every phase
+            rec.collisions += 1
+            rec.collision_log.append((now, _get(c, 'other', default='?'), _get(c, 'kind', default='?')))
         if phase == 'walking':
             rp = _pose3(_get(gt, 'robot_pose', 'robot'))
             people = _get(gt, 'people', default=[])
@@ -232,21 +237,18 @@ def _run(spec, comp):
             ints = [p for p in people if _get(p, 'role') == 'interferer']
             if not tgt:
                 raise RuntimeError('ground truth has no target person')
-            txy = _pose3(_get(tgt[0], 'pose'))[:2]
-            ixy = [_pose3(_get(p, 'pose'))[:2] for p in ints]
+            txy = _pose3(_get(tgt[0], 'pose', default=tgt[0]))[:2]
+            ixy = [_pose3(_get(p, 'pose', default=p))[:2] for p in ints]
             tracking = info is not None and info.state == T.TRACKING
             sxy = None
             if tracking:
                 bxy = ctrl._target_xy(info)
                 if bxy is not None:
                     sxy = _to_map(rp, odom, bxy)
-            rv = _get(gt, 'robot_velocity', 'robot_speed', default=None)
-            speed = float(np.hypot(*np.asarray(rv, float).ravel()[:2])) if rv is not None and \
-                np.size(rv) >= 2 else float(abs(rv if rv is not None else odom_v[0]))
-            new_coll = _get(gt, 'new_collisions', 'collisions', default=[]) or []
+            rt = _get(gt, 'robot_twist', default=None)      # (v, omega) of the true base
+            speed = abs(float(rt[0])) if rt is not None else abs(float(odom_v[0]))
             rec.add(now, rp[:2], rp[2], speed, txy, ixy, tracking, sxy,
-                    _get(gt, 'min_obstacle_distance', 'obstacle_distance', default=math.nan),
-                    len(new_coll) if hasattr(new_coll, '__len__') else int(new_coll))
+                    _get(gt, 'min_obstacle_distance', 'obstacle_distance', default=math.nan), 0)
             state_counts[d.mode_name] = state_counts.get(d.mode_name, 0) + 1
             if spec.record_trace:
                 trace.append(dict(t=now, robot=rp, target=txy, interferers=ixy, mode=d.mode_name,
@@ -258,6 +260,7 @@ def _run(spec, comp):
     m['mode_steps'] = state_counts
     m['planner_interventions'] = interventions
     m['steps'] = steps
+    m['collision_log'] = rec.collision_log
     if spec.record_trace:
         m['trace'] = trace
     return m

@@ -1,0 +1,61 @@
+"""demo_run node: register the target, watch the run, write the demo report (demo.sh).
+
+Private parameters: ~out (report folder), ~world (world name, for the map plot and obstacle
+distances), ~registration_time (s), ~timeout (s wall for the walking phase), ~variant, ~condition."""
+import json
+import os
+import sys
+import traceback
+
+import rospy
+
+from hf_following.evaluation import report
+from hf_following.run_monitor import RunError, RunMonitor
+
+
+def main():
+    rospy.init_node('demo_run')
+    out = rospy.get_param('~out', 'demo_output')
+    world_name = rospy.get_param('~world', '')
+    reg_time = float(rospy.get_param('~registration_time', 20.0))
+    timeout = float(rospy.get_param('~timeout', 600.0))
+    variant = rospy.get_param('~variant', 'ours')
+    condition = rospy.get_param('~condition', 'courses')
+    os.makedirs(out, exist_ok=True)
+    world = None
+    if world_name:
+        try:
+            from hf_sim.world import load_world
+            world = load_world(world_name)
+        except Exception as err:
+            rospy.logwarn('demo_run: cannot load world %r for the map plot: %s', world_name, err)
+    mon = RunMonitor(world, reg_time)
+    status = {'ok': False}
+    try:
+        mon.register()
+        m = mon.run(timeout)
+        report.write_metrics(os.path.join(out, 'metrics.json'), m, variant, condition)
+        report.plot_paths(os.path.join(out, 'paths.png'), mon.trace, world,
+                          'robot, target and interferer paths (%s)' % (world_name or 'map'))
+        report.plot_timeline(os.path.join(out, 'timeline.png'), mon.trace, 'state / camera / similarity')
+        status = {'ok': True, 'metrics': {k: m[k] for k in ('avg_speed', 'avg_follow_dist', 'avg_obstacle_dist',
+                                                               'min_obstacle_dist', 'collisions', 'lost',
+                                                               'wrong_person')}}
+        print('\n[demo] report written to %s: metrics.json, paths.png, timeline.png' % out, flush=True)
+        print('[demo] ' + json.dumps(status['metrics']), flush=True)
+    except RunError as err:
+        status = {'ok': False, 'error': str(err)}
+        print('\n[demo] FAILED: %s' % err, file=sys.stderr, flush=True)
+    except Exception as err:  # report, never hang
+        status = {'ok': False, 'error': '%s: %s' % (type(err).__name__, err)}
+        traceback.print_exc()
+    if mon.trace and not status['ok']:
+        try:
+            report.plot_paths(os.path.join(out, 'paths.png'), mon.trace, world, 'partial run')
+            report.plot_timeline(os.path.join(out, 'timeline.png'), mon.trace, 'partial run')
+        except Exception:
+            pass
+    with open(os.path.join(out, 'status.json'), 'w') as f:
+        json.dump(status, f, indent=2, default=float)
+    rospy.signal_shutdown('demo finished')
+    sys.exit(0 if status['ok'] else 1)
