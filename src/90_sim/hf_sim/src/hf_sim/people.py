@@ -1,0 +1,282 @@
+"""Walking people: grid route planning (skimage MCP) + a social-force term, scripted behaviours.
+
+Each person follows a queue of actions ('goto' a fixed or moving goal, 'pause' with a turn, 'turn' in
+place). The scenario (hf_sim.scenario) fills the queues: the target's 360-degree registration turn,
+markers or a course; the interferer's random walk with deliberate crossings between robot and target.
+"""
+import math
+from dataclasses import dataclass, field
+from typing import Callable, List, Optional
+
+import numpy as np
+
+
+def _norm(v):
+    return math.hypot(v[0], v[1])
+from skimage.graph import MCP_Geometric
+
+from hf_sim import geometry
+
+PERSON_RADIUS = 0.22      # body radius for collisions / avoidance
+ROBOT_RADIUS = 0.30
+
+
+def wrap(a):
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+class RoutePlanner:
+    """Minimum-cost routes on a 0.1 m grid; cost grows near obstacles so people keep a natural distance."""
+
+    def __init__(self, world, resolution=0.1, body_radius=PERSON_RADIUS, comfort=0.45):
+        self.world = world
+        clr, (x0, y0, res) = geometry.occupancy_grid(world, resolution)
+        self.clr = clr
+        self.x0, self.y0, self.res = x0, y0, res
+        self.free = clr > body_radius + 0.05
+        cost = 1.0 + 4.0 * np.exp(-np.maximum(clr - body_radius, 0) / comfort)
+        cost[~self.free] = np.inf
+        self.cost = cost
+        gy, gx = np.gradient(clr, res)
+        self.grad = np.stack([gx, gy], -1)
+
+    def cell(self, p):
+        i = int((p[1] - self.y0) / self.res)
+        j = int((p[0] - self.x0) / self.res)
+        return min(max(i, 0), self.clr.shape[0] - 1), min(max(j, 0), self.clr.shape[1] - 1)
+
+    def point(self, ij):
+        return np.array([self.x0 + (ij[1] + 0.5) * self.res, self.y0 + (ij[0] + 0.5) * self.res])
+
+    def nearest_free(self, p):
+        i, j = self.cell(p)
+        if self.free[i, j]:
+            return i, j
+        fi, fj = np.nonzero(self.free)
+        k = int(np.argmin((fi - i) ** 2 + (fj - j) ** 2))
+        return int(fi[k]), int(fj[k])
+
+    def clearance_at(self, p):
+        return float(self.clr[self.cell(p)])
+
+    def gradient_at(self, p):
+        return self.grad[self.cell(p)]
+
+    def segment_free(self, a, b, margin=PERSON_RADIUS + 0.05):
+        n = max(2, int(_norm(np.subtract(b, a)) / (self.res * 0.8)))
+        ts = np.linspace(0, 1, n)
+        pts = np.asarray(a)[None] + ts[:, None] * (np.asarray(b) - np.asarray(a))[None]
+        ii = np.clip(((pts[:, 1] - self.y0) / self.res).astype(int), 0, self.clr.shape[0] - 1)
+        jj = np.clip(((pts[:, 0] - self.x0) / self.res).astype(int), 0, self.clr.shape[1] - 1)
+        return bool((self.clr[ii, jj] > margin).all())
+
+    def route(self, start, goal):
+        """List of waypoints (2,) from start to goal, shortened by line-of-sight; [] if unreachable."""
+        s = self.nearest_free(start)
+        g = self.nearest_free(goal)
+        mcp = MCP_Geometric(self.cost)
+        costs, _ = mcp.find_costs([s], [g])
+        if not np.isfinite(costs[g]):
+            return []
+        cells = mcp.traceback(g)
+        pts = [self.point(c) for c in cells]
+        if self.free[self.cell(goal)]:
+            pts[-1] = np.asarray(goal, float)
+        # line-of-sight shortcutting, keeping the cost-aware shape
+        out = [np.asarray(start, float)]
+        i = 0
+        while i < len(pts) - 1:
+            j = min(len(pts) - 1, i + 40)
+            while j > i + 1 and not self.segment_free(out[-1], pts[j], PERSON_RADIUS + 0.25):
+                j -= 1
+            out.append(pts[j])
+            i = j
+        return out[1:]
+
+    def random_free_point(self, rng, min_clearance=0.6):
+        fi, fj = np.nonzero(self.clr > min_clearance)
+        k = rng.integers(len(fi))
+        return self.point((fi[k], fj[k])) + rng.uniform(-0.04, 0.04, 2)
+
+
+@dataclass
+class Action:
+    kind: str                                 # 'goto', 'pause', 'turn', 'stand'
+    goal: Optional[np.ndarray] = None         # goto: fixed goal
+    goal_fn: Optional[Callable] = None        # goto: moving goal (called with the sim) -> (2,)
+    duration: float = 0.0                     # pause / turn / timeout for goto
+    yaw_rate: float = 0.0                     # turn
+    final_yaw: Optional[float] = None         # pause: turn toward this yaw
+    tag: str = ''                             # for logging / scenario bookkeeping
+    tolerance: float = 0.35
+    speed: Optional[float] = None
+    started: Optional[float] = None
+    route: List[np.ndarray] = field(default_factory=list)
+    last_plan: float = -1e9
+
+
+@dataclass
+class Person:
+    name: str
+    role: str                   # 'target' or 'interferer'
+    identity: int               # appearance index (hf_sim.appearance)
+    pos: np.ndarray
+    yaw: float
+    height: float = 1.75
+    pref_speed: float = 1.2
+    radius: float = PERSON_RADIUS
+    vel: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    yaw_rate: float = 0.0
+    actions: List[Action] = field(default_factory=list)
+    done_tags: List[str] = field(default_factory=list)
+    stuck_time: float = 0.0
+
+    @property
+    def speed(self):
+        return float(_norm(self.vel))
+
+
+class Crowd:
+    """Integrates all people with social forces; each person executes its action queue."""
+
+    def __init__(self, world, planner: RoutePlanner, rng, params=None):
+        self.world = world
+        self.planner = planner
+        self.rng = rng
+        p = {'tau': 0.45, 'A_people': 2.2, 'B_people': 0.35, 'A_robot': 1.5, 'B_robot': 0.35,
+             'A_wall': 3.0, 'B_wall': 0.15, 'max_yaw_rate': 4.0, 'replan_period': 2.0,
+             'lookahead': 0.9}
+        p.update(params or {})
+        self.p = p
+        self.people: List[Person] = []
+
+    # ---------------------------------------------------------------- steering
+    def _goal_of(self, act, sim):
+        if act.goal_fn is not None:
+            g = act.goal_fn(sim)
+            if g is not None:
+                return np.asarray(g, float)
+        return act.goal
+
+    def _desired(self, person, act, sim, now):
+        goal = self._goal_of(act, sim)
+        if goal is None:
+            return np.zeros(2), True
+        to_goal = goal - person.pos
+        dist = float(_norm(to_goal))
+        if dist < act.tolerance:
+            return np.zeros(2), True
+        if self.planner.segment_free(person.pos, goal, PERSON_RADIUS + 0.12):
+            act.route = []
+            target = goal
+        else:
+            if not act.route or now - act.last_plan > self.p['replan_period'] * (3 if act.goal_fn is None else 1):
+                act.route = self.planner.route(person.pos, goal) or [goal]
+                act.last_plan = now
+            while len(act.route) > 1 and (_norm(act.route[0] - person.pos) < self.p['lookahead']
+                                          or self.planner.segment_free(person.pos, act.route[1],
+                                                                       PERSON_RADIUS + 0.12)):
+                act.route.pop(0)
+            target = act.route[0]
+        d = target - person.pos
+        n = float(_norm(d))
+        speed = act.speed if act.speed is not None else person.pref_speed
+        # slow down near the final goal
+        speed = min(speed, max(0.3, dist / 0.8 * speed))
+        return (d / max(n, 1e-6)) * speed, False
+
+    def step(self, sim, now, dt, robot_xy):
+        p = self.p
+        n = len(self.people)
+        forces = [np.zeros(2) for _ in range(n)]
+        desired = [np.zeros(2) for _ in range(n)]
+        turning = [None] * n
+        for k, per in enumerate(self.people):
+            while per.actions:
+                act = per.actions[0]
+                if act.started is None:
+                    act.started = now
+                elapsed = now - act.started
+                if act.kind == 'goto':
+                    des, reached = self._desired(per, act, sim, now)
+                    if reached or (act.duration > 0 and elapsed > act.duration):
+                        per.done_tags.append(act.tag)
+                        per.actions.pop(0)
+                        continue
+                    desired[k] = des
+                elif act.kind in ('pause', 'turn'):
+                    if elapsed >= act.duration:
+                        per.done_tags.append(act.tag)
+                        per.actions.pop(0)
+                        continue
+                    turning[k] = act
+                elif act.kind == 'stand':
+                    turning[k] = act
+                break
+        for k, per in enumerate(self.people):
+            f = (desired[k] - per.vel) / p['tau']
+            for m, other in enumerate(self.people):
+                if m == k:
+                    continue
+                d = per.pos - other.pos
+                dist = float(_norm(d)) + 1e-9
+                if dist < 3.0:
+                    nrm = d / dist
+                    # anisotropy: people react more to what is in front of them
+                    heading = desired[k] / (_norm(desired[k]) + 1e-9)
+                    w = 0.4 + 0.6 * (1 + float(np.dot(-nrm, heading))) / 2
+                    f += w * p['A_people'] * math.exp((per.radius + other.radius - dist) / p['B_people']) * nrm
+            d = per.pos - np.asarray(robot_xy)
+            dist = float(_norm(d)) + 1e-9
+            if dist < 3.0:
+                f += p['A_robot'] * math.exp((per.radius + ROBOT_RADIUS - dist) / p['B_robot']) * d / dist
+            clr = self.planner.clearance_at(per.pos)
+            if clr < 1.0:
+                g = self.planner.gradient_at(per.pos)
+                f += p['A_wall'] * math.exp((per.radius - clr) / p['B_wall']) * g
+            forces[k] = f if _norm(desired[k]) > 0 or _norm(per.vel) > 0.05 else f * 0.0
+        for k, per in enumerate(self.people):
+            if turning[k] is not None and not np.any(desired[k]):
+                per.vel = per.vel * max(0.0, 1 - dt / 0.25)   # stop quickly
+            else:
+                per.vel = per.vel + forces[k] * dt
+            sp = float(_norm(per.vel))
+            vmax = 1.3 * per.pref_speed
+            if sp > vmax:
+                per.vel *= vmax / sp
+            new = per.pos + per.vel * dt
+            if self.planner.clearance_at(new) < per.radius * 0.8:
+                # slide along the obstacle instead of entering it
+                g = self.planner.gradient_at(per.pos)
+                gn = g / (_norm(g) + 1e-9)
+                into = float(np.dot(per.vel, gn))
+                if into < 0:
+                    per.vel = per.vel - into * gn
+                new = per.pos + per.vel * dt
+                if self.planner.clearance_at(new) < per.radius * 0.8:
+                    new = per.pos
+                    per.vel = np.zeros(2)
+            if _norm(desired[k]) > 0 and _norm(new - per.pos) < 0.05 * dt:
+                per.stuck_time += dt
+            else:
+                per.stuck_time = 0.0
+            per.pos = new
+            # orientation
+            act = turning[k]
+            old = per.yaw
+            if act is not None and act.kind == 'turn':
+                per.yaw = wrap(per.yaw + act.yaw_rate * dt)
+            elif act is not None and act.kind == 'pause' and act.final_yaw is not None:
+                per.yaw = wrap(per.yaw + float(np.clip(wrap(act.final_yaw - per.yaw), -1.5 * dt, 1.5 * dt)))
+            elif act is not None and act.kind == 'stand' and act.final_yaw is not None:
+                per.yaw = wrap(per.yaw + float(np.clip(wrap(act.final_yaw - per.yaw), -2.0 * dt, 2.0 * dt)))
+            elif float(_norm(per.vel)) > 0.25:
+                want = math.atan2(per.vel[1], per.vel[0])
+                mr = p['max_yaw_rate'] * dt
+                per.yaw = wrap(per.yaw + float(np.clip(wrap(want - per.yaw), -mr, mr)))
+            per.yaw_rate = wrap(per.yaw - old) / dt
+            if per.stuck_time > 4.0 and per.actions and per.actions[0].kind == 'goto':
+                # give up this goal (blocked by the robot or someone else) and let the scenario pick another
+                per.done_tags.append(per.actions[0].tag + ':stuck')
+                per.actions.pop(0)
+                per.stuck_time = 0.0

@@ -1,0 +1,203 @@
+"""Trial scenario: registration turn, then markers or a course for the target; a disruptive interferer."""
+import math
+
+import numpy as np
+
+from hf_common.params import Param, non_negative, one_of, positive, validate
+from hf_sim.people import Action, Person, wrap
+
+SCENARIO_SCHEMA = {
+    'condition': Param('markers', str, 'target behaviour after registration: markers | courses',
+                       one_of('markers', 'courses')),
+    'course': Param('', str, "course name for condition 'courses' ('' = chosen by the seed)"),
+    'n_markers': Param(3, int, 'markers visited in condition markers', lambda x: x >= 1),
+    'pause_min': Param(1.0, float, 's, shortest pause at a marker', non_negative),
+    'pause_max': Param(3.0, float, 's, longest pause at a marker', non_negative),
+    'registration_distance': Param(1.5, float, 'm in front of the robot where the target registers', positive),
+    'registration_duration': Param(20.0, float, 's for the 360-degree turn', positive),
+    'registration_lead': Param(2.0, float, 's standing still, facing the robot, before the turn', non_negative),
+    'registration_tail': Param(1.0, float, 's standing still after the turn', non_negative),
+    'time_limit': Param(240.0, float, 's of sim time after which the trial is done', positive),
+    'done_hold': Param(3.0, float, 's the trial continues after the target finished', non_negative),
+    'target_speed_min': Param(1.0, float, 'm/s, slowest preferred walking speed of the target', positive),
+    'target_speed_max': Param(1.4, float, 'm/s, fastest preferred walking speed of the target', positive),
+    'interferer_speed_min': Param(1.0, float, 'm/s', positive),
+    'interferer_speed_max': Param(1.4, float, 'm/s', positive),
+    'n_interferers': Param(1, int, 'number of interferers', lambda x: 0 <= x <= 4),
+    'cross_weight': Param(0.4, float, 'probability weight of a crossing between robot and target', non_negative),
+    'pass_close_weight': Param(0.25, float, 'weight of passing close to the target', non_negative),
+    'wander_weight': Param(0.35, float, 'weight of walking to a random marker', non_negative),
+    'target_identity': Param(-1, int, 'appearance of the target (0..n_identities-1, -1 = by seed)', lambda x: x >= -1),
+    'n_identities': Param(6, int, 'size of the appearance pool (participants)', lambda x: x >= 2),
+    'robot_start': Param(-1, int, 'index into the world start.robot list (-1 = by seed)', lambda x: x >= -1),
+}
+
+
+def scenario_config(values=None):
+    cfg = validate(SCENARIO_SCHEMA, dict(values or {}), where='scenario')
+    if cfg['pause_max'] < cfg['pause_min']:
+        raise ValueError('scenario: pause_max < pause_min')
+    if cfg['target_speed_max'] < cfg['target_speed_min'] or cfg['interferer_speed_max'] < cfg['interferer_speed_min']:
+        raise ValueError('scenario: speed max < min')
+    return cfg
+
+
+class Scenario:
+    def __init__(self, cfg, world, planner, rng):
+        self.cfg = cfg
+        self.world = world
+        self.planner = planner
+        self.rng = rng
+        self.reg_end = cfg['registration_lead'] + cfg['registration_duration'] + cfg['registration_tail']
+        self.target_finished_at = None
+        self.course_name = ''
+        self.markers_visited = []
+        self.behaviours = []     # interferer behaviour log: (time, name, kind)
+        self.last_kind = {}
+
+    # --------------------------------------------------------------------------- set-up
+    def robot_start(self):
+        starts = self.world.robot_starts
+        i = self.cfg['robot_start']
+        if i >= len(starts):
+            raise ValueError('scenario: robot_start %d but world %s has %d start poses' % (i, self.world.name, len(starts)))
+        return starts[i if i >= 0 else int(self.rng.integers(len(starts)))]
+
+    def make_people(self, robot_pose, identities_available):
+        cfg, rng = self.cfg, self.rng
+        n_id = cfg['n_identities']
+        tid = cfg['target_identity'] if cfg['target_identity'] >= 0 else int(rng.integers(n_id))
+        if tid >= n_id:
+            raise ValueError('scenario: target_identity %d >= n_identities %d' % (tid, n_id))
+        rx, ry, ryaw = robot_pose
+        d = cfg['registration_distance']
+        tpos = np.array([rx + d * math.cos(ryaw), ry + d * math.sin(ryaw)])
+        if self.planner.clearance_at(tpos) < 0.3:
+            raise ValueError('world %s: registration spot %s (%.1f m in front of the robot start) is not free'
+                             % (self.world.name, np.round(tpos, 2), d))
+        face_robot = wrap(ryaw + math.pi)
+        target = Person('target', 'target', tid, tpos, face_robot, height=float(rng.uniform(1.65, 1.85)),
+                        pref_speed=float(rng.uniform(cfg['target_speed_min'], cfg['target_speed_max'])))
+        target.actions = [
+            Action('pause', duration=cfg['registration_lead'], final_yaw=face_robot, tag='reg_lead'),
+            Action('turn', duration=cfg['registration_duration'],
+                   yaw_rate=2 * math.pi / cfg['registration_duration'], tag='reg_turn'),
+            Action('pause', duration=cfg['registration_tail'], final_yaw=face_robot, tag='reg_tail'),
+        ]
+        target.actions += self._target_walk(target)
+        people = [target]
+        # interferers: start where the robot cannot see them (behind it or behind a wall)
+        others = [i for i in range(n_id) if i != tid]
+        starts = list(self.world.interferer_starts)
+        rng.shuffle(starts)
+        for k in range(cfg['n_interferers']):
+            sx, sy, syaw = starts[k % len(starts)]
+            pos = np.array([sx, sy]) + (rng.uniform(-0.3, 0.3, 2) if k >= len(starts) else 0.0)
+            ident = others[0] if k == 0 else others[(k + int(rng.integers(len(others) - 1))) % len(others)]
+            it = Person('interferer%d' % (k + 1) if cfg['n_interferers'] > 1 else 'interferer', 'interferer', ident, pos, syaw,
+                        height=float(rng.uniform(1.65, 1.85)),
+                        pref_speed=float(rng.uniform(cfg['interferer_speed_min'], cfg['interferer_speed_max'])))
+            it.actions = [Action('pause', duration=self.reg_end + float(rng.uniform(0.0, 3.0)), final_yaw=syaw,
+                                 tag='wait_registration')]
+            people.append(it)
+        return people
+
+    def _target_walk(self, target):
+        cfg, rng, w = self.cfg, self.rng, self.world
+        acts = []
+        if cfg['condition'] == 'courses':
+            if not w.courses:
+                raise ValueError('world %s has no courses' % w.name)
+            names = sorted(w.courses)
+            name = cfg['course'] or names[int(rng.integers(len(names)))]
+            if name not in w.courses:
+                raise ValueError("world %s has no course %r (has: %s)" % (w.name, name, ', '.join(names)))
+            self.course_name = name
+            for j, p in enumerate(w.courses[name]):
+                acts.append(Action('goto', goal=np.array(p, float), tag='course:%s:%d' % (name, j), tolerance=0.5,
+                                   duration=90.0))
+            return acts
+        names = sorted(w.markers)
+        last = None
+        pos = target.pos
+        for j in range(cfg['n_markers']):
+            cands = [m for m in names if m != last and np.linalg.norm(np.subtract(w.markers[m], pos)) > 3.0]
+            if not cands:
+                cands = [m for m in names if m != last]
+            m = cands[int(rng.integers(len(cands)))]
+            pos = np.array(w.markers[m], float)
+            acts.append(Action('goto', goal=pos, tag='marker:%s' % m, tolerance=0.3, duration=90.0))
+            acts.append(Action('pause', duration=float(rng.uniform(cfg['pause_min'], cfg['pause_max'])),
+                               final_yaw=float(rng.uniform(-math.pi, math.pi)), tag='pause:%s' % m))
+            self.markers_visited.append(m)
+            last = m
+        return acts
+
+    # --------------------------------------------------------------------------- runtime
+    def update(self, sim, now):
+        """Refill the interferers' queues with a new behaviour when they are idle."""
+        target = sim.people[0]
+        for per in sim.people[1:]:
+            if per.actions:
+                continue
+            self._next_behaviour(sim, per, target, now)
+        if self.target_finished_at is None and not target.actions and now >= self.reg_end:
+            self.target_finished_at = now
+
+    def _next_behaviour(self, sim, per, target, now):
+        cfg, rng, pl = self.cfg, self.rng, self.planner
+        w = np.array([cfg['wander_weight'], cfg['cross_weight'], cfg['pass_close_weight']])
+        if w.sum() <= 0:
+            w = np.array([1.0, 0, 0])
+        kind = ['wander', 'cross', 'pass_close'][int(rng.choice(3, p=w / w.sum()))]
+        if kind != 'wander' and self.last_kind.get(per.name) == kind and rng.random() < 0.5:
+            kind = 'wander'
+        self.last_kind[per.name] = kind
+        self.behaviours.append((now, per.name, kind))
+        if kind == 'wander':
+            names = sorted(self.world.markers)
+            m = names[int(rng.integers(len(names)))]
+            per.actions = [Action('goto', goal=np.array(self.world.markers[m], float), tag='wander:%s' % m,
+                                  duration=40.0),
+                           Action('pause', duration=float(rng.uniform(0.3, 2.0)),
+                                  final_yaw=float(rng.uniform(-math.pi, math.pi)), tag='wander_pause')]
+            return
+        state = {}
+
+        def meet(s):
+            r = np.array(s.robot.pose[:2])
+            t = s.people[0].pos
+            if kind == 'cross':
+                g = 0.5 * (r + t)
+            else:
+                # a point beside the target, on the interferer's side of it
+                d = t - r
+                n = np.array([-d[1], d[0]]) / (np.linalg.norm(d) + 1e-9)
+                side = 1.0 if np.dot(per.pos - t, n) >= 0 else -1.0
+                g = t + side * 0.75 * n
+            if pl.clearance_at(g) < 0.3:
+                return None
+            return g
+
+        def beyond(s):
+            if 'goal' not in state:
+                d = per.vel / (np.linalg.norm(per.vel) + 1e-9) if np.linalg.norm(per.vel) > 0.2 else \
+                    np.array([math.cos(per.yaw), math.sin(per.yaw)])
+                g = per.pos + 2.5 * d
+                state['goal'] = pl.point(pl.nearest_free(g))
+            return state['goal']
+
+        first = meet(sim)
+        per.actions = [Action('goto', goal=first if first is not None else per.pos.copy(), goal_fn=meet,
+                              tag=kind, tolerance=0.45, duration=25.0),
+                       Action('goto', goal=None, goal_fn=beyond, tag=kind + '_beyond', tolerance=0.4, duration=8.0),
+                       Action('pause', duration=float(rng.uniform(0.0, 1.5)), tag=kind + '_pause')]
+
+    def phase(self, now):
+        if now >= self.cfg['time_limit']:
+            return 'done'
+        if now < self.reg_end:
+            return 'registration'
+        if self.target_finished_at is not None and now >= self.target_finished_at + self.cfg['done_hold']:
+            return 'done'
+        return 'walking'
