@@ -54,12 +54,13 @@ def box_to_z(box):
 
 def x_to_box(x):
     """State -> (x, y, w, h); returns NaNs when the area is not positive."""
-    s, r = float(x[2]), float(x[3])
-    if s <= 0 or r <= 0:
+    x = np.asarray(x, float).ravel()
+    s, r = x[2], x[3]
+    if not s > 0 or not r > 0:
         return np.array([np.nan] * 4)
     w = math.sqrt(s * r)
     h = s / w
-    return np.array([float(x[0]) - w / 2.0, float(x[1]) - h / 2.0, w, h])
+    return np.array([x[0] - w / 2.0, x[1] - h / 2.0, w, h])
 
 
 def iou_matrix(a, b):
@@ -138,6 +139,7 @@ class TrackOutput:
     det_index: int         # index of the matched detection this frame, -1 when not matched (report_lost)
     time_since_update: int
     hits: int
+    confirmed: bool = True  # False: tentative (not yet min_hits); only returned by update(all_tracks=True)
 
 
 class SortTracker:
@@ -157,9 +159,11 @@ class SortTracker:
         self.frame_count = 0
         self._next_id = 1
 
-    def update(self, boxes, scores=None, dt: float = None) -> List[TrackOutput]:
+    def update(self, boxes, scores=None, dt: float = None, all_tracks: bool = False) -> List[TrackOutput]:
         """Advance one frame with detections `boxes` (Nx4 x, y, w, h). Invalid boxes (NaN, inf,
-        non-positive size) are skipped and counted in `rejected_boxes`; their index never appears."""
+        non-positive size) are skipped and counted in `rejected_boxes`; their index never appears.
+        `dt` is the time since the previous call in the units of `dt_nominal` (default: one frame).
+        `all_tracks` also returns the tentative (not yet confirmed) tracks matched this frame."""
         c = self.cfg
         dt = c['dt_nominal'] if dt is None else float(dt)
         if not math.isfinite(dt) or dt <= 0:
@@ -237,9 +241,10 @@ class SortTracker:
                 continue
             survivors.append(t)
             if t.time_since_update == 0:
-                if (t.hit_streak >= c['min_hits'] or self.frame_count <= c['min_hits']
-                        or (c['keep_confirmed'] and t.hits >= c['min_hits'])):
-                    out.append(TrackOutput(t.id, t.box(), int(det_idx[det_of[id(t)]]), 0, t.hits))
+                confirmed = (t.hit_streak >= c['min_hits'] or self.frame_count <= c['min_hits']
+                             or (c['keep_confirmed'] and t.hits >= c['min_hits']))
+                if confirmed or all_tracks:
+                    out.append(TrackOutput(t.id, t.box(), int(det_idx[det_of[id(t)]]), 0, t.hits, confirmed))
             elif c['report_lost'] and t.hits >= c['min_hits']:
                 out.append(TrackOutput(t.id, t.box(), -1, t.time_since_update, t.hits))
         self.tracks = survivors

@@ -1,0 +1,84 @@
+"""Viewpoint of a person w.r.t. the camera, from COCO keypoints (ROS-free).
+
+Signed body yaw in degrees: 0 = facing the camera, +-180 = back to it, +90 = the person's LEFT side faces
+the camera (they look toward the image left), -90 = their right side. Cues, as in the issue:
+
+* shoulder width vs torso height: |cos(yaw)| ~ shoulder span / (ratio x shoulder-to-hip length);
+* face visibility (nose + an eye) and the left/right order of the shoulders: front or back half;
+* the side: where the nose lies relative to the shoulder centre, else which ear alone is visible.
+
+`Person.viewpoint_deg` (when finite; hf_perception gives the unsigned 0..180) fixes the magnitude; the side
+then comes from the keypoints. A sample whose bin cannot be decided gets bin -1 (kept, but not counted).
+"""
+import math
+
+import numpy as np
+
+from hf_common.types import KP
+
+BIN_NAMES = ('front', 'front_left', 'left', 'back_left', 'back', 'back_right', 'right', 'front_right')
+N_BINS = len(BIN_NAMES)
+
+
+def _ok(kps, name, min_conf):
+    return kps[KP[name], 2] >= min_conf
+
+
+def keypoint_yaw(kps, min_conf=0.3, frontal_ratio=0.75):
+    """(unsigned yaw 0..180 or NaN, side +1 left / -1 right / 0 unknown) from keypoints."""
+    kps = np.asarray(kps, np.float64).reshape(17, 3)
+    face = _ok(kps, 'nose', min_conf) and (_ok(kps, 'l_eye', min_conf) or _ok(kps, 'r_eye', min_conf))
+    side = 0
+    yaw = math.nan
+    if _ok(kps, 'l_shoulder', min_conf) and _ok(kps, 'r_shoulder', min_conf):
+        ls, rs = kps[KP['l_shoulder'], :2], kps[KP['r_shoulder'], :2]
+        span = ls[0] - rs[0]            # > 0: left shoulder on the image right = facing the camera
+        centre = (ls + rs) / 2.0
+        c = math.nan
+        if _ok(kps, 'l_hip', min_conf) and _ok(kps, 'r_hip', min_conf):
+            hips = (kps[KP['l_hip'], :2] + kps[KP['r_hip'], :2]) / 2.0
+            torso = float(np.hypot(*(hips - centre)))
+            if torso > 1.0:
+                c = min(abs(span) / (frontal_ratio * torso), 1.0)
+        # front half: the face is visible (or at least the nose, with the shoulders in frontal order)
+        front = face or (_ok(kps, 'nose', min_conf) and span > 0)
+        if math.isfinite(c):
+            a = math.degrees(math.acos(c))
+            yaw = a if front else 180.0 - a
+        else:
+            yaw = 0.0 if front else 180.0
+        if _ok(kps, 'nose', min_conf):
+            dx = kps[KP['nose'], 0] - centre[0]
+            if abs(dx) > 0.1 * max(abs(span), 4.0):
+                side = 1 if dx < 0 else -1
+        if side == 0:
+            le, re = _ok(kps, 'l_ear', min_conf), _ok(kps, 'r_ear', min_conf)
+            if le != re:
+                side = 1 if le else -1
+    return yaw, side
+
+
+def viewpoint(person, min_conf=0.3):
+    """Signed viewpoint in degrees (NaN when unknown) of an hf_common.types.Person."""
+    yaw, side = keypoint_yaw(person.keypoints, min_conf)
+    v = float(person.viewpoint_deg) if person.viewpoint_deg is not None else math.nan
+    if math.isfinite(v):
+        if v < 0:                        # already signed
+            return max(v, -180.0)
+        yaw = min(v, 180.0)
+    if not math.isfinite(yaw):
+        return math.nan
+    if side == 0:
+        # front / back are unambiguous without a side; the in-between bins are not
+        if yaw <= 22.5 or yaw >= 157.5:
+            return yaw
+        return math.nan
+    return side * yaw
+
+
+def viewpoint_bin(deg):
+    """Bin index 0..7 (BIN_NAMES) of a signed viewpoint, -1 when unknown."""
+    if deg is None or not math.isfinite(deg):
+        return -1
+    d = (deg + 22.5) % 360.0
+    return int(d // 45.0) % N_BINS

@@ -1,0 +1,84 @@
+"""Feature bank persistence and validation."""
+import os
+
+import numpy as np
+import pytest
+
+from hf_tracking.bank import BankError, FeatureBank, check_embedding
+
+
+def _bank(rng, nf=20, nt=30, fm='sim_face_v1', tm='sim_torso_v1'):
+    f = rng.normal(size=(nf, 128)).astype(np.float32)
+    t = rng.normal(size=(nt, 256)).astype(np.float32)
+    f /= np.linalg.norm(f, axis=1, keepdims=True)
+    t /= np.linalg.norm(t, axis=1, keepdims=True)
+    return FeatureBank(f, t, fm, tm, list(range(nf)), [i % 8 for i in range(nt)])
+
+
+def test_roundtrip(tmp_path):
+    b = _bank(np.random.default_rng(0))
+    path = b.save(str(tmp_path / 'sub' / 'bank.npz'))
+    assert os.path.isfile(path)
+    assert not [n for n in os.listdir(tmp_path / 'sub') if n.startswith('.bank-')]  # no temp file left
+    c = FeatureBank.load(path)
+    assert np.array_equal(c.face, b.face) and np.array_equal(c.torso, b.torso)
+    assert (c.face_model, c.torso_model, c.face_dim, c.torso_dim) == ('sim_face_v1', 'sim_torso_v1', 128, 256)
+    assert np.allclose(c.torso_mean, b.torso_mean)
+    assert list(c.torso_bins) == list(b.torso_bins)
+
+
+def test_missing_truncated_and_garbage(tmp_path):
+    with pytest.raises(BankError, match='does not exist'):
+        FeatureBank.load(str(tmp_path / 'nope.npz'))
+    path = _bank(np.random.default_rng(1)).save(str(tmp_path / 'bank.npz'))
+    data = open(path, 'rb').read()
+    trunc = tmp_path / 'trunc.npz'
+    trunc.write_bytes(data[:len(data) // 2])
+    with pytest.raises(BankError, match='truncated'):
+        FeatureBank.load(str(trunc))
+    junk = tmp_path / 'junk.npz'
+    junk.write_bytes(b'hello world')
+    with pytest.raises(BankError):
+        FeatureBank.load(str(junk))
+    other = tmp_path / 'other.npz'
+    np.savez(str(other), a=np.zeros(3))
+    with pytest.raises(BankError, match='not a feature bank'):
+        FeatureBank.load(str(other))
+
+
+def test_other_model_rejected(tmp_path):
+    path = _bank(np.random.default_rng(2)).save(str(tmp_path / 'bank.npz'))
+    with pytest.raises(BankError, match='face model'):
+        FeatureBank.load(path, face_model='dlib_resnet_v1')
+    with pytest.raises(BankError, match='torso model'):
+        FeatureBank.load(path, torso_model='other_torso')
+    FeatureBank.load(path, face_model='sim_face_v1', torso_model='sim_torso_v1')
+
+
+def test_save_is_atomic_on_failure(tmp_path):
+    rng = np.random.default_rng(3)
+    path = _bank(rng).save(str(tmp_path / 'bank.npz'))
+    before = open(path, 'rb').read()
+    with pytest.raises(BankError, match='empty'):
+        FeatureBank().save(path)
+    assert open(path, 'rb').read() == before
+    with pytest.raises(BankError, match='cannot save'):
+        _bank(rng).save('/proc/hf_tracking_no_such_dir/bank.npz')
+
+
+def test_invalid_content():
+    with pytest.raises(BankError, match='model'):
+        FeatureBank(np.ones((2, 4), np.float32), None, '', '')
+    with pytest.raises(BankError, match='NaN'):
+        FeatureBank(None, np.full((2, 4), np.nan, np.float32), '', 't')
+    with pytest.raises(BankError, match='zero'):
+        FeatureBank(None, np.zeros((2, 4), np.float32), '', 't')
+
+
+def test_check_embedding():
+    assert check_embedding(None, 4)[0] is None
+    assert check_embedding(np.zeros(4), 4)[1] == 'all zeros'
+    assert 'length' in check_embedding(np.ones(3), 4)[1]
+    assert check_embedding([np.nan, 1, 1, 1], 4)[1] == 'not finite'
+    v, _ = check_embedding([3.0, 4.0], 2)
+    assert np.allclose(v, [0.6, 0.8])

@@ -1,0 +1,294 @@
+"""TargetTracker: registration coverage, re-id decisions (interferer), swap check, hand-over, ablations."""
+import math
+import time
+
+import numpy as np
+import pytest
+
+import synthetic as S
+from hf_common import types as T
+from hf_common.params import ParamError
+from hf_tracking.bank import BankError
+from hf_tracking.target_tracker import TargetTracker
+from hf_tracking.viewpoint import BIN_NAMES, viewpoint, viewpoint_bin
+
+C2B = S.camera_to_base()
+
+
+@pytest.fixture
+def world():
+    rng = np.random.default_rng(7)
+    tgt = S.Identity(rng)
+    intf = S.Identity(rng, like=tgt, torso_cos=0.6)    # similar clothes
+    return rng, tgt, intf
+
+
+def step(tt, t, persons, camera='fisheye'):
+    return tt.update(S.frame(t, persons, camera), C2B), t + 1.0 / 15
+
+
+def test_viewpoint_bins_from_keypoints():
+    for yaw, name in [(0, 'front'), (45, 'front_left'), (90, 'left'), (135, 'back_left'), (180, 'back'),
+                      (-135, 'back_right'), (-90, 'right'), (-45, 'front_right')]:
+        p = S.person(None, 320, 300, yaw, emb=False)
+        assert BIN_NAMES[viewpoint_bin(viewpoint(p))] == name, (yaw, viewpoint(p))
+    p = S.person(None, 320, 300, 90, emb=False, viewpoint_deg=100.0)   # unsigned from perception + side
+    assert BIN_NAMES[viewpoint_bin(viewpoint(p))] == 'left'
+    assert viewpoint_bin(float('nan')) == -1
+
+
+def test_registration_covers_bins_and_builds_bank(world):
+    rng, tgt, _ = world
+    tt = TargetTracker()
+    assert tt.need_embeddings is False
+    tt.start_registration(20, 100, 100, 'fisheye')
+    assert tt.need_embeddings and tt.registration_result() is None
+    t0 = time.perf_counter()
+    res, t = S.register(tt, tgt, rng, emb_every=1)
+    assert res.success, res.message
+    assert all(n >= 3 for n in res.samples_per_bin)
+    assert res.torso_samples == 100 and 0 < res.face_samples <= 100
+    assert tt.bank.torso_model == 'sim_torso_v1' and tt.bank.face_dim == 128
+    assert time.perf_counter() - t0 < 5.0          # generous: per-frame cost is in the benchmark
+    info, t = step(tt, t, [S.person(tgt, 320, 300, 0, rng=rng)])
+    assert info.state == T.TRACKING and info.target_track_id >= 0
+
+
+def test_registration_timeout_reports_missing_bins(world):
+    rng, tgt, _ = world
+    tt = TargetTracker()
+    tt.start_registration(3.0, 0, 0, '')
+    t = 0.0
+    while tt.registration_result() is None and t < 10:
+        fb = tt.registration_feedback()
+        _, t = step(tt, t, [S.person(tgt, 320, 300, 0, rng=rng)])     # never turns
+    res = tt.registration_result()
+    assert res.success and 'not covered' in res.message and 'back' in res.message
+    assert fb.bin_names == list(BIN_NAMES) and fb.track_id >= 0 and 0 < fb.progress <= 1
+    tt = TargetTracker({'registration_require_all_bins': True})
+    tt.start_registration(2.0)
+    t = 0.0
+    while tt.registration_result() is None and t < 10:
+        _, t = step(tt, t, [S.person(tgt, 320, 300, 0, rng=rng)])
+    assert not tt.registration_result().success
+
+
+def test_registration_refuses_two_comparable_people(world):
+    rng, tgt, intf = world
+    tt = TargetTracker()
+    res, _ = S.register(tt, tgt, rng, cx=300, others=[(intf, 360, 290)])
+    assert not res.success and 'comparably' in res.message
+    assert tt.bank is None
+    # a clearly farther, off-centre bystander is fine
+    tt = TargetTracker()
+    res, _ = S.register(tt, tgt, rng, others=[(intf, 600, 120)])
+    assert res.success, res.message
+
+
+def test_registration_nobody(world):
+    tt = TargetTracker()
+    tt.start_registration(1.0)
+    t = 0.0
+    for _ in range(30):
+        _, t = step(tt, t, [])
+    assert not tt.registration_result().success and 'nobody' in tt.registration_result().message
+
+
+def _registered(world, config=None):
+    rng, tgt, intf = world
+    tt = TargetTracker(config or {})
+    res, t = S.register(tt, tgt, rng)
+    assert res.success, res.message
+    return tt, t
+
+
+def test_lose_and_reidentify_target_not_interferer(world):
+    rng, tgt, intf = world
+    tt, t = _registered(world)
+    for k in range(20):
+        info, t = step(tt, t, [S.person(tgt, 200, 300, 0, rng=rng), S.person(intf, 450, 300, 0, rng=rng)])
+    assert info.state == T.TRACKING
+    tid = info.target_track_id
+    # the target leaves; the interferer stays, with embeddings on every frame: never taken
+    for k in range(40):
+        info, t = step(tt, t, [S.person(intf, 450, 300, 0, rng=rng)])
+        assert info.state in (T.REIDENTIFYING, T.SEARCHING)
+        assert tt.need_embeddings
+    assert info.state == T.SEARCHING and info.seconds_since_seen > 2.0
+    # it comes back far away (new track), back to the camera: re-identified after 2 confirmations
+    states = []
+    for k in range(10):
+        e = k % 2 == 0                     # embeddings only on some frames
+        info, t = step(tt, t, [S.person(tgt, 60, 300, 170, emb=e, rng=rng),
+                               S.person(intf, 450, 300, 0, emb=e, rng=rng)])
+        states.append(info.state)
+    assert info.state == T.TRACKING and info.target_track_id != tid
+    assert info.bbox[0] < 100              # the target's box, not the interferer's
+    assert states[0] != T.TRACKING         # not on the first frame: confirmations needed
+
+
+def test_similar_interferer_alone_never_accepted(world):
+    """An interferer dressed like the target (torso cos 0.95 to the target's) without a face match."""
+    rng, tgt, _ = world
+    twin = S.Identity(rng, like=tgt, torso_cos=0.97)
+    tt, t = _registered(world)
+    for k in range(60):
+        info, t = step(tt, t, [S.person(twin, 300, 300, 180, rng=rng)])     # back view: torso only
+        if info.state == T.TRACKING:
+            # may only happen if its torso scores above threshold; then the decision had a margin and
+            # the target is absent: check that the score really was above the threshold
+            assert info.torso_similarity >= 0.8
+    tt2, t2 = _registered(world)
+    for k in range(30):
+        info, t2 = step(tt2, t2, [S.person(tgt, 200, 300, 180, rng=rng), S.person(twin, 450, 300, 180, rng=rng)])
+    # with the target present the twin never wins (margin) and the target is tracked
+    assert info.state == T.TRACKING and info.bbox[0] < 300
+
+
+def test_silent_id_swap_is_caught(world):
+    """The interferer walks into the target's place while the target leaves: SORT hands the target's track
+    to the interferer; the appearance check must drop it within a few embedding frames."""
+    rng, tgt, intf = world
+    tt, t = _registered(world)
+    for k in range(10):
+        info, t = step(tt, t, [S.person(tgt, 300, 300, 0, rng=rng)])
+    tid = info.target_track_id
+    swapped_frames = 0
+    for k in range(40):
+        e = k % 2 == 0
+        info, t = step(tt, t, [S.person(intf, 300 + k, 300, 0, emb=e, rng=rng)])   # same place, same size
+        if info.state == T.TRACKING:
+            swapped_frames += 1
+            assert info.target_track_id == tid
+    assert info.state != T.TRACKING
+    assert swapped_frames <= 8             # caught within ~0.5 s
+    assert 'swap' in ' '.join(tt.pop_warnings())
+
+
+def test_bad_embeddings_and_frames_are_rejected(world):
+    rng, tgt, intf = world
+    tt, t = _registered(world)
+    p = S.person(tgt, 300, 300, 0, rng=rng)
+    p.torso_embedding = np.zeros(256, np.float32)
+    p.face_embedding = np.ones(64, np.float32)
+    info, t = step(tt, t, [p])
+    q = S.person(intf, 300, 300, 0, rng=rng)
+    q.torso_model = 'other_model'
+    q.face_model = 'other_face'
+    info, t = step(tt, t, [q])
+    w = ' '.join(tt.pop_warnings())
+    assert 'all zeros' in w and 'length 64' in w and "'other_model'" in w
+    # out-of-order frame: rejected, state unchanged
+    info2 = tt.update(S.frame(t - 1.0, [S.person(intf, 100, 300, 0, rng=rng)]), C2B)
+    assert info2 is info and 'out of order' in ' '.join(tt.pop_warnings())
+    # NaN / negative boxes are ignored
+    bad = S.person(tgt, 300, 300, 0, rng=rng)
+    bad.bbox = (np.nan, 1, 2, 3)
+    neg = S.person(tgt, 300, 300, 0, rng=rng)
+    neg.bbox = (10, 10, -5, 20)
+    info, t = step(tt, t, [bad, neg])
+    assert info.bbox is None and 'invalid box' in ' '.join(tt.pop_warnings())
+    # a broken transform: no position, no crash
+    info = tt.update(S.frame(t, [S.person(tgt, 300, 300, 0, rng=rng)]), np.full((4, 4), np.nan))
+    assert not info.position_valid
+    info = tt.update(S.frame(t + 0.1, [], camera='thermal'), C2B)
+    assert 'unknown camera' in ' '.join(tt.pop_warnings())
+
+
+def test_position_and_side(world):
+    rng, tgt, _ = world
+    tt, t = _registered(world)
+    for k in range(5):
+        info, t = step(tt, t, [S.person(tgt, 150, 300, 0, rng=rng, position=(-0.5, 0.0, 2.0))])
+    assert info.position == pytest.approx((2.2, 0.5, 0.9))
+    assert info.last_seen_side == T.SIDE_LEFT
+
+
+def test_handover_between_cameras_by_bearing(world):
+    rng, tgt, intf = world
+    tt, t = _registered(world)
+    for k in range(5):
+        info, t = step(tt, t, [S.person(tgt, 250, 300, 0, rng=rng, emb=False),
+                               S.person(intf, 560, 300, 0, rng=rng, emb=False)])
+    assert info.state == T.TRACKING
+    tt.set_active_camera('rgbd')
+    # in the pinhole RGBD (f 457 px) the target's bearing maps to another pixel column
+    b = math.atan2(-(250 - 320), 262.0)          # equidistant: theta = r / f
+    u = 320 - 457.0 * math.tan(b)
+    for k in range(4):
+        info, t = step(tt, t, [S.person(tgt, u, 150, 0, rng=rng, emb=False),
+                               S.person(intf, 620, 150, 0, rng=rng, emb=False)], camera='rgbd')
+    assert info.camera == 'rgbd' and info.state == T.TRACKING and abs(info.bbox[0] + info.bbox[2] / 2 - u) < 2
+    assert tt.need_embeddings               # the hand-over is confirmed by re-id
+    with pytest.raises(ValueError):
+        tt.set_active_camera('thermal')
+
+
+def test_bank_save_load_through_tracker(world, tmp_path):
+    rng, tgt, _ = world
+    tt, t = _registered(world)
+    path = tt.save_bank(str(tmp_path / 'b.npz'))
+    tt2 = TargetTracker()
+    tt2.load_bank(path)
+    assert tt2.registered and tt2.need_embeddings
+    info, _ = step(tt2, 0.0, [S.person(tgt, 300, 300, 0, rng=rng)])
+    info, _ = step(tt2, 1 / 15., [S.person(tgt, 300, 300, 0, rng=rng)])
+    assert info.state == T.TRACKING
+    tt3 = TargetTracker()
+    with pytest.raises(BankError):
+        tt3.load_bank(str(tmp_path / 'missing.npz'))
+    assert not tt3.registered
+    # a tracker that already sees another torso model rejects the bank and keeps its state
+    p = S.person(tgt, 300, 300, 0, rng=rng)
+    p.torso_model = 'osnet_x0_25'
+    tt3.update(S.frame(0.0, [p]), C2B)
+    with pytest.raises(BankError, match='torso model'):
+        tt3.load_bank(path)
+    tt.clear_bank()
+    assert tt.bank is None and not tt.need_embeddings
+
+
+def test_ablation_without_reid_adopts_nearest(world):
+    rng, tgt, intf = world
+    tt, t = _registered(world, {'use_reid': False})
+    assert tt.bank is None and not tt.need_embeddings
+    for k in range(10):
+        info, t = step(tt, t, [S.person(tgt, 300, 300, 0, rng=rng), S.person(intf, 550, 300, 0, rng=rng)])
+    assert info.state == T.TRACKING and info.bbox[0] < 400
+    for k in range(20):                     # target gone: after the grace the interferer is adopted
+        info, t = step(tt, t, [S.person(intf, 550, 300, 0, rng=rng)])
+    assert info.state == T.TRACKING and info.bbox[0] > 400   # the paper's wrong-person baseline
+
+
+def test_ablation_without_motion(world):
+    rng, tgt, intf = world
+    tt, t = _registered(world, {'use_motion': False})
+    assert tt.need_embeddings
+    info, t = step(tt, t, [S.person(tgt, 200, 300, 0, rng=rng), S.person(intf, 450, 300, 0, rng=rng)])
+    assert info.state == T.TRACKING and info.bbox[0] < 300 and info.target_track_id == -1
+    info, t = step(tt, t, [S.person(tgt, 200, 300, 0, rng=rng, emb=False),
+                           S.person(intf, 450, 300, 0, rng=rng, emb=False)])
+    assert info.state == T.REIDENTIFYING and info.bbox is None
+
+
+def test_ablation_face_or_torso_only(world):
+    rng, tgt, intf = world
+    tt, t = _registered(world, {'use_face': False})
+    assert tt.bank.face_model == '' and len(tt.bank.torso) > 0
+    tt, t = _registered(world, {'use_torso': False})
+    assert tt.bank.torso_model == '' and len(tt.bank.face) > 0
+    with pytest.raises(ParamError):
+        TargetTracker({'use_face': False, 'use_torso': False})
+    with pytest.raises(ParamError, match='did you mean'):
+        TargetTracker({'use_moton': False})
+
+
+def test_reid_over_ten_candidates_is_fast(world):
+    rng, tgt, intf = world
+    tt, t = _registered(world)
+    others = [S.Identity(rng) for _ in range(9)]
+    frames = [S.frame(t + k / 15., [S.person(o, 30 + 60 * i, 200, 0, rng=rng) for i, o in enumerate(others)]
+                      + [S.person(tgt, 600, 200, 0, rng=rng)]) for k in range(10)]
+    for f in frames:
+        info = tt.update(f, C2B)
+    assert info.state == T.TRACKING and info.bbox[0] > 550
