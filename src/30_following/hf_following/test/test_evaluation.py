@@ -126,6 +126,12 @@ class FakeTracker:
         self.camera = cam
 
     def update(self, frame, c2b):
+        if frame.camera != self.camera:
+            return getattr(self, 'info', T.TargetInfo(stamp=frame.stamp))
+        self.info = self._update(frame)
+        return self.info
+
+    def _update(self, frame):
         for p in frame.persons:
             if p.track_id == self.want:
                 return T.TargetInfo(stamp=frame.stamp, state=T.TRACKING, camera=frame.camera, target_track_id=1,

@@ -196,8 +196,11 @@ def _run(spec, comp):
         tracker.set_active_camera(active)
         frames = _get(obs, 'frames', default={}) or {}
         c2b = _get(obs, 'camera_to_base', default={}) or {}
-        if active in frames and frames[active] is not None:
-            info = tracker.update(frames[active], np.asarray(c2b[active], float))
+        # every camera's frame goes to the tracker (the inactive camera keeps its tracks linked by bearing,
+        # for the hand-over); the returned TargetInfo is always the active camera's
+        for cam in sorted(frames, key=lambda c: c == active):
+            if frames[cam] is not None:
+                info = tracker.update(frames[cam], np.asarray(c2b[cam], float))
         if hasattr(sim, 'need_embeddings'):
             sim.need_embeddings = bool(tracker.need_embeddings)
         if reg_started and not reg_done:

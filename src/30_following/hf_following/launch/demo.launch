@@ -1,0 +1,39 @@
+<!-- The main demo (launch_scripts/demo.sh): simulator + whole stack + demo_run (registration through
+     tracking/register, watching, report) + rosbag record. demo_run is required: when it finishes the
+     launch ends. -->
+<launch>
+  <arg name="out" doc="absolute report folder"/>
+  <arg name="world" default="office_a"/>
+  <arg name="seed" default="1"/>
+  <arg name="mode" default="rendered"/>
+  <arg name="condition" default="courses"/>
+  <arg name="timeout" default="600"/>
+  <arg name="record_images" default="false" doc="also record the camera images (large)"/>
+  <arg name="topics" value="/clock /tf /tf_static /odom /cmd_vel /lidar/points /perception/fisheye/persons /perception/rgbd/persons
+      /perception/fisheye/debug_image /perception/rgbd/debug_image /tracking/target /tracking/fisheye/tracks
+      /tracking/rgbd/tracks /tracking/need_embeddings /following/active_camera /following/cmd_request
+      /following/local_goal /following/state /following/markers /following/robot_path /visual_servo/cmd_request
+      /obstacles/points /local_planner/status /local_planner/interventions /sim/ground_truth/people
+      /sim/ground_truth/robot /sim/ground_truth/collisions /sim/ground_truth/phase /diagnostics
+      /tracking/register/goal /tracking/register/feedback /tracking/register/result"/>
+  <arg name="image_topics" value="/fisheye/image_raw /fisheye/camera_info /rgbd/rgb/image_raw /rgbd/rgb/camera_info /rgbd/depth/image_raw"/>
+
+  <include file="$(find hf_bringup)/launch/sim.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="mode" value="$(arg mode)"/>
+    <arg name="condition" value="$(arg condition)"/>
+    <arg name="stack" value="true"/>
+    <arg name="rviz" value="false"/>
+  </include>
+
+  <node pkg="hf_following" type="demo_run" name="demo_run" output="screen" required="true">
+    <param name="out" value="$(arg out)"/>
+    <param name="world" value="$(arg world)"/>
+    <param name="timeout" value="$(arg timeout)"/>
+    <param name="condition" value="$(arg condition)"/>
+  </node>
+
+  <node pkg="rosbag" type="record" name="record" output="log"
+        args="-O $(arg out)/run.bag --lz4 $(arg topics) $(eval arg('image_topics') if arg('record_images') else '')"/>
+</launch>
