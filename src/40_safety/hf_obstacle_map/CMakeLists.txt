@@ -5,16 +5,45 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-find_package(catkin REQUIRED COMPONENTS roscpp sensor_msgs visualization_msgs tf2_ros tf2_sensor_msgs pcl_conversions)
+find_package(catkin REQUIRED COMPONENTS roscpp sensor_msgs geometry_msgs visualization_msgs diagnostic_msgs
+  tf2 tf2_ros tf2_eigen pcl_conversions)
+find_package(octomap REQUIRED)
+find_package(PCL REQUIRED COMPONENTS common filters)
+find_package(Eigen3 REQUIRED)
 
-catkin_package(INCLUDE_DIRS include LIBRARIES ${PROJECT_NAME}_core CATKIN_DEPENDS roscpp sensor_msgs visualization_msgs tf2_ros tf2_sensor_msgs pcl_conversions)
-include_directories(include ${catkin_INCLUDE_DIRS})
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS roscpp sensor_msgs geometry_msgs visualization_msgs diagnostic_msgs tf2 tf2_ros tf2_eigen pcl_conversions
+  DEPENDS OCTOMAP)
+include_directories(include ${catkin_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+add_definitions(${PCL_DEFINITIONS})
 
-# ROS-free core library
-add_library(${PROJECT_NAME}_core src/core.cpp)
-target_link_libraries(${PROJECT_NAME}_core)
+# ROS-free core library (PCL + OctoMap + Eigen only)
+add_library(${PROJECT_NAME}_core src/cloud_filter.cpp src/obstacle_map.cpp src/synthetic_scan.cpp)
+target_link_libraries(${PROJECT_NAME}_core ${OCTOMAP_LIBRARIES} ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES})
+
+# Thin ROS node
+add_executable(obstacle_map_node src/obstacle_map_node.cpp)
+target_link_libraries(obstacle_map_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(obstacle_map_node ${catkin_EXPORTED_TARGETS})
+
+# Benchmark: rosrun hf_obstacle_map octomap_benchmark
+add_executable(octomap_benchmark src/octomap_benchmark.cpp)
+target_link_libraries(octomap_benchmark ${PROJECT_NAME}_core)
+
+install(TARGETS ${PROJECT_NAME}_core obstacle_map_node octomap_benchmark
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_${PROJECT_NAME}_core test/test_core.cpp)
-  target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_${PROJECT_NAME}_filter test/test_filter.cpp)
+  target_link_libraries(test_${PROJECT_NAME}_filter ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_${PROJECT_NAME}_map test/test_map.cpp)
+  target_link_libraries(test_${PROJECT_NAME}_map ${PROJECT_NAME}_core)
+  find_package(rostest REQUIRED)
+  add_rostest(test/obstacle_map.test)
 endif()

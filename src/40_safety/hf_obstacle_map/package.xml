@@ -8,10 +8,18 @@
   <buildtool_depend>catkin</buildtool_depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>
+  <depend>geometry_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>tf2</depend>
   <depend>tf2_ros</depend>
-  <depend>tf2_sensor_msgs</depend>
+  <depend>tf2_eigen</depend>
   <depend>pcl_conversions</depend>
+  <depend>liboctomap-dev</depend>
+  <depend>libpcl-all-dev</depend>
+  <depend>eigen</depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>tf2_ros</test_depend>
 </package>

@@ -1,0 +1,75 @@
+// ROS-free rolling OctoMap around the robot: ray-cast insertion (free space along every ray, so moving people
+// clear), pruning of voxels beyond a radius from the robot and a 2D projection of the occupied voxels.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <octomap/OcTree.h>
+
+#include "hf_obstacle_map/cloud_filter.h"
+
+namespace hf_obstacle_map {
+
+struct MapParams {
+  double resolution = 0.10;           // m, OcTree leaf size
+  double max_ray_range = 8.0;         // m, rays are truncated here (free space only beyond)
+  double map_radius = 8.0;            // m, voxels farther (in xy) from the robot are deleted
+  double prob_hit = 0.70;             // OctoMap sensor model
+  double prob_miss = 0.35;
+  double clamp_min = 0.12;
+  double clamp_max = 0.90;            // low max clamp so that a voxel a person left clears within a few scans
+  double occupancy_threshold = 0.50;
+  double min_obstacle_z = 0.0;        // m in the map frame: occupied voxels outside [min, max] are not published
+  double max_obstacle_z = 2.0;
+  int prune_every = 50;               // rebuild the rolling window every N updates (5 s at 10 Hz)
+  void validate() const;              // throws std::invalid_argument
+};
+
+struct UpdateStats {
+  std::size_t obstacle_points = 0;  // endpoints marked occupied
+  std::size_t clearing_points = 0;  // free-only rays
+  std::size_t free_cells = 0;       // cells updated as free
+  std::size_t occupied_cells = 0;   // cells updated as occupied
+  std::size_t pruned = 0;           // leaves deleted by the rolling window
+  double insert_ms = 0.0;           // ray casting + tree update
+  double prune_ms = 0.0;
+};
+
+class ObstacleMap {
+ public:
+  explicit ObstacleMap(const MapParams& params);
+  const MapParams& params() const { return params_; }
+
+  // All clouds and points in the map (odom) frame. `clearing` points only free the cells along their ray
+  // (their endpoint is not marked). Then deletes the leaves outside map_radius around robot_xy.
+  UpdateStats update(const Cloud& obstacles, const Cloud* clearing, const Eigen::Vector3f& sensor_origin,
+                     const Eigen::Vector2f& robot_xy);
+
+  // Drops leaves lying entirely farther than `radius` (xy) from `center`; returns how many.
+  std::size_t pruneOutside(const Eigen::Vector2f& center, double radius);
+
+  // Occupied voxels projected to the floor: unique xy cells (resolution grid) of occupied voxels whose z is
+  // within [min_obstacle_z, max_obstacle_z] and within map_radius of the last robot position; big (pruned)
+  // occupied nodes are expanded to leaf cells.
+  std::vector<Eigen::Vector2f> obstacles2d() const;
+  // Centres of occupied leaf voxels (expanded) within the z band, for markers.
+  std::vector<Eigen::Vector3f> occupiedVoxels() const;
+  bool isOccupied(const Eigen::Vector3f& p) const;  // false when unknown or free
+  std::size_t numLeaves() const { return tree_->getNumLeafNodes(); }
+  void clear();
+  const octomap::OcTree& tree() const { return *tree_; }
+
+ private:
+  template <class F> void forEachOccupiedCell(F&& f) const;
+  MapParams params_;
+  std::unique_ptr<octomap::OcTree> tree_;
+  Eigen::Vector2f center_ = Eigen::Vector2f::Zero();
+  unsigned updates_ = 0;
+  std::vector<uint8_t> seen_;                 // scratch: free-cell dedup grid
+  std::vector<octomap::OcTreeKey> free_keys_;  // scratch: free cells of one update
+};
+
+}  // namespace hf_obstacle_map

@@ -1,0 +1,232 @@
+#include "hf_obstacle_map/obstacle_map.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <unordered_set>
+
+namespace hf_obstacle_map {
+
+namespace {
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("hf_obstacle_map map: " + what);
+}
+bool prob(double p) { return std::isfinite(p) && p > 0.0 && p < 1.0; }
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+struct CellHash {
+  std::size_t operator()(const std::pair<int, int>& c) const {
+    return std::hash<long long>()((static_cast<long long>(c.first) << 32) ^ static_cast<unsigned>(c.second));
+  }
+};
+// OcTree that can rebuild itself: OctoMap 1.9's deleteNode() trips an assertion (and leaks the child array)
+// when a node loses its last child, so the rolling window copies the leaves it keeps into a fresh tree.
+class RollingOcTree : public octomap::OcTree {
+ public:
+  using octomap::OcTree::OcTree;
+  // Creates the node at `depth` on the path of `key` (a leaf: no children) and sets its log-odds.
+  void setLeafAtDepth(const octomap::OcTreeKey& key, unsigned depth, float log_odds) {
+    if (root == nullptr) {
+      root = new octomap::OcTreeNode();
+      ++tree_size;
+    }
+    octomap::OcTreeNode* n = root;
+    for (unsigned d = 0; d < depth; ++d) {
+      const unsigned pos = octomap::computeChildIdx(key, static_cast<int>(tree_depth - 1 - d));
+      n = nodeChildExists(n, pos) ? getNodeChild(n, pos) : createNodeChild(n, pos);
+    }
+    n->setLogOdds(log_odds);
+  }
+};
+
+std::unique_ptr<octomap::OcTree> makeTree(const MapParams& p) {
+  auto t = std::make_unique<RollingOcTree>(p.resolution);
+  t->setProbHit(p.prob_hit);
+  t->setProbMiss(p.prob_miss);
+  t->setClampingThresMin(p.clamp_min);
+  t->setClampingThresMax(p.clamp_max);
+  t->setOccupancyThres(p.occupancy_threshold);
+  return t;
+}
+}  // namespace
+
+void MapParams::validate() const {
+  require(std::isfinite(resolution) && resolution >= 0.01 && resolution <= 1.0, "resolution must be in [0.01, 1] m");
+  require(std::isfinite(max_ray_range) && max_ray_range > resolution, "max_ray_range must be > resolution");
+  require(std::isfinite(map_radius) && map_radius > resolution, "map_radius must be > resolution");
+  require(prob(prob_hit) && prob_hit > 0.5, "prob_hit must be in (0.5, 1)");
+  require(prob(prob_miss) && prob_miss < 0.5, "prob_miss must be in (0, 0.5)");
+  require(prob(clamp_min) && prob(clamp_max) && clamp_min < occupancy_threshold && occupancy_threshold < clamp_max,
+          "need 0 < clamp_min < occupancy_threshold < clamp_max < 1");
+  require(prob(occupancy_threshold), "occupancy_threshold must be in (0, 1)");
+  require(prune_every >= 1, "prune_every must be >= 1");
+  require(std::isfinite(min_obstacle_z) && std::isfinite(max_obstacle_z) && min_obstacle_z < max_obstacle_z,
+          "need finite min_obstacle_z < max_obstacle_z");
+}
+
+ObstacleMap::ObstacleMap(const MapParams& params) : params_(params) {
+  params_.validate();
+  tree_ = makeTree(params_);
+}
+
+void ObstacleMap::clear() {
+  tree_ = makeTree(params_);
+  updates_ = 0;
+}
+
+UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, const Eigen::Vector3f& sensor_origin,
+                                const Eigen::Vector2f& robot_xy) {
+  UpdateStats st;
+  const auto t0 = std::chrono::steady_clock::now();
+  const octomap::point3d origin(sensor_origin.x(), sensor_origin.y(), sensor_origin.z());
+  // Free space is only tracked inside the obstacle band (plus one voxel): cells above or below it can never be
+  // published, and skipping them saves a third of the updates in a 2.6 m high room.
+  const octomap::key_type kz0 = tree_->coordToKey(params_.min_obstacle_z - params_.resolution);
+  const octomap::key_type kz1 = tree_->coordToKey(params_.max_obstacle_z + params_.resolution);
+  octomap::KeySet occupied_cells, endpoints;
+  // Free cells are deduplicated in a dense byte grid around the sensor (a few hundred kB, reused between
+  // scans) instead of OctoMap's unordered KeySet: rays overlap heavily near the sensor and the hash set was
+  // the second largest cost of an update.
+  const octomap::OcTreeKey ko = tree_->coordToKey(origin);
+  const int R = static_cast<int>(std::ceil(params_.max_ray_range / params_.resolution)) + 2;
+  const int nx = 2 * R + 1, nz = static_cast<int>(kz1) - static_cast<int>(kz0) + 1;
+  seen_.assign(static_cast<std::size_t>(nx) * nx * nz, 0);
+  free_keys_.clear();
+  octomap::KeyRay ray;
+  // One ray per distinct endpoint voxel (OctoMap's discretised update), from the sensor to the voxel centre.
+  // Rays longer than max_ray_range are truncated and their endpoint is not marked (a max-range reading).
+  auto castAll = [&](const Cloud& cloud, bool mark_endpoint) {
+    std::size_t n = 0;
+    endpoints.clear();
+    for (const auto& p : cloud.points) {
+      octomap::OcTreeKey k;
+      if (!tree_->coordToKeyChecked(octomap::point3d(p.x, p.y, p.z), k) || !endpoints.insert(k).second) continue;
+      ++n;
+      octomap::point3d end = tree_->keyToCoord(k);
+      const octomap::point3d d = end - origin;
+      const double len = d.norm();
+      bool hit = mark_endpoint;
+      if (len > params_.max_ray_range) {
+        end = origin + d * static_cast<float>(params_.max_ray_range / len);
+        hit = false;
+      }
+      if (hit) occupied_cells.insert(k);
+      if (!tree_->computeRayKeys(origin, end, ray)) continue;
+      for (const auto& rk : ray) {
+        if (rk[2] < kz0 || rk[2] > kz1) continue;
+        const int ix = static_cast<int>(rk[0]) - static_cast<int>(ko[0]) + R;
+        const int iy = static_cast<int>(rk[1]) - static_cast<int>(ko[1]) + R;
+        if (ix < 0 || iy < 0 || ix >= nx || iy >= nx) continue;
+        uint8_t& cell = seen_[(static_cast<std::size_t>(rk[2] - kz0) * nx + iy) * nx + ix];
+        if (!cell) {
+          cell = 1;
+          free_keys_.push_back(rk);
+        }
+      }
+    }
+    return n;
+  };
+  st.obstacle_points = castAll(obstacles, true);
+  // Ground / ceiling hits: free space along the ray, endpoint not marked (it is not an obstacle).
+  if (clearing) st.clearing_points = castAll(*clearing, false);
+  // Occupied wins over free (same rule as OctoMap's insertPointCloud).
+  std::size_t n_free = 0;
+  for (const auto& k : free_keys_) {
+    if (occupied_cells.count(k)) continue;
+    tree_->updateNode(k, false, true);
+    ++n_free;
+  }
+  for (const auto& k : occupied_cells) tree_->updateNode(k, true, true);
+  tree_->updateInnerOccupancy();
+  st.free_cells = n_free;
+  st.occupied_cells = occupied_cells.size();
+  st.insert_ms = msSince(t0);
+
+  center_ = robot_xy;
+  if (++updates_ % static_cast<unsigned>(params_.prune_every) == 0) {
+    const auto t1 = std::chrono::steady_clock::now();
+    st.pruned = pruneOutside(robot_xy, params_.map_radius);
+    st.prune_ms = msSince(t1);
+  }
+  return st;
+}
+
+std::size_t ObstacleMap::pruneOutside(const Eigen::Vector2f& center, double radius) {
+  const double r2 = radius * radius;
+  // A big (pruned) leaf is kept when any part of it is inside: its nearest xy point is within the radius.
+  auto inside = [&](const octomap::OcTree::leaf_iterator& it) {
+    const double half = 0.5 * it.getSize();
+    const double ex = std::max(0.0, std::abs(it.getX() - center.x()) - half);
+    const double ey = std::max(0.0, std::abs(it.getY() - center.y()) - half);
+    return ex * ex + ey * ey <= r2;
+  };
+  std::size_t outside = 0;
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it)
+    if (!inside(it)) ++outside;
+  if (outside == 0) return 0;
+  auto fresh = makeTree(params_);
+  auto* rolling = static_cast<RollingOcTree*>(fresh.get());
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it)
+    if (inside(it)) rolling->setLeafAtDepth(it.getKey(), it.getDepth(), it->getLogOdds());
+  rolling->updateInnerOccupancy();
+  tree_ = std::move(fresh);
+  return outside;
+}
+
+template <class F>
+void ObstacleMap::forEachOccupiedCell(F&& f) const {
+  const double res = tree_->getResolution();
+  const double r2 = params_.map_radius * params_.map_radius;
+  for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+    if (!tree_->isNodeOccupied(*it)) continue;
+    const double size = it.getSize();
+    const double ex = std::max(0.0, std::abs(it.getX() - center_.x()) - 0.5 * size);
+    const double ey = std::max(0.0, std::abs(it.getY() - center_.y()) - 0.5 * size);
+    if (ex * ex + ey * ey > r2) continue;  // outside the rolling window (not pruned yet)
+    if (size <= res * 1.5) {
+      const float z = static_cast<float>(it.getZ());
+      if (z >= params_.min_obstacle_z && z <= params_.max_obstacle_z &&
+          (Eigen::Vector2f(static_cast<float>(it.getX()), static_cast<float>(it.getY())) - center_).squaredNorm() <= r2)
+        f(Eigen::Vector3f(static_cast<float>(it.getX()), static_cast<float>(it.getY()), z));
+      continue;
+    }
+    const int n = static_cast<int>(std::lround(size / res));
+    const double x0 = it.getX() - 0.5 * size + 0.5 * res, y0 = it.getY() - 0.5 * size + 0.5 * res,
+                 z0 = it.getZ() - 0.5 * size + 0.5 * res;
+    for (int k = 0; k < n; ++k) {
+      const float z = static_cast<float>(z0 + k * res);
+      if (z < params_.min_obstacle_z || z > params_.max_obstacle_z) continue;
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+          if ((Eigen::Vector2f(static_cast<float>(x0 + i * res), static_cast<float>(y0 + j * res)) - center_)
+                  .squaredNorm() <= r2)
+            f(Eigen::Vector3f(static_cast<float>(x0 + i * res), static_cast<float>(y0 + j * res), z));
+    }
+  }
+}
+
+std::vector<Eigen::Vector2f> ObstacleMap::obstacles2d() const {
+  const double res = tree_->getResolution();
+  std::unordered_set<std::pair<int, int>, CellHash> seen;
+  std::vector<Eigen::Vector2f> out;
+  forEachOccupiedCell([&](const Eigen::Vector3f& c) {
+    const std::pair<int, int> cell(static_cast<int>(std::floor(c.x() / res)), static_cast<int>(std::floor(c.y() / res)));
+    if (seen.insert(cell).second) out.emplace_back(c.x(), c.y());
+  });
+  return out;
+}
+
+std::vector<Eigen::Vector3f> ObstacleMap::occupiedVoxels() const {
+  std::vector<Eigen::Vector3f> out;
+  forEachOccupiedCell([&](const Eigen::Vector3f& c) { out.push_back(c); });
+  return out;
+}
+
+bool ObstacleMap::isOccupied(const Eigen::Vector3f& p) const {
+  const octomap::OcTreeNode* n = tree_->search(p.x(), p.y(), p.z());
+  return n != nullptr && tree_->isNodeOccupied(n);
+}
+
+}  // namespace hf_obstacle_map

@@ -1,0 +1,196 @@
+// octomap_benchmark: times the obstacle map's filter and OctoMap insertion on 20k-point Mid-360-like scans
+// (the real Mid-360 pattern from mujoco-lidar when found, else a generated one) in a synthetic office, with
+// the robot driving through the room. Prints `name: value` lines.
+//
+//   rosrun hf_obstacle_map octomap_benchmark [--scans N] [--points N] [--kitti DIR_OR_BIN]
+//
+// --kitti adds lines for real KITTI HDL-64 scans (x y z intensity float32 .bin, sensor 1.73 m above the
+// ground), e.g. $HF_ROOT/../shared/data/pointclouds/kitti_velodyne_hdl64/velodyne (skipped when absent).
+#include <dirent.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "hf_obstacle_map/cloud_filter.h"
+#include "hf_obstacle_map/obstacle_map.h"
+#include "hf_obstacle_map/synthetic_scan.h"
+
+using namespace hf_obstacle_map;
+
+namespace {
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
+}
+double ms(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+Cloud loadKitti(const std::string& path) {
+  Cloud c;
+  std::ifstream f(path, std::ios::binary);
+  float b[4];
+  while (f.read(reinterpret_cast<char*>(b), sizeof(b))) c.push_back(pcl::PointXYZ(b[0], b[1], b[2]));
+  c.width = static_cast<uint32_t>(c.size());
+  c.height = 1;
+  return c;
+}
+std::vector<std::string> kittiFiles(const std::string& p) {
+  std::vector<std::string> out;
+  struct stat st;
+  if (stat(p.c_str(), &st) != 0) return out;
+  if (S_ISREG(st.st_mode)) return {p};
+  if (DIR* d = opendir(p.c_str())) {
+    while (dirent* e = readdir(d)) {
+      const std::string n = e->d_name;
+      if (n.size() > 4 && n.substr(n.size() - 4) == ".bin") out.push_back(p + "/" + n);
+    }
+    closedir(d);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  int scans = 60;
+  std::size_t points = 20000;
+  std::string kitti;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--scans" && i + 1 < argc) scans = std::max(5, std::atoi(argv[++i]));
+    else if (a == "--points" && i + 1 < argc) points = static_cast<std::size_t>(std::max(100, std::atoi(argv[++i])));
+    else if (a == "--kitti" && i + 1 < argc) kitti = argv[++i];
+    else {
+      std::cerr << "usage: octomap_benchmark [--scans N] [--points N] [--kitti DIR_OR_BIN]\n";
+      return 2;
+    }
+  }
+  std::string source;
+  const std::vector<Ray2> pattern = defaultMid360Pattern(&source);
+  const Scene scene = Scene::office();
+  FilterParams fp;   // defaults = config/hf_obstacle_map.yaml
+  MapParams mp;
+  CloudFilter filter(fp);
+  ObstacleMap map(mp);
+  Eigen::Isometry3f base_T_sensor = Eigen::Isometry3f::Identity();
+  base_T_sensor.translation() = Eigen::Vector3f(0.f, 0.f, 0.55f);
+
+  std::vector<double> n_free, t_filter, t_insert, t_prune, t_project, t_total, n_obst, n_clear, n_raw;
+  std::size_t offset = 0;
+  const int warmup = 3;
+  for (int s = 0; s < scans + warmup; ++s) {
+    // The robot drives along x through the office at 1 m/s (0.1 m per scan), no rotation.
+    const Eigen::Vector3f base(-3.0f + 0.1f * s, -0.5f, 0.f);
+    Cloud raw = simulateScan(scene, pattern, offset, points, base + base_T_sensor.translation(), 40.f, 0.01f, s + 1);
+    offset += points;
+    const auto t0 = std::chrono::steady_clock::now();
+    Cloud obst, clear;
+    filter.apply(raw, base_T_sensor, obst, &clear);
+    // base_link -> odom is a pure translation here; the node uses pcl::transformPointCloud with the tf.
+    for (auto& p : obst.points) { p.x += base.x(); p.y += base.y(); }
+    for (auto& p : clear.points) { p.x += base.x(); p.y += base.y(); }
+    const double f_ms = ms(t0);
+    const UpdateStats st = map.update(obst, &clear, base + base_T_sensor.translation(), base.head<2>());
+    const auto t2 = std::chrono::steady_clock::now();
+    const auto obstacles = map.obstacles2d();
+    const double p_ms = ms(t2);
+    if (s < warmup) continue;
+    t_filter.push_back(f_ms);
+    t_insert.push_back(st.insert_ms);
+    n_free.push_back(static_cast<double>(st.free_cells));
+    t_prune.push_back(st.prune_ms);
+    t_project.push_back(p_ms);
+    t_total.push_back(ms(t0));
+    n_obst.push_back(static_cast<double>(obst.size()));
+    n_clear.push_back(static_cast<double>(clear.size()));
+    n_raw.push_back(static_cast<double>(raw.size()));
+  }
+#ifdef NDEBUG
+  const char* build = "Release";
+#else
+  const char* build = "Debug (timings not representative)";
+#endif
+  std::printf("octomap_benchmark_build: %s\n", build);
+  std::printf("octomap_scan_pattern: %s\n", source.c_str());
+  std::printf("octomap_scans: %d\n", scans);
+  std::printf("octomap_scan_points_median: %.0f\n", median(n_raw));
+  std::printf("octomap_filtered_obstacle_points_median: %.0f\n", median(n_obst));
+  std::printf("octomap_filtered_clearing_points_median: %.0f\n", median(n_clear));
+  std::printf("octomap_resolution_m: %.3f\n", mp.resolution);
+  std::printf("octomap_max_ray_range_m: %.2f\n", mp.max_ray_range);
+  std::printf("octomap_free_cells_updated_median: %.0f\n", median(n_free));
+  std::printf("filter_ms_median: %.3f\n", median(t_filter));
+  std::printf("octomap_insert_ms_median: %.3f\n", median(t_insert));
+  std::printf("octomap_insert_ms_p90: %.3f\n", percentile(t_insert, 0.9));
+  double prune_sum = 0.0, prune_max = 0.0;
+  for (double t : t_prune) { prune_sum += t; prune_max = std::max(prune_max, t); }
+  std::printf("octomap_prune_every_scans: %d\n", mp.prune_every);
+  std::printf("octomap_prune_ms_mean_per_scan: %.3f\n", t_prune.empty() ? 0.0 : prune_sum / t_prune.size());
+  std::printf("octomap_prune_ms_max: %.3f\n", prune_max);
+  std::printf("octomap_projection_ms_median: %.3f\n", median(t_project));
+  std::printf("octomap_total_ms_median: %.3f\n", median(t_total));
+  std::printf("octomap_leaves: %zu\n", map.numLeaves());
+  std::printf("octomap_obstacle_cells_2d: %zu\n", map.obstacles2d().size());
+
+  // Reference: OctoMap's plain insertPointCloud of the unfiltered 20k-point scan (no voxel grid, ground and
+  // ceiling hits inserted as obstacles) into a fresh tree, discretised.
+  {
+    std::vector<double> t_raw;
+    for (int s = 0; s < std::min(scans, 20); ++s) {
+      octomap::OcTree tree(mp.resolution);
+      Cloud raw = simulateScan(scene, pattern, s * points, points, Eigen::Vector3f(0.f, -0.5f, 0.55f));
+      octomap::Pointcloud pc;
+      for (const auto& p : raw.points) pc.push_back(p.x, p.y - 0.5f, p.z + 0.55f);
+      const auto t0 = std::chrono::steady_clock::now();
+      tree.insertPointCloud(pc, octomap::point3d(0.f, -0.5f, 0.55f), mp.max_ray_range, false, true);
+      t_raw.push_back(ms(t0));
+    }
+    std::printf("octomap_insert_unfiltered_ms_median: %.3f\n", median(t_raw));
+  }
+
+  if (!kitti.empty()) {
+    const auto files = kittiFiles(kitti);
+    if (files.empty()) {
+      std::printf("kitti: skipped (no .bin under %s)\n", kitti.c_str());
+    } else {
+      ObstacleMap kmap(mp);
+      Eigen::Isometry3f k_base_T_sensor = Eigen::Isometry3f::Identity();
+      k_base_T_sensor.translation() = Eigen::Vector3f(0.f, 0.f, 1.73f);
+      FilterParams kfp = fp;
+      kfp.footprint_radius = 1.0;  // a car
+      kfp.body_height = 1.6;
+      kfp.ceiling_z = 2.5;
+      CloudFilter kfilter(kfp);
+      std::vector<double> kf, ki, kn;
+      for (const auto& file : files) {
+        Cloud raw = loadKitti(file);
+        const auto t0 = std::chrono::steady_clock::now();
+        Cloud obst, clear;
+        kfilter.apply(raw, k_base_T_sensor, obst, &clear);
+        kf.push_back(ms(t0));
+        kmap.clear();
+        ki.push_back(kmap.update(obst, &clear, k_base_T_sensor.translation(), Eigen::Vector2f::Zero()).insert_ms);
+        kn.push_back(static_cast<double>(raw.size()));
+      }
+      std::printf("kitti_scans: %zu\n", files.size());
+      std::printf("kitti_scan_points_median: %.0f\n", median(kn));
+      std::printf("kitti_filter_ms_median: %.3f\n", median(kf));
+      std::printf("kitti_octomap_insert_ms_median: %.3f\n", median(ki));
+    }
+  }
+  return 0;
+}
