@@ -12,5 +12,8 @@
   <depend>geometry_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>hf_common</depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -1,0 +1,46 @@
+# tracking_node (hf_tracking): SORT tracks per camera, 360-degree registration, feature bank, re-id.
+# Every key is validated (a misspelled key is fatal); see docs/hf_tracking.md. The in-process evaluation
+# reads the `core` section (TargetTracker config) from this file too.
+bank_file: ~/.ros/hf_tracking/bank.npz   # loaded at start when it exists; saved after each registration
+base_frame: base_link
+tf_timeout: 0.1
+cameras: [fisheye, rgbd]
+core:
+  use_reid: true                 # ablation w/o re-id (paper baseline: nearest track after a loss)
+  use_motion: true               # ablation w/o motion model (re-id on every frame with embeddings)
+  use_face: true                 # ablation w/o face
+  use_torso: true                # ablation w/o torso
+  thresholds:                    # cosine threshold to the bank mean, per embedding model name
+    sim_face_v1: 0.8             # hf_sim synthetic embeddings (designed around the paper's 0.8)
+    sim_torso_v1: 0.8
+    dlib_resnet_v1: 0.80         # tests/benchmarks/calibrate_face.py on /work/shared/data/faces
+    mobilenetv2_torso_v1: 0.80   # hf_perception torso model: NOT calibrated on real data (paper value)
+  reid_margin: 0.05              # best must beat the second best candidate by this
+  reid_confirmations: 2          # consecutive embedding frames the same candidate must win
+  reid_grace: 2.0                # s REIDENTIFYING before SEARCHING
+  swap_check_period: 1.0         # s between appearance checks of the tracked target
+  swap_fail_checks: 2
+  swap_margin: 0.05
+  swap_reject_time: 3.0
+  overlap_iou: 0.1
+  reattach_check_frames: 3
+  naive_grace: 0.5               # w/o re-id: s before the nearest track is adopted
+  track_max_age: 1.0             # s a SORT track survives without detections
+  sort: {}                       # SortTracker overrides (iou_threshold, min_hits, ...); see docs
+  cameras:
+    fisheye: {model: equidistant, focal_px: 262.0, rate_hz: 15.0}   # robot.yaml
+    rgbd: {model: pinhole, focal_px: 457.0, rate_hz: 15.0}          # 640 px, 70 deg HFOV
+  handover_window: 1.5
+  handover_gate_deg: 12.0
+  link_max_age: 0.3
+  registration_duration: 20.0
+  face_bank_size: 100
+  torso_bank_size: 100
+  registration_camera: fisheye
+  registration_min_per_bin: 3
+  registration_min_samples: 10
+  registration_require_all_bins: false
+  registration_ambiguity: 0.8
+  registration_lost_timeout: 3.0
+  registration_noreid_time: 1.0
+  seed: 0
