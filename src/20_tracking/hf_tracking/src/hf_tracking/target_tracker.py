@@ -35,8 +35,8 @@ NAN = float('nan')
 DEFAULT_THRESHOLDS = {
     'sim_face_v1': 0.8,      # hf_sim synthetic embeddings, designed around the paper's 0.8
     'sim_torso_v1': 0.8,
-    'dlib_resnet_v1': 0.80,  # dlib ResNet face descriptor: calibrated, tests/benchmarks/calibrate_face.py
-    'mobilenetv2_torso_v1': 0.80,  # hf_perception torso (deep_sort MobileNetV2): not calibrated on real data
+    'dlib_resnet_v1': 0.91,  # dlib ResNet face: tests/benchmarks/calibrate_face.py (separable in 0.88..0.94)
+    'hf_torso_v1': 0.70,     # hf_perception torso: tests/benchmarks/calibrate_torso.py (FA 0.6 %, FR 48 %)
 }
 
 DEFAULT_CAMERAS = {
