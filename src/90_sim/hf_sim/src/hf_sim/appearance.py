@@ -37,18 +37,18 @@ class Identity:
 @dataclass
 class EmbeddingModel:
     # noise norms (relative to the unit signal): sigma = base + per_m * distance (times quality factor)
-    face_base: float = 0.30
-    face_per_m: float = 0.10
-    face_per_rad: float = 0.35        # grows with |viewpoint| (profile views are worse)
+    face_base: float = 0.22
+    face_per_m: float = 0.08
+    face_per_rad: float = 0.30        # grows with |viewpoint| (profile views are worse)
     face_max_dist: float = 4.5        # m: no face embedding beyond this
     face_max_yaw_deg: float = 60.0    # no face when turned further away
     face_min_px: float = 18.0         # face box height (px) below which the face is not detected
-    torso_base: float = 0.28
-    torso_per_m: float = 0.05
+    torso_base: float = 0.25
+    torso_per_m: float = 0.04
     torso_min_px: float = 24.0
     quality_sigma: float = 0.30       # log-normal spread of the per-observation noise factor
-    front_back_cos: float = 0.55      # cosine between an identity's own front and back torso appearance
-    torso_similarity: float = 0.85    # cosine between interferer's and target's clothing vectors
+    front_back_cos: float = 0.70      # cosine between an identity's own front and back torso appearance
+    torso_similarity: float = 0.80    # cosine between interferer's and target's clothing vectors
 
     def noisy(self, rng, base, sigma):
         n = rng.normal(size=base.shape) * (sigma / math.sqrt(base.size))

@@ -143,7 +143,7 @@ class Crowd:
         self.world = world
         self.planner = planner
         self.rng = rng
-        p = {'tau': 0.45, 'A_people': 2.2, 'B_people': 0.35, 'A_robot': 1.5, 'B_robot': 0.35,
+        p = {'tau': 0.45, 'A_people': 4.0, 'B_people': 0.35, 'A_robot': 1.5, 'B_robot': 0.35,
              'A_wall': 3.0, 'B_wall': 0.15, 'max_yaw_rate': 4.0, 'replan_period': 2.0,
              'lookahead': 0.9}
         p.update(params or {})
@@ -184,6 +184,22 @@ class Crowd:
         # slow down near the final goal
         speed = min(speed, max(0.3, dist / 0.8 * speed))
         return (d / max(n, 1e-6)) * speed, False
+
+    def _separate(self):
+        """Hard constraint: bodies never overlap (resolves what the social force did not)."""
+        for k in range(len(self.people)):
+            for m in range(k + 1, len(self.people)):
+                a, b = self.people[k], self.people[m]
+                d = a.pos - b.pos
+                dist = _norm(d)
+                need = a.radius + b.radius + 0.02
+                if dist < need:
+                    u = d / dist if dist > 1e-9 else np.array([1.0, 0.0])
+                    push = 0.5 * (need - dist) * u
+                    for per, sgn in ((a, 1.0), (b, -1.0)):
+                        new = per.pos + sgn * push
+                        if self.planner.clearance_at(new) >= per.radius * 0.8:
+                            per.pos = new
 
     def step(self, sim, now, dt, robot_xy):
         p = self.p
@@ -280,3 +296,4 @@ class Crowd:
                 per.done_tags.append(per.actions[0].tag + ':stuck')
                 per.actions.pop(0)
                 per.stuck_time = 0.0
+        self._separate()

@@ -90,6 +90,8 @@ class Scenario:
         others = [i for i in range(n_id) if i != tid]
         starts = list(self.world.interferer_starts)
         rng.shuffle(starts)
+        # prefer starts the robot's cameras cannot see (behind a wall or outside the +-80 deg fisheye view)
+        starts.sort(key=lambda s: self._visible_from(robot_pose, s))
         for k in range(cfg['n_interferers']):
             sx, sy, syaw = starts[k % len(starts)]
             pos = np.array([sx, sy]) + (rng.uniform(-0.3, 0.3, 2) if k >= len(starts) else 0.0)
@@ -101,6 +103,15 @@ class Scenario:
                                  tag='wait_registration')]
             people.append(it)
         return people
+
+    def _visible_from(self, robot_pose, start):
+        from hf_sim import geometry
+        rx, ry, ryaw = robot_pose
+        bearing = math.atan2(start[1] - ry, start[0] - rx) - ryaw
+        if abs(wrap(bearing)) > math.radians(80):
+            return False
+        ends = np.array([[start[0], start[1], z] for z in (0.3, 1.0, 1.6)])
+        return not geometry.segments_blocked(self.world, (rx, ry, 1.0), ends).all()
 
     def _target_walk(self, target):
         cfg, rng, w = self.cfg, self.rng, self.world

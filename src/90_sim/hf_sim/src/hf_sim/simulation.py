@@ -32,7 +32,7 @@ SIM_SCHEMA = {
     'obstacle_range': Param(8.0, float, 'm, range of obstacle_points (what the obstacle map keeps)', positive),
     'obstacle_voxel': Param(0.05, float, 'm, grid obstacle_points are rounded to', positive),
     'embedding_rate': Param(8.0, float, 'Hz, max rate of frames with embeddings per camera (re-id rate)', positive),
-    'torso_similarity': Param(0.85, float, 'cosine between interferer and target clothing', lambda x: -1 <= x <= 1),
+    'torso_similarity': Param(0.80, float, 'cosine between interferer and target clothing', lambda x: -1 <= x <= 1),
     'detect_p_max': Param(0.97, float, 'detection probability of a fully visible person', lambda x: 0 <= x <= 1),
     'max_cmd_v': Param(5.0, float, 'm/s, |cmd_vel.linear.x| above this is rejected as implausible', positive),
     'max_cmd_omega': Param(10.0, float, 'rad/s, |cmd_vel.angular.z| above this is rejected', positive),
@@ -78,6 +78,8 @@ class Simulation:
         self.seed = int(seed)
         self.mode = mode
         self.p = validate(SIM_SCHEMA, dict(params or {}), where='hf_sim')
+        if isinstance(scenario, str):        # shorthand: the condition name
+            scenario = {'condition': scenario}
         self.scn_cfg = scenario_config(scenario)
         self.robot_cfg = load_robot_config(robot_yaml)
         ss = np.random.SeedSequence(self.seed)
@@ -105,7 +107,8 @@ class Simulation:
                                    self.identities, r_sens)
         self.need_embeddings = False
         self._tick = 0
-        self._last_emb = {c: -1e9 for c in self.cameras}
+        self._last_emb = {c: 0.0 for c in self.cameras}
+        self._emb_tokens = {c: 1.0 for c in self.cameras}
         self._cmd = (0.0, 0.0)
         self._contacts = set()
         self._obstacle_points = np.zeros((0, 2))
@@ -175,11 +178,13 @@ class Simulation:
             blocked = bool(contacts)
             self.robot.apply(vv, ww, new_pose, TICK, blocked=blocked)
             self._tick += 1
-            names = {c['other'] for c in contacts}
             for c in contacts:
                 if c['other'] not in self._contacts:
                     new_contacts.append(c)
-            self._contacts = names if blocked else set()
+            # a contact lasts until the robot is 3 cm clear of that object again (no repeated events
+            # while it creeps along / pushes against it)
+            still = {c['other'] for c in self._contacts_at(self.robot.pose[:2], pc, pr, margin=0.03)} if near else set()
+            self._contacts = {c['other'] for c in contacts} | (self._contacts & still)
             if self._tick % 2 == 0:
                 ox, oy, oyaw = self.robot.odom_pose
                 odom_samples.append((self.t, ox, oy, oyaw, self.robot.v, self.robot.omega))
@@ -194,9 +199,11 @@ class Simulation:
             if self.mode == 'sensor':
                 emb = {}
                 for n in cams_due:
-                    emb[n] = self.need_embeddings and (t - self._last_emb[n] >= 1.0 / self.p['embedding_rate'] - 1e-6)
-                    if emb[n]:
-                        self._last_emb[n] = t
+                    # token bucket per camera: on average at most embedding_rate frames/s carry embeddings
+                    tok = min(1.5, self._emb_tokens[n] + (t - self._last_emb[n]) * self.p['embedding_rate'])
+                    self._last_emb[n] = t
+                    emb[n] = bool(self.need_embeddings) and tok >= 1.0 - 1e-9
+                    self._emb_tokens[n] = tok - 1.0 if emb[n] else tok
                 with_emb = [n for n in cams_due if emb[n]]
                 without = [n for n in cams_due if not emb[n]]
                 if with_emb:
@@ -217,12 +224,12 @@ class Simulation:
                            camera_to_base=self.camera_to_base(), truth=truth, cmd_rejected=rejected,
                            images=images, lidar_points=lidar)
 
-    def _contacts_at(self, xy, pc, pr):
+    def _contacts_at(self, xy, pc, pr, margin=0.0):
         out = []
-        r = self.robot_radius
+        r = self.robot_radius + margin
         clr = geometry.clearance(self.world, np.array([xy]))[0]
         if clr < r:
-            name, _ = geometry.nearest_obstacle(self.world, xy)
+            name = self._nearest_obstacle_within(xy, r)
             out.append({'other': name, 'kind': 'obstacle', 'position': tuple(xy)})
         if len(pc):
             d = np.linalg.norm(pc - np.asarray(xy)[None], axis=1) - pr - r
@@ -231,6 +238,9 @@ class Simulation:
                 u = (p.pos - np.asarray(xy)) / (np.linalg.norm(p.pos - np.asarray(xy)) + 1e-9)
                 out.append({'other': p.name, 'kind': 'person', 'position': tuple(np.asarray(xy) + u * r)})
         return out
+
+    def _nearest_obstacle_within(self, xy, r):
+        return geometry.nearest_obstacle(self.world, xy)[0]
 
     def _scan(self, Tmb):
         """What hf_obstacle_map would publish: lidar hits (obstacles + people) on the floor, in odom."""

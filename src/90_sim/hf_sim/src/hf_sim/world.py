@@ -157,7 +157,7 @@ class _Ctx:
             self.fail(getattr(d, 'line', '?'), fieldname, 'expected a mapping')
         if key not in d:
             if required:
-                self.fail(d.line, fieldname + '.' + key if fieldname else key, 'missing (required)')
+                self.fail(d.line, key if fieldname in ('', key) else fieldname + '.' + key, 'missing (required)')
             return default, d.line
         return d[key], d.lines.get(key, d.line)
 
