@@ -135,3 +135,17 @@ def test_static_tfs_optical_rotation():
     assert np.allclose(R @ [0, 0, 1], [1, 0, 0], atol=1e-9)
     assert np.allclose(R @ [1, 0, 0], [0, -1, 0], atol=1e-9)   # optical x right = base -y
     assert tfs['livox_frame'][1] == pytest.approx((0, 0, 0, 1))
+
+
+def test_goal_lead_uses_target_velocity():
+    c = FollowingController({'initial_camera': 'rgbd', 'goal_lead_time': 1.0, 'velocity_filter': 1.0})
+    # target walks +y at 1 m/s, 3 m ahead; robot static at the origin
+    for k in range(5):
+        t = 0.1 * k
+        d = c.update(t, tgt(t, camera='rgbd', pos=(3.0, 1.0 * t, 0)), None, (0, 0, 0))
+    assert d.mode == T.F_GOAL
+    # led target at (3, 0.4 + 1.0): goal 1.2 m short of it on the line
+    lx, ly = 3.0, 0.4 + 1.0
+    L = math.hypot(lx, ly)
+    assert d.local_goal[0] == pytest.approx(lx * (L - 1.2) / L, abs=1e-3)
+    assert d.local_goal[1] == pytest.approx(ly * (L - 1.2) / L, abs=1e-3)

@@ -6,9 +6,8 @@
 <launch>
   <arg name="robot_yaml" default="$(find hf_bringup)/config/robot.yaml"/>
   <arg name="publish_static_tfs" default="true" doc="false when the robot's URDF already publishes them"/>
-  <arg name="action_mode" default="both"/>
   <arg name="variant" default="ours"/>
-  <arg name="bank_file" default="" doc="feature bank to load at start; empty: run tracking/register first"/>
+  <arg name="bank_file" default="~/.ros/hf_tracking/bank.npz" doc="feature bank loaded at start when it exists; otherwise run tracking/register first"/>
   <arg name="model_dir" default="$(optenv HF_MODEL_DIR)"/>
   <!-- driver topics (relative names of the contract on the left) -->
   <arg name="fisheye_image" default="fisheye/image_raw"/>
@@ -33,7 +32,6 @@
   <remap from="rgbd/depth/image_raw" to="$(arg rgbd_depth)"/>
   <include file="$(find hf_bringup)/launch/stack.launch">
     <arg name="sensor_mode" value="false"/>
-    <arg name="action_mode" value="$(arg action_mode)"/>
     <arg name="variant" value="$(arg variant)"/>
     <arg name="bank_file" value="$(arg bank_file)"/>
     <arg name="model_dir" value="$(arg model_dir)"/>

@@ -9,9 +9,8 @@
   <arg name="stack" default="true"/>
   <arg name="rate" default="1.0"/>
   <arg name="start" default="0"/>
-  <arg name="action_mode" default="both"/>
   <arg name="variant" default="ours"/>
-  <arg name="bank_file" default=""/>
+  <arg name="bank_file" default="~/.ros/hf_tracking/bank.npz"/>
   <arg name="rviz" default="true"/>
   <arg name="sensor_mode" default="false" doc="true: the bag is from sensor-level simulation (perception/*/persons, no images)"/>
   <arg name="check_topics" default="true" doc="stop with a clear message when the bag lacks the needed topics"/>
@@ -29,7 +28,6 @@
           args="--clock --rate $(arg rate) --start $(arg start) $(arg bag) --topics $(arg common_topics) $(eval arg('persons_topics') if arg('sensor_mode') else arg('sensor_topics'))"/>
     <include file="$(find hf_bringup)/launch/stack.launch">
       <arg name="sensor_mode" value="$(arg sensor_mode)"/>
-      <arg name="action_mode" value="$(arg action_mode)"/>
       <arg name="variant" value="$(arg variant)"/>
       <arg name="bank_file" value="$(arg bank_file)"/>
       <arg name="cmd_vel_topic" value="replay/cmd_vel"/>

@@ -4,9 +4,11 @@
      sim.launch includes it with stack:=true; follow.launch includes it for the real robot. -->
 <launch>
   <arg name="sensor_mode" default="false" doc="true: hf_sim publishes perception/*/persons, no perception nodes"/>
-  <arg name="action_mode" default="both" doc="both | servo_only (w/o path planning) | planner_only (w/o visual servo)"/>
-  <arg name="variant" default="ours" doc="paper variant, sets the tracker ablation switches (see docs/evaluation.md)"/>
-  <arg name="bank_file" default="" doc="feature bank to load at start (empty: register first)"/>
+  <arg name="variant" default="ours" doc="paper variant (docs/evaluation.md): ours, wo_reid, wo_motion, wo_torso,
+       wo_face, wo_visualservo, wo_pathplanning; sets the tracker switches and the action mode"/>
+  <arg name="action_mode" default="$(eval {'wo_visualservo': 'planner_only', 'wo_pathplanning': 'servo_only'}.get(arg('variant'), 'both'))"
+       doc="both | servo_only (w/o path planning) | planner_only (w/o visual servo)"/>
+  <arg name="bank_file" default="~/.ros/hf_tracking/bank.npz" doc="feature bank loaded at start when it exists"/>
   <arg name="model_dir" default="$(optenv HF_MODEL_DIR)"/>
   <arg name="fisheye_ns" default="fisheye"/>
   <arg name="rgbd_ns" default="rgbd"/>
@@ -24,8 +26,11 @@
   </group>
 
   <include file="$(find hf_bringup)/launch/include/hf_tracking.launch">
-    <arg name="variant" value="$(arg variant)"/>
     <arg name="bank_file" value="$(arg bank_file)"/>
+    <arg name="use_reid" value="$(eval arg('variant') != 'wo_reid')"/>
+    <arg name="use_motion" value="$(eval arg('variant') != 'wo_motion')"/>
+    <arg name="use_face" value="$(eval arg('variant') not in ('wo_face', 'wo_reid'))"/>
+    <arg name="use_torso" value="$(eval arg('variant') not in ('wo_torso', 'wo_reid'))"/>
   </include>
 
   <include file="$(find hf_bringup)/launch/include/hf_following.launch">

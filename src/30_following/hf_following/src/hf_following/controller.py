@@ -43,6 +43,10 @@ SCHEMA = {
     'rgbd_camera_x': Param(0.18, float, 'RGBD camera x in base_link (robot.yaml), for its distance'),
     'min_dwell_time': Param(1.0, float, 's a camera stays active before another switch', non_negative),
     'follow_distance': Param(1.2, float, 'm: local goal placed this far short of the target', positive),
+    'goal_lead_time': Param(0.0, float, 's: the local goal leads the target by its estimated velocity times '
+                            'this (0 = the paper: at the target position, follow_distance short)', non_negative),
+    'velocity_filter': Param(0.3, float, 'EMA weight of a new target velocity sample (goal lead)',
+                             lambda x: 0 < x <= 1),
     'hold_goal_time': Param(2.0, float, 's the last goal is kept when the target is lost on rgbd (paper: 2 s)',
                             non_negative),
     'lost_grace_time': Param(0.3, float, 's the last command is kept on fisheye before searching '
@@ -126,6 +130,8 @@ class FollowingController:
         self._last_cmd = (0.0, 0.0)
         self._last_side = T.SIDE_UNKNOWN
         self._last_distance = T.NAN
+        self._tgt_odom = None                # (t, x, y) of the target in odom, for its velocity
+        self._tgt_vel = (0.0, 0.0)
 
     @property
     def action_mode(self):
@@ -161,16 +167,33 @@ class FollowingController:
             return -u / self.cfg['fisheye_focal_px']
         return None
 
-    def _goal_from(self, xy, odom_pose):
-        """Local goal in odom, follow_distance short of the target on the robot-target line."""
-        tx, ty = xy
-        d = math.hypot(tx, ty)
-        heading = math.atan2(ty, tx)
-        k = max(0.0, d - self.cfg['follow_distance']) / d if d > 1e-6 else 0.0
-        gx, gy = tx * k, ty * k
+    def _goal_from(self, xy, odom_pose, now=None):
+        """Local goal in odom, follow_distance short of the target on the robot-target line (optionally
+        led by the target's velocity, goal_lead_time)."""
         ox, oy, oyaw = odom_pose
         c, s = math.cos(oyaw), math.sin(oyaw)
-        return (ox + c * gx - s * gy, oy + s * gx + c * gy, oyaw + heading)
+        tx_o, ty_o = ox + c * xy[0] - s * xy[1], oy + s * xy[0] + c * xy[1]
+        lead = self.cfg['goal_lead_time']
+        if now is not None:
+            if self._tgt_odom is not None and 0.02 < now - self._tgt_odom[0] < 0.5:
+                dt = now - self._tgt_odom[0]
+                a = self.cfg['velocity_filter']
+                vx, vy = (tx_o - self._tgt_odom[1]) / dt, (ty_o - self._tgt_odom[2]) / dt
+                self._tgt_vel = ((1 - a) * self._tgt_vel[0] + a * vx, (1 - a) * self._tgt_vel[1] + a * vy)
+            elif self._tgt_odom is None or now - self._tgt_odom[0] >= 0.5:
+                self._tgt_vel = (0.0, 0.0)
+            if self._tgt_odom is None or now - self._tgt_odom[0] > 0.02:
+                self._tgt_odom = (now, tx_o, ty_o)
+        if lead > 0:
+            sp = math.hypot(*self._tgt_vel)
+            if sp > 2.5:  # not a walking person: noise
+                self._tgt_vel = (0.0, 0.0)
+            tx_o += self._tgt_vel[0] * lead
+            ty_o += self._tgt_vel[1] * lead
+        dx, dy = tx_o - ox, ty_o - oy
+        d = math.hypot(dx, dy)
+        k = max(0.0, d - self.cfg['follow_distance']) / d if d > 1e-6 else 0.0
+        return (ox + dx * k, oy + dy * k, math.atan2(dy, dx) if d > 1e-6 else oyaw)
 
     def _camera_rules(self, now, target, xy, bearing):
         """Camera switching while the target is tracked. Returns True if switched."""
@@ -270,7 +293,7 @@ class FollowingController:
                 return stop(T.F_GOAL, 'target position unknown (no depth / ground point)')
             if odom_pose is None or not _finite(*odom_pose):
                 return stop(T.F_GOAL, 'no odom -> base_link transform')
-            self._last_goal = self._goal_from(xy, odom_pose)
+            self._last_goal = self._goal_from(xy, odom_pose, now)
             return Decision(T.F_GOAL, cam, None, self._last_goal, 'local goal on %s' % cam,
                             self._last_distance)
 

@@ -78,6 +78,7 @@ class Components:
     servo: object               # callable(target: TargetInfo, camera) -> (v, omega) or None
     planner: object             # callable(pose, vel, request, obstacles, now) -> (v, omega, status)
     intrinsics: dict
+    perception: object = None   # rendered mode: callable(images dict, camera_to_base, need_embeddings) -> frames
 
 
 def make_components(spec: TrialSpec) -> Components:
@@ -122,7 +123,35 @@ def make_components(spec: TrialSpec) -> Components:
     def planner(pose, vel, request, obstacles, now):
         return pl.plan(pose, vel, request, obstacles, now)
 
-    return Components(sim, tracker, controller, servo, planner, intr)
+    perception = make_perception(intr) if spec.mode == 'rendered' else None
+    return Components(sim, tracker, controller, servo, planner, intr, perception)
+
+
+def make_perception(intr, config=None):
+    """Rendered mode: the real hf_perception pipeline on the simulator's images."""
+    from hf_perception.camera import CameraModel
+    from hf_perception.pipeline import PerceptionPipeline
+    pipe = PerceptionPipeline(dict(config or {'threads': 1}))
+    models = {}
+    for cam, (fx, fy, cx, cy, w, h, model) in intr.items():
+        models[cam] = CameraModel.from_info(w, h, [fx, 0, cx, 0, fy, cy, 0, 0, 1],
+                                            [0, 0, 0, 0] if model == 'equidistant' else [0, 0, 0, 0, 0],
+                                            'equidistant' if model == 'equidistant' else 'plumb_bob')
+    frame_ids = {'fisheye': 'fisheye_optical_frame', 'rgbd': 'rgbd_optical_frame'}
+
+    def perceive(images, camera_to_base, need_embeddings):
+        frames = {}
+        for cam, im in images.items():
+            rgb = _get(im, 'rgb', 'image')
+            if rgb is None:
+                continue
+            bgr = np.ascontiguousarray(np.asarray(rgb)[..., ::-1])
+            frames[cam] = pipe.process(bgr, stamp=float(_get(im, 'stamp')), camera=cam,
+                                       frame_id=frame_ids.get(cam, cam), compute_embeddings=need_embeddings,
+                                       depth_m=_get(im, 'depth'), camera_model=models.get(cam),
+                                       cam_to_base=np.asarray(camera_to_base[cam], float))
+        return frames
+    return perceive
 
 
 # ------------------------------------------------------------------ observation accessors
@@ -179,6 +208,7 @@ def _run(spec, comp):
     state_counts = {}
     interventions = 0
     steps = 0
+    last_emb = -1e9
     obs = sim.step(0.0, 0.0)
     while True:
         steps += 1
@@ -196,6 +226,14 @@ def _run(spec, comp):
         tracker.set_active_camera(active)
         frames = _get(obs, 'frames', default={}) or {}
         c2b = _get(obs, 'camera_to_base', default={}) or {}
+        if comp.perception is not None:
+            images = _get(obs, 'images', default={}) or {}
+            if images:
+                # embeddings at most at the re-id module's rate (8 Hz), as the sensor-level mode does
+                due = bool(tracker.need_embeddings) and now - last_emb >= 1.0 / 8.0 - 1e-6
+                if due:
+                    last_emb = now
+                frames = comp.perception(images, c2b, due)
         # every camera's frame goes to the tracker (the inactive camera keeps its tracks linked by bearing,
         # for the hand-over); the returned TargetInfo is always the active camera's
         for cam in sorted(frames, key=lambda c: c == active):
