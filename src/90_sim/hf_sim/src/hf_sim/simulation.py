@@ -64,6 +64,7 @@ class Observation:
     camera_to_base: Dict[str, np.ndarray]
     truth: GroundTruth
     cmd_rejected: Optional[str] = None
+    truth_samples: List[tuple] = field(default_factory=list)  # true robot (x, y, yaw) in map at odom_samples times
     images: Dict[str, dict] = field(default_factory=dict)    # rendered: camera -> {rgb, depth?, stamp}
     lidar_points: Optional[np.ndarray] = None                  # rendered: Nx4 (x, y, z, intensity) livox_frame
 
@@ -164,6 +165,7 @@ class Simulation:
         n_ticks = int(round(CONTROL_PERIOD / TICK))
         new_contacts = []
         odom_samples = []
+        truth_samples = []
         # people move once per control period (their dynamics are slow)
         self.crowd.step(self, self.t, CONTROL_PERIOD, self.robot.pose[:2])
         self.scenario.update(self, self.t + CONTROL_PERIOD)
@@ -188,6 +190,7 @@ class Simulation:
             if self._tick % 2 == 0:
                 ox, oy, oyaw = self.robot.odom_pose
                 odom_samples.append((self.t, ox, oy, oyaw, self.robot.v, self.robot.omega))
+                truth_samples.append(self.robot.pose)
         t = self.t
         self._count_crossings()
         self.phase = self.scenario.phase(t)
@@ -222,6 +225,7 @@ class Simulation:
         return Observation(t=t, frames=frames, obstacle_points=self._obstacle_points, obstacle_points_new=lidar_due,
                            odom=(ox, oy, oyaw, self.robot.v, self.robot.omega), odom_samples=odom_samples,
                            camera_to_base=self.camera_to_base(), truth=truth, cmd_rejected=rejected,
+                           truth_samples=truth_samples,
                            images=images, lidar_points=lidar)
 
     def _contacts_at(self, xy, pc, pr, margin=0.0):

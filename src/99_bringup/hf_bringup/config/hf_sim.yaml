@@ -1,0 +1,18 @@
+# hf_sim node defaults (docs/hf_sim.md). world/seed/mode/condition are usually set by sim.launch args.
+world: office_a
+seed: 0
+mode: sensor
+condition: markers
+course: ''
+n_markers: 3
+time_limit: 240.0
+registration_duration: 20.0
+torso_similarity: 0.80
+slip: 0.0
+robot_yaml: ''
+lockstep: true
+lockstep_timeout: 0.5
+wait_for_perception: true
+real_time_factor: 1.0
+cmd_timeout: 0.5
+exit_when_done: false
