@@ -1,0 +1,142 @@
+#!/usr/bin/env python3
+"""rostest: obstacle_map_node turns generated lidar clouds into obstacles/points and survives bad input."""
+import math
+import random
+import threading
+import unittest
+
+import rospy
+import rostest
+import tf2_ros
+from geometry_msgs.msg import TransformStamped
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from sensor_msgs import point_cloud2
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import Header
+
+ROBOT_XY = (1.0, 2.0)   # odom -> base_link
+LIDAR_Z = 0.55          # base_link -> livox_frame
+
+
+def static_tf(parent, child, x, y, z):
+    t = TransformStamped()
+    t.header.stamp = rospy.Time.now()
+    t.header.frame_id = parent
+    t.child_frame_id = child
+    t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = x, y, z
+    t.transform.rotation.w = 1.0
+    return t
+
+
+def scan_points(with_wall=True):
+    """Sensor-frame points: a wall 3 m ahead (x = 3), the floor, the robot's own bumper, NaN/inf junk."""
+    pts = []
+    if with_wall:
+        for i in range(41):
+            for k in range(15):
+                pts.append((3.0, -1.0 + 0.05 * i, -0.45 + 0.1 * k))   # base z 0.10 .. 1.50
+    for i in range(30):
+        for j in range(30):
+            pts.append((4.5 + 0.1 * i, -1.5 + 0.1 * j, -LIDAR_Z))    # floor (base z = 0)
+    pts += [(0.2, 0.0, -0.3), (0.0, -0.25, 0.1)]                     # own body
+    pts += [(float('nan'), 1.0, 0.0), (1.0, float('inf'), 0.0)]     # junk
+    return pts
+
+
+class TestObstacleMapNode(unittest.TestCase):
+    def setUp(self):
+        self.lock = threading.Lock()
+        self.clouds = []
+        self.diags = []
+        rospy.Subscriber('obstacles/points', PointCloud2, self._on_points)
+        rospy.Subscriber('diagnostics', DiagnosticArray, self._on_diag)
+        self.pub = rospy.Publisher('lidar/points', PointCloud2, queue_size=5)
+
+    def _on_points(self, msg):
+        with self.lock:
+            self.clouds.append(msg)
+
+    def _on_diag(self, msg):
+        with self.lock:
+            self.diags.extend(s for s in msg.status if 'obstacle map' in s.name)
+
+    def publish(self, pts, frame='livox_frame', age=0.0):
+        h = Header(frame_id=frame, stamp=rospy.Time.now() - rospy.Duration(age))
+        self.pub.publish(point_cloud2.create_cloud_xyz32(h, pts))
+
+    def wait_for(self, cond, timeout, period=0.1, pts=None, pts_fn=None, **kw):
+        end = rospy.Time.now() + rospy.Duration(timeout)
+        while not rospy.is_shutdown() and rospy.Time.now() < end:
+            if pts is not None or pts_fn is not None:
+                self.publish(pts if pts_fn is None else pts_fn(), **kw)
+            with self.lock:
+                if cond():
+                    return True
+            rospy.sleep(period)
+        return False
+
+    def test_obstacles_bad_input_and_recovery(self):
+        # The node subscribes at start: wait until our publisher is connected.
+        self.assertTrue(self.wait_for(lambda: self.pub.get_num_connections() > 0, 20.0), 'node not subscribed')
+
+        # 1) Good clouds: the wall shows up in odom at x = 1 + 3, |y - 2| <= 1, z = 0; nothing inside the robot.
+        self.assertTrue(self.wait_for(lambda: len(self.clouds) >= 3, 15.0, pts=scan_points()),
+                        'no obstacles/points published')
+        with self.lock:
+            msg = self.clouds[-1]
+        self.assertEqual(msg.header.frame_id, 'odom')
+        pts = list(point_cloud2.read_points(msg, field_names=('x', 'y', 'z'), skip_nans=False))
+        self.assertGreater(len(pts), 10)
+        for x, y, z in pts:
+            self.assertTrue(math.isfinite(x) and math.isfinite(y))
+            self.assertEqual(z, 0.0)
+            self.assertGreater(math.hypot(x - ROBOT_XY[0], y - ROBOT_XY[1]), 0.5, 'obstacle inside the robot')
+            self.assertAlmostEqual(x, ROBOT_XY[0] + 3.0, delta=0.15)   # only the wall (floor removed)
+            self.assertLess(abs(y - ROBOT_XY[1]), 1.15)
+
+        # 2) Bad input: unknown frame, too old, empty, all-NaN. No output for them, diagnostics say why.
+        rospy.sleep(0.5)   # let the last good cloud's output arrive
+        with self.lock:
+            n_before = len(self.clouds)
+            self.diags = []
+        for _ in range(3):   # spaced out: the node's queue holds 1 cloud (drops stale ones, by design)
+            for kw in ({'frame': 'no_such_frame'}, {'age': 5.0}):
+                self.publish(scan_points(), **kw)
+                rospy.sleep(0.15)
+            for bad in ([], [(float('nan'),) * 3] * 10):
+                self.publish(bad)
+                rospy.sleep(0.15)
+        self.assertTrue(self.wait_for(lambda: any(d.level != DiagnosticStatus.OK for d in self.diags), 5.0),
+                        'diagnostics did not report the rejected clouds')
+        with self.lock:
+            self.assertEqual(len(self.clouds), n_before, 'a rejected cloud produced obstacles')
+            text = ' '.join(d.message + ' ' + ' '.join(kv.key for kv in d.values) for d in self.diags)
+        for reason in ('unknown frame', 'too old', 'empty cloud', 'no finite points'):
+            self.assertIn(reason, text)
+
+        # 3) Still alive: the wall goes away (free space ray-cast through it from the far wall) and clears.
+        # Rays to a far wall (6 m) and to the floor between 3.3 and 6 m pass through every voxel of the old wall.
+        # Random points each scan, like the Mid-360's non-repetitive pattern (a fixed grid leaves ray gaps).
+        rng = random.Random(1)
+
+        def far_scene():
+            pts = [(6.0, rng.uniform(-3, 3), rng.uniform(-0.5, 2.0)) for _ in range(2000)]
+            return pts + [(rng.uniform(3.3, 6.0), rng.uniform(-2, 2), -LIDAR_Z) for _ in range(2000)]
+
+        def wall_cleared():
+            if len(self.clouds) <= n_before:
+                return False
+            last = list(point_cloud2.read_points(self.clouds[-1], field_names=('x', 'y')))
+            rem = [(round(x, 2), round(y, 2)) for x, y in last if abs(x - (ROBOT_XY[0] + 3.0)) < 0.2]
+            if rem: rospy.logwarn_throttle(2, "remaining %d: %s" % (len(rem), rem[:20]))
+            return not rem
+        self.assertTrue(self.wait_for(wall_cleared, 20.0, pts_fn=far_scene),
+                        'moved-away wall did not clear')
+
+
+if __name__ == '__main__':
+    rospy.init_node('test_obstacle_map_node')
+    _tf = tf2_ros.StaticTransformBroadcaster()
+    _tf.sendTransform([static_tf('odom', 'base_link', ROBOT_XY[0], ROBOT_XY[1], 0.0),
+                       static_tf('base_link', 'livox_frame', 0.0, 0.0, LIDAR_Z)])
+    rostest.rosrun('hf_obstacle_map', 'test_obstacle_map_node', TestObstacleMapNode)
