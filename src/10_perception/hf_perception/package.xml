@@ -10,5 +10,11 @@
   <depend>sensor_msgs</depend>
   <depend>cv_bridge</depend>
   <depend>hf_msgs</depend>
+  <depend>hf_common</depend>
+  <depend>std_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>geometry_msgs</depend>
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>hf_bringup</exec_depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -30,7 +30,10 @@ def model_path(name: str, folder: str = '') -> str:
 
 
 def onnx_session(path: str, threads: int = 2):
-    import onnxruntime as ort
+    try:
+        import onnxruntime as ort
+    except ImportError as err:
+        raise ModelError("onnxruntime is not importable (pip package 'onnxruntime' in the venv): %s" % err)
     so = ort.SessionOptions()
     so.intra_op_num_threads = max(1, int(threads))
     so.inter_op_num_threads = 1

@@ -55,7 +55,7 @@ class PerceptionNode:
         self.error = ''
         try:
             self.pipe = PerceptionPipeline({k: self.p[k] for k in PIPELINE_SCHEMA}, where=rospy.get_name())
-        except (ModelError, ParamError, OSError) as err:
+        except (ModelError, ParamError, OSError, ImportError) as err:
             self.error = 'models not loaded, publishing nothing: %s' % err
             rospy.logerr(self.error)
         self.need = False

@@ -38,9 +38,9 @@ def _mult32(x):
 SCHEMA = {
     'model_dir': Param('', str, 'model folder; empty = $HF_MODEL_DIR'),
     'threads': Param(2, int, 'onnxruntime intra-op threads per model', lambda x: 1 <= x <= 64, '1..64'),
-    'pose_input_size': Param(416, int, 'letterbox long side for YOLO11n-pose (multiple of 32)', _mult32,
+    'pose_input_size': Param(448, int, 'letterbox long side for YOLO11n-pose (multiple of 32)', _mult32,
                              'multiple of 32 in [64, 1280]'),
-    'person_score_threshold': Param(0.35, float, 'minimum person detection score', unit_interval),
+    'person_score_threshold': Param(0.25, float, 'minimum person detection score', unit_interval),
     'nms_iou': Param(0.5, float, 'person NMS IoU', unit_interval),
     'max_persons': Param(20, int, 'most persons per frame', lambda x: x >= 1, '>= 1'),
     'min_person_height': Param(16.0, float, 'drop person boxes lower than this (pixels)', non_negative),

@@ -168,8 +168,9 @@ def prepare(out_dir, force=False, log=print):
     except (OSError, ValueError):
         manifest = {}
     changed = False
+    sources = {name: package_file(pkg, rel, pip_name) for name, (pip_name, pkg, rel) in SOURCES.items()}
     for name, (pip_name, pkg, rel) in SOURCES.items():
-        src = package_file(pkg, rel, pip_name)
+        src = sources[name]
         dst = os.path.join(out_dir, name)
         want = _stamp(src)
         have = manifest.get(name, {})
