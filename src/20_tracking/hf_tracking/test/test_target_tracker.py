@@ -231,8 +231,9 @@ def test_bank_save_load_through_tracker(world, tmp_path):
     tt2 = TargetTracker()
     tt2.load_bank(path)
     assert tt2.registered and tt2.need_embeddings
-    info, _ = step(tt2, 0.0, [S.person(tgt, 300, 300, 0, rng=rng)])
-    info, _ = step(tt2, 1 / 15., [S.person(tgt, 300, 300, 0, rng=rng)])
+    t2 = 0.0
+    for _ in range(3):                      # reid_confirmations frames with embeddings
+        info, t2 = step(tt2, t2, [S.person(tgt, 300, 300, 0, rng=rng)])
     assert info.state == T.TRACKING
     tt3 = TargetTracker()
     with pytest.raises(BankError):
@@ -292,3 +293,27 @@ def test_reid_over_ten_candidates_is_fast(world):
     for f in frames:
         info = tt.update(f, C2B)
     assert info.state == T.TRACKING and info.bbox[0] > 550
+
+
+def test_face_veto_rejects_look_alike_with_another_face(world):
+    """Clothes matching the target's bank (torso = the bank mean + noise) but a different face, facing the
+    camera: the face vetoes the torso match (beyond the paper's max(face, torso))."""
+    rng, tgt, _ = world
+    other = S.Identity(rng)
+    tt, t = _registered(world)
+    mean = tt.bank.torso_mean
+
+    def twin(cx):
+        p = S.person(other, cx, 300, 0, rng=rng)
+        p.torso_embedding = S.unit(mean + rng.normal(size=mean.size) * 0.01)
+        return p
+    s = tt._score(tt._embeddings(twin(300)))
+    assert s.torso > 0.95 and s.face < 0.3 and s.excess < -0.3
+    tracked = 0
+    for k in range(80):       # SORT may first re-attach the target's track to it: the jump check drops it
+        info, t = step(tt, t, [twin(560)])
+        tracked += info.state == T.TRACKING
+    assert tracked <= 3 and info.state != T.TRACKING
+    tt2, t2 = _registered(world, {'face_veto': 10.0})           # paper behaviour: the torso alone accepts
+    s = tt2._score(tt2._embeddings(twin(300)))
+    assert s.excess > 0.1

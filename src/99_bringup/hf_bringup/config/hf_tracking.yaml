@@ -16,7 +16,9 @@ core:
     dlib_resnet_v1: 0.91         # tests/benchmarks/calibrate_face.py: bank-mean cos separable in 0.88..0.94
     hf_torso_v1: 0.70            # tests/benchmarks/calibrate_torso.py (PETS09): false accept 0.6 %, reject 48 %
   reid_margin: 0.05              # best must beat the second best candidate by this
-  reid_confirmations: 2          # consecutive embedding frames the same candidate must win
+  reid_confirmations: 3          # consecutive embedding frames the same candidate must win
+  reid_min_mean_excess: 0.02     # ... with this mean excess over the threshold
+  face_veto: 0.3                 # a visible face this far below its threshold rejects the candidate
   reid_grace: 2.0                # s REIDENTIFYING before SEARCHING
   swap_check_period: 1.0         # s between appearance checks of the tracked target
   swap_fail_checks: 2
@@ -24,6 +26,7 @@ core:
   swap_reject_time: 3.0
   overlap_iou: 0.1
   reattach_check_frames: 3
+  jump_iou: 0.3                  # target box vs its previous box below this: appearance check
   naive_grace: 0.5               # w/o re-id: s before the nearest track is adopted
   track_max_age: 1.0             # s a SORT track survives without detections
   sort: {}                       # SortTracker overrides (iou_threshold, min_hits, ...); see docs

@@ -35,8 +35,10 @@ class Decision:
 
 
 def score_candidate(bank, face_vec: Optional[np.ndarray], torso_vec: Optional[np.ndarray], thresholds,
-                    use_face=True, use_torso=True) -> Score:
-    """Score one candidate. Vectors must already be validated (L2-normalised, the bank's model and dim)."""
+                    use_face=True, use_torso=True, face_veto=math.inf) -> Score:
+    """Score one candidate. Vectors must already be validated (L2-normalised, the bank's model and dim).
+    Beyond the paper: a visible face that is more than `face_veto` below its threshold vetoes the candidate
+    (excess = the face's), however well the torso (clothes) matches."""
     s = Score()
     parts = []
     if use_face and face_vec is not None and bank.face_mean is not None and bank.face_model in thresholds:
@@ -47,6 +49,8 @@ def score_candidate(bank, face_vec: Optional[np.ndarray], torso_vec: Optional[np
         parts.append(s.torso - thresholds[bank.torso_model])
     if parts:
         s.excess = max(parts)
+        if math.isfinite(s.face) and s.face - thresholds[bank.face_model] < -face_veto:
+            s.excess = s.face - thresholds[bank.face_model]
     return s
 
 

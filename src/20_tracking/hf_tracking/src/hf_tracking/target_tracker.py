@@ -68,8 +68,12 @@ SCHEMA = {
                         _thresholds_ok, 'dict model name -> cosine in [-1, 1]'),
     'reid_margin': Param(0.05, float, 'best candidate must beat the second best by this (excess over '
                          'threshold)', non_negative),
-    'reid_confirmations': Param(2, int, 'consecutive frames with embeddings the same candidate must win',
+    'reid_confirmations': Param(3, int, 'consecutive frames with embeddings the same candidate must win',
                                 lambda x: x >= 1),
+    'reid_min_mean_excess': Param(0.02, float, 'mean excess over the threshold across those wins',
+                                  non_negative),
+    'face_veto': Param(0.3, float, 'a visible face this far below its threshold rejects the candidate '
+                       '(whatever the torso says); large = off (paper)', non_negative),
     'reid_grace': Param(2.0, float, 's of REIDENTIFYING before the state becomes SEARCHING', non_negative),
     'swap_check_period': Param(1.0, float, 's between appearance checks of the tracked target', positive),
     'swap_fail_checks': Param(2, int, 'consecutive failed checks that drop the target track', lambda x: x >= 1),
@@ -81,6 +85,8 @@ SCHEMA = {
                          unit_interval),
     'reattach_check_frames': Param(3, int, 'target track re-attached after this many missed frames: check',
                                    lambda x: x >= 1),
+    'jump_iou': Param(0.3, float, 'target box overlapping its previous box less than this: check appearance',
+                      unit_interval),
     'naive_grace': Param(0.5, float, 'w/o re-id: s before the nearest track is adopted', non_negative),
     'track_max_age': Param(1.0, float, 's a SORT track survives without detections', positive),
     'sort': Param({}, dict, 'SortTracker parameters (max_age and dt_nominal are derived; see sort_tracker)'),
@@ -353,7 +359,7 @@ class TargetTracker:
         self.check_due = False
         self.next_check = -math.inf
         self.check_fails = 0
-        self.reid_votes = {}              # (camera, track_id) -> consecutive wins
+        self.reid_votes = {}              # (camera, track_id) -> (consecutive wins, sum of their excess)
         self.rejected_tracks = {}         # (camera, track_id) -> stamp until which it is not accepted
         self.last_seen = None             # stamp of the last sighting (any camera)
         self.last_seen_active = None
@@ -459,7 +465,7 @@ class TargetTracker:
         if self.bank is None:
             return reid.Score()
         return reid.score_candidate(self.bank, e[0], e[1], self.cfg['thresholds'], self.cfg['use_face'],
-                                    self.cfg['use_torso'])
+                                    self.cfg['use_torso'], self.cfg['face_veto'])
 
     # ------------------------------------------------------------------ registration
     def _registration_step(self, cam, frame, persons, emb, stamp):
@@ -546,6 +552,7 @@ class TargetTracker:
         r = self.reg
         self.reg = None
         res = RegistrationResult(success, message, samples_per_bin=list(r.bins))
+        seen = (self.last_box, self.last_bearing, self.last_side, self.last_seen, self.last_seen_active)
         if success:
             if self.cfg['use_reid']:
                 def pick(lst, bins, k):
@@ -572,6 +579,8 @@ class TargetTracker:
                     cam.target_id = T.NO_TRACK
             cam = self.cameras[r.camera]
             if cam.alive(r.subject):
+                # where the subject was last seen survives the reset (jump check, side, hand-over)
+                self.last_box, self.last_bearing, self.last_side, self.last_seen, self.last_seen_active = seen
                 cam.target_id = r.subject
                 self.status = 'tracking the registered track'
                 self.next_check = (self.last_stamp or 0.0) + self.cfg['swap_check_period']
@@ -604,13 +613,20 @@ class TargetTracker:
             if i is None:
                 cam.target_missed += 1
             else:
+                p = persons[i]
                 if cam.target_missed >= c['reattach_check_frames']:
                     self.check_due = True          # re-attached by motion after a gap: verify
+                elif self.last_box is not None and self.last_box[0] == cam.name and \
+                        iou_matrix([self.last_box[1]], [p.bbox])[0, 0] < c['jump_iou']:
+                    self.check_due = True          # a jump (loose 2nd-stage match): verify
                 cam.target_missed = 0
-                p = persons[i]
                 others = [q.bbox for j, q in enumerate(persons) if j != i]
                 if others and iou_matrix([p.bbox], others).max() > c['overlap_iou']:
                     self.check_due = True          # crossing someone: an ID swap is possible
+                if active:
+                    pending = c['use_reid'] and (self.check_due or stamp >= self.next_check)
+                    self.status = 'tracking track %d%s' % (cam.target_id, ' (appearance check pending)'
+                                                             if pending else '')
                 if active and c['use_reid']:
                     self._swap_check(cam, persons, emb, i, stamp)
                 if cam.target_id != T.NO_TRACK:
@@ -703,9 +719,10 @@ class TargetTracker:
             return
         win = persons[cand[d.index]]
         key = (cam.name, win.track_id)
-        votes = {key: self.reid_votes.get(key, 0) + 1}
-        self.reid_votes = votes
-        if votes[key] >= c['reid_confirmations']:
+        n, total = self.reid_votes.get(key, (0, 0.0))
+        n, total = n + 1, total + d.scores[d.index].excess
+        self.reid_votes = {key: (n, total)}
+        if n >= c['reid_confirmations'] and total / n >= c['reid_min_mean_excess']:
             cam.target_id = win.track_id
             cam.target_missed = 0
             self.check_due = False
@@ -718,8 +735,8 @@ class TargetTracker:
             self.status = 're-identified track %d (score %+.2f)' % (win.track_id, s.excess)
             self._mark_seen(cam, win, stamp)
         else:
-            self.status = 're-identifying: candidate track %d (%d/%d confirmations)' % (
-                win.track_id, votes[key], c['reid_confirmations'])
+            self.status = 're-identifying: candidate track %d (%d/%d confirmations, mean excess %+.3f)' % (
+                win.track_id, n, c['reid_confirmations'], total / n)
 
     def _bearing_match(self, cam, persons, bearing, stamp):
         gate = math.radians(self.cfg['handover_gate_deg'])

@@ -7,8 +7,8 @@ the camera (they look toward the image left), -90 = their right side. Cues, as i
 * face visibility (nose + an eye) and the left/right order of the shoulders: front or back half;
 * the side: where the nose lies relative to the shoulder centre, else which ear alone is visible.
 
-`Person.viewpoint_deg` (when finite; hf_perception gives the unsigned 0..180) fixes the magnitude; the side
-then comes from the keypoints. A sample whose bin cannot be decided gets bin -1 (kept, but not counted).
+`Person.viewpoint_deg` (when finite; hf_perception gives the unsigned 0..180, hf_sim a signed value with the
+opposite sign convention) fixes only the magnitude; the side always comes from the keypoints. A sample whose bin cannot be decided gets bin -1 (kept, but not counted).
 """
 import math
 
@@ -63,9 +63,10 @@ def viewpoint(person, min_conf=0.3):
     yaw, side = keypoint_yaw(person.keypoints, min_conf)
     v = float(person.viewpoint_deg) if person.viewpoint_deg is not None else math.nan
     if math.isfinite(v):
-        if v < 0:                        # already signed
-            return max(v, -180.0)
-        yaw = min(v, 180.0)
+        # only the magnitude is used: Person.msg defines 0..180, and signed sources disagree on the sign
+        # (hf_sim's sign is the opposite of ours); the side always comes from the keypoints
+        v = abs(math.degrees(math.atan2(math.sin(math.radians(v)), math.cos(math.radians(v)))))
+        yaw = v
     if not math.isfinite(yaw):
         return math.nan
     if side == 0:
