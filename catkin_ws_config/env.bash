@@ -13,3 +13,9 @@ export PYOPENGL_PLATFORM="${PYOPENGL_PLATFORM:-$MUJOCO_GL}"
 export HF_MODEL_DIR="${HF_MODEL_DIR:-$HF_ROOT/models}"
 # Keep onnxruntime / torch / OpenBLAS from oversubscribing the robot's cores.
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-2}"
+# catkin_install_python() rewrites node shebangs to /usr/bin/python3 (PYTHON_EXECUTABLE): put the venv's
+# site-packages on PYTHONPATH so nodes started by roslaunch/rosrun/rostest see the pip packages too.
+for _hf_sp in "$HF_ROOT"/.venv/lib/python3*/site-packages; do
+  case ":${PYTHONPATH:-}:" in *":$_hf_sp:"*) ;; *) export PYTHONPATH="$_hf_sp${PYTHONPATH:+:$PYTHONPATH}" ;; esac
+done
+unset _hf_sp
