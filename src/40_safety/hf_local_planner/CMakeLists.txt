@@ -5,16 +5,53 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-find_package(catkin REQUIRED COMPONENTS roscpp geometry_msgs nav_msgs sensor_msgs visualization_msgs tf2_ros tf2_geometry_msgs hf_msgs)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
-catkin_package(INCLUDE_DIRS include LIBRARIES ${PROJECT_NAME}_core CATKIN_DEPENDS roscpp geometry_msgs nav_msgs sensor_msgs visualization_msgs tf2_ros tf2_geometry_msgs hf_msgs)
-include_directories(include ${catkin_INCLUDE_DIRS})
+find_package(catkin REQUIRED COMPONENTS roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs
+  diagnostic_msgs tf2 tf2_ros tf2_geometry_msgs hf_msgs)
+find_package(pybind11 CONFIG REQUIRED)
 
-# ROS-free core library
-add_library(${PROJECT_NAME}_core src/core.cpp)
-target_link_libraries(${PROJECT_NAME}_core)
+catkin_python_setup()
+catkin_package(INCLUDE_DIRS include LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs diagnostic_msgs tf2 tf2_ros
+  tf2_geometry_msgs hf_msgs)
+
+# ROS-free core library (no catkin include dirs on purpose)
+add_library(${PROJECT_NAME}_core src/params.cpp src/distance_grid.cpp src/planner.cpp src/safety_sim.cpp)
+target_include_directories(${PROJECT_NAME}_core PUBLIC include)
+target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
+
+# ROS node (thin wrapper)
+add_executable(local_planner_node src/local_planner_node.cpp)
+target_include_directories(local_planner_node PRIVATE include ${catkin_INCLUDE_DIRS})
+target_link_libraries(local_planner_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(local_planner_node ${catkin_EXPORTED_TARGETS})
+
+# Benchmark / closed-loop safety simulation (ROS-free), used by tests/benchmarks/navigation.sh
+add_executable(navigation_benchmark src/navigation_benchmark.cpp)
+target_link_libraries(navigation_benchmark ${PROJECT_NAME}_core)
+
+# Python module hf_local_planner.planner_core, placed in the devel python package
+pybind11_add_module(planner_core MODULE src/python_module.cpp)
+target_link_libraries(planner_core PRIVATE ${PROJECT_NAME}_core)
+set_target_properties(planner_core PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+
+install(TARGETS ${PROJECT_NAME}_core local_planner_node navigation_benchmark
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS planner_core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS test/test_planner_node.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_${PROJECT_NAME}_core test/test_core.cpp)
-  target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_${PROJECT_NAME}_planner test/test_planner.cpp)
+  target_link_libraries(test_${PROJECT_NAME}_planner ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_${PROJECT_NAME}_scenarios test/test_scenarios.cpp)
+  target_link_libraries(test_${PROJECT_NAME}_scenarios ${PROJECT_NAME}_core)
+  find_package(rostest REQUIRED)
+  add_rostest(test/planner_node.test)
+  add_rostest(test/planner_with_map.test)
 endif()

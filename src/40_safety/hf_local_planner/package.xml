@@ -6,14 +6,21 @@
   <maintainer email="dev@example.com">hf developers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>pybind11-dev</build_depend>
   <depend>roscpp</depend>
+  <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>diagnostic_msgs</depend>
+  <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
   <depend>hf_msgs</depend>
+  <exec_depend>rospy</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>python3-numpy</test_depend>
+  <test_depend>hf_obstacle_map</test_depend>
 </package>

@@ -1,2 +1,0 @@
-#pragma once
-namespace hf_visual_servo { const char* version(); }

@@ -1,0 +1,100 @@
+// Validated parameters of the local planner (ROS-free).
+//
+// One flat key space shared by the ROS node (private parameters) and the Python module (a dict).
+// Unknown keys, wrong types and out-of-range values are errors that name the offending key (and the
+// closest known key for a misspelling).
+#pragma once
+
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace hf_local_planner {
+
+class ParamError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// Velocity / acceleration limits of the base (defaults = hf_bringup/config/robot.yaml).
+struct Limits {
+  double max_v = 1.6;      // m/s forward
+  double min_v = -0.3;     // m/s (reverse, <= 0)
+  double max_omega = 2.0;  // rad/s
+  double max_acc = 1.2;    // m/s^2 (speeding up)
+  double max_dec = 2.0;    // m/s^2 (braking)
+  double max_alpha = 3.0;  // rad/s^2
+};
+
+enum class PlannerMode { SAFER, PASSTHROUGH };
+
+struct PlannerParams {
+  Limits limits;
+  double footprint_radius = 0.30;  // m, circular footprint (robot.yaml)
+  double safety_margin = 0.25;     // m, inflation of the footprint for admissibility
+  double control_period = 0.05;    // s, one planning cycle (20 Hz)
+  double horizon = 1.5;            // s, rollout length
+  double path_step = 0.05;         // m, arc length between checked rollout points
+  int samples_v = 21;              // samples along v in a window
+  int samples_omega = 25;          // samples along omega in a window
+  double focus_fraction = 0.5;     // focused window size / dynamic window size
+  double focus_accept = 0.5;       // widen to the full window when the best focused sample is
+                                   // farther than this (window-normalised) from the desired command
+  double w_velocity = 1.0;         // weight: closeness to the desired command
+  double w_progress = 2.0;         // weight: progress toward the goal (goal mode)
+  double w_clearance = 0.6;        // weight: clearance along the rollout
+  double w_ttc = 0.6;              // weight: time to contact along the rollout
+  double w_smoothness = 0.1;       // weight: change from the current velocity
+  double clearance_cap = 1.0;      // m, clearance beyond this scores the same
+  double stop_distance = 0.10;     // m, e-stop: obstacle this close to the footprint ahead
+  bool estop_braking = true;       // e-stop distance += braking distance at the current speed + one period
+  double estop_half_angle = 1.5708;  // rad, half-angle of the e-stop sector around the motion direction
+  bool emergency_stop = true;        // independent e-stop on/off (ablation only)
+  double obstacle_timeout = 0.5;     // s
+  double odom_timeout = 0.25;        // s
+  double request_timeout = 0.5;      // s
+  double goal_tolerance = 0.10;      // m
+  double yaw_tolerance = 0.10;       // rad (only when the goal has a finite yaw)
+  double goal_k_v = 1.0;             // 1/s, proportional gain distance -> v
+  double goal_k_omega = 2.0;         // 1/s, proportional gain heading error -> omega
+  double goal_max_v = 1.2;           // m/s, speed cap of the goal controller
+  double goal_decel = 1.0;           // m/s^2, v <= sqrt(2 goal_decel (d - tol)) near the goal
+  double grid_resolution = 0.05;     // m, distance-transform cell size
+  double nav_resolution = 0.10;      // m, cell of the navigation function (goal mode)
+  double nav_extent = 4.0;           // m, half-size of the navigation grid
+  double nav_recenter = 1.0;         // m, re-centre the navigation grid after this much motion
+  double nav_buffer = 0.3;           // m, beyond the margin: cells closer than this cost more
+  double nav_near_cost = 3.0;        // extra cost factor at the margin (linear to 0 at nav_buffer)
+  double lookahead = 1.0;            // m, carrot distance along the navigation function path
+  double max_request = 100.0;        // |requested v|,|omega| above this (or non-finite) is rejected
+  double intervention_tol_v = 0.05;      // m/s, output vs nominal difference counted as intervention
+  double intervention_tol_omega = 0.10;  // rad/s
+  bool rotate_in_place = true;       // when nothing is admissible and stopped, rotate toward the request
+  PlannerMode mode = PlannerMode::SAFER;
+
+  double inflated_radius() const { return footprint_radius + safety_margin; }
+};
+
+using ParamValue = std::variant<bool, int, double, std::string>;
+using ParamMap = std::map<std::string, ParamValue>;
+
+// Known keys with their documentation, in a stable order.
+struct ParamInfo {
+  std::string name;
+  std::string type;  // "double", "int", "bool", "string"
+  std::string default_value;
+  std::string doc;
+};
+const std::vector<ParamInfo>& param_infos();
+
+// Merge `values` over the defaults and validate; throws ParamError.
+PlannerParams parse_params(const ParamMap& values, const std::string& where = "");
+// The parameters as a map (for printing / Python).
+ParamMap to_map(const PlannerParams& p);
+// Closest known key by edit distance ("" when nothing is close).
+std::string closest_key(const std::string& key, const std::vector<std::string>& known);
+std::string mode_name(PlannerMode m);
+
+}  // namespace hf_local_planner

@@ -1,0 +1,168 @@
+// SAFER-style dynamic-window local planner with braking-feasibility constraints and an independent
+// emergency stop (ROS-free; used by local_planner_node and by the Python module planner_core).
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hf_local_planner/distance_grid.h"
+#include "hf_local_planner/params.h"
+
+namespace hf_local_planner {
+
+constexpr double kNever = -std::numeric_limits<double>::infinity();  // "no stamp yet"
+
+struct RobotState {
+  double x = 0, y = 0, yaw = 0;  // pose in odom
+  double v = 0, omega = 0;       // measured velocity (base_link)
+  double stamp = kNever;         // s, time of the odometry
+};
+
+struct Request {
+  enum Kind { NONE, VELOCITY, GOAL };
+  Kind kind = NONE;
+  double v = 0, omega = 0;  // VELOCITY: requested (v, omega)
+  double x = 0, y = 0;      // GOAL: position in odom
+  double yaw = std::numeric_limits<double>::quiet_NaN();  // GOAL: optional final yaw (NaN = none)
+  double stamp = kNever;
+  static Request velocity(double v, double omega, double stamp) {
+    Request r;
+    r.kind = VELOCITY;
+    r.v = v;
+    r.omega = omega;
+    r.stamp = stamp;
+    return r;
+  }
+  static Request goal(double x, double y, double stamp, double yaw = std::numeric_limits<double>::quiet_NaN()) {
+    Request r;
+    r.kind = GOAL;
+    r.x = x;
+    r.y = y;
+    r.yaw = yaw;
+    r.stamp = stamp;
+    return r;
+  }
+};
+
+// Same values as hf_msgs/PlannerStatus.mode
+enum StatusMode : uint8_t { MODE_IDLE = 0, MODE_VELOCITY = 1, MODE_GOAL = 2, MODE_PASSTHROUGH = 3 };
+
+struct PlanStatus {
+  uint8_t mode = MODE_IDLE;
+  bool emergency_stop = false;  // the independent e-stop fired this cycle
+  bool intervened = false;      // output differs from the nominal command for safety
+  bool admissible = false;      // the output is an admissible (braking-feasible) trajectory
+  bool fallback = false;        // the full window was searched
+  uint32_t interventions = 0;   // count since start / reset
+  uint32_t sampled = 0, admissible_count = 0;
+  double min_clearance = std::numeric_limits<double>::infinity();  // m, footprint -> nearest point now
+  double cycle_ms = 0;
+  double nominal_v = 0, nominal_omega = 0;  // the command without obstacles (request / goal controller)
+  std::string reason;                        // empty when nominal
+};
+
+struct PlanOutput {
+  double v = 0, omega = 0;
+  PlanStatus status;
+};
+
+struct Rollout {
+  double v, omega;
+  bool admissible;
+  double score;
+  std::vector<Point2> points;
+};
+
+class Planner {
+ public:
+  explicit Planner(const PlannerParams& params = PlannerParams());
+
+  // Obstacle points in odom (z ignored). Non-finite points are dropped (counted). An empty set is
+  // valid (free space). `stamp` is the time of the data.
+  void set_obstacles(const std::vector<Point2>& pts, double stamp);
+  void set_obstacles(const double* xy, size_t n, size_t stride, double stamp);
+  void clear_obstacles();  // back to "no data" (stale)
+
+  // One control cycle at time `now`.
+  PlanOutput plan(const RobotState& state, const Request& request, double now);
+
+  const PlannerParams& params() const { return p_; }
+  uint32_t interventions() const { return interventions_; }
+  size_t dropped_points() const { return dropped_points_; }
+  size_t obstacle_count() const { return obstacles_.size(); }
+  void reset_interventions() { interventions_ = 0; }
+
+  // Keep the rollouts of the last cycle (for rviz); off by default (costs time).
+  void set_record_rollouts(bool on) { record_ = on; }
+  const std::vector<Rollout>& rollouts() const { return rollouts_; }
+  int chosen_rollout() const { return chosen_; }
+
+  // --- building blocks, public for tests ---
+  struct Window {
+    double v_lo, v_hi, w_lo, w_hi;
+  };
+  // Velocities reachable within one control period from (v, omega) under the limits.
+  Window dynamic_window(double v, double omega) const;
+  // Nominal (obstacle-free) desired command for a request, not yet limited to the window.
+  bool desired_command(const RobotState& s, const Request& r, double* v, double* omega, std::string* why) const;
+  // Goal controller toward (tx, ty) with `remaining` metres of path left to the goal.
+  void goal_controller(const RobotState& s, double tx, double ty, double remaining, double* v, double* omega) const;
+  struct Evaluation {
+    bool admissible = false;
+    double contact_arc = 0;      // m, arc length to first contact with the inflated footprint (inf: none)
+    double stop_arc = 0;         // m, arc length needed: one period of ramp + braking at the limits
+    double min_clearance = 0;    // m, min (distance - inflated radius) along the rollout
+    double time_to_contact = 0;  // s (horizon when none)
+    double end_x = 0, end_y = 0, end_yaw = 0, min_goal_dist = 0;
+  };
+  // Evaluate command (v, omega) from state s against the current grid (call prepare_grid first).
+  Evaluation evaluate(const RobotState& s, double v, double omega, const Request* goal,
+                      std::vector<Point2>* points = nullptr) const;
+  void prepare_grid(double cx, double cy);
+  const DistanceGrid& grid() const { return grid_; }
+  // Navigation function toward a goal (Dijkstra over the local grid, obstacles inflated by the
+  // footprint + margin are traversable only at a high penalty; a goal outside the grid is reached
+  // through the grid border). Call prepare_grid first.
+  void build_navigation(double gx, double gy, double cx, double cy);
+  double nav_value(double x, double y) const;        // m of path to the goal (interpolated)
+  void nav_carrot(double x, double y, double lookahead, double* cx, double* cy) const;
+  // Benchmarks: always search the full window as well.
+  void set_force_full_window(bool on) { force_full_ = on; }
+  // Braking distance (arc length) from (v, omega) at the limits, curvature preserved.
+  double braking_arc(double v, double omega) const;
+
+ private:
+  PlanOutput finish(PlanOutput out, const RobotState& s, double now, double t0_ms);
+  void brake(const RobotState& s, double desired_omega, bool allow_rotate, double* v, double* omega) const;
+  bool estop_check(const RobotState& s, double v_out, std::string* why) const;
+
+  PlannerParams p_;
+  std::vector<Point2> obstacles_;
+  double obstacles_stamp_ = kNever;
+  bool have_obstacles_ = false;
+  size_t dropped_points_ = 0;
+  DistanceGrid grid_;
+  double grid_half_ = 0;
+  uint32_t interventions_ = 0;
+  bool record_ = false;
+  std::vector<Rollout> rollouts_;
+  int chosen_ = -1;
+  bool force_full_ = false;
+  // navigation function
+  int nav_n_ = 0;
+  double nav_res_ = 0.1, nav_ox_ = 0, nav_oy_ = 0;
+  bool nav_active_ = false, nav_anchored_ = false;
+  double nav_ax_ = 0, nav_ay_ = 0;
+  DistanceGrid nav_grid_;
+  std::vector<double> nav_h_;
+  double nav_offset_ = 0;
+  std::vector<std::vector<std::pair<int, double>>> nav_buckets_;
+  std::vector<unsigned char> nav_blocked_;
+  std::vector<float> nav_cost_;
+};
+
+double wrap_angle(double a);
+
+}  // namespace hf_local_planner

@@ -1,0 +1,653 @@
+#include "hf_local_planner/planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <queue>
+
+namespace hf_local_planner {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kModelSlack = 0.01;  // m, base ramp vs the rollout model
+
+double clamp(double x, double lo, double hi) { return std::min(std::max(x, lo), hi); }
+
+double toward(double x, double target, double step) {
+  if (x < target) return std::min(x + step, target);
+  return std::max(x - step, target);
+}
+
+std::string fmt(const char* f, double a) {
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), f, a);
+  return buf;
+}
+
+double now_ms() {
+  using namespace std::chrono;
+  return duration<double, std::milli>(steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+double wrap_angle(double a) {
+  if (!std::isfinite(a)) return a;
+  a = std::fmod(a + M_PI, 2.0 * M_PI);
+  if (a < 0) a += 2.0 * M_PI;
+  return a - M_PI;
+}
+
+Planner::Planner(const PlannerParams& params) : p_(params) {
+  nav_res_ = p_.nav_resolution;
+  const double vmax = std::max(p_.limits.max_v, -p_.limits.min_v);
+  const double reach = std::max(vmax * p_.horizon, vmax * p_.control_period + braking_arc(vmax, p_.limits.max_omega));
+  grid_half_ = reach + p_.inflated_radius() + p_.path_step + 2.0 * p_.grid_resolution;
+}
+
+void Planner::set_obstacles(const std::vector<Point2>& pts, double stamp) {
+  obstacles_.clear();
+  obstacles_.reserve(pts.size());
+  dropped_points_ = 0;
+  for (const auto& q : pts) {
+    if (std::isfinite(q.x) && std::isfinite(q.y)) obstacles_.push_back(q);
+    else ++dropped_points_;
+  }
+  obstacles_stamp_ = stamp;
+  have_obstacles_ = std::isfinite(stamp);
+}
+
+void Planner::set_obstacles(const double* xy, size_t n, size_t stride, double stamp) {
+  obstacles_.clear();
+  obstacles_.reserve(n);
+  dropped_points_ = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double x = xy[i * stride], y = xy[i * stride + 1];
+    if (std::isfinite(x) && std::isfinite(y)) obstacles_.push_back({x, y});
+    else ++dropped_points_;
+  }
+  obstacles_stamp_ = stamp;
+  have_obstacles_ = std::isfinite(stamp);
+}
+
+void Planner::clear_obstacles() {
+  obstacles_.clear();
+  have_obstacles_ = false;
+  obstacles_stamp_ = kNever;
+}
+
+Planner::Window Planner::dynamic_window(double v, double omega) const {
+  const Limits& L = p_.limits;
+  const double dt = p_.control_period;
+  Window w;
+  // v: braking (toward zero) at max_dec, speeding up (away from zero) at max_acc; a sign change
+  // first brakes to zero then accelerates for the remaining time.
+  auto reach = [&](double v0, double dir) {  // extreme v reachable in direction dir (+1 / -1)
+    if (v0 * dir >= 0) return v0 + dir * L.max_acc * dt;  // speeding up (or from 0)
+    const double t_stop = std::fabs(v0) / L.max_dec;
+    if (t_stop >= dt) return v0 + dir * L.max_dec * dt;
+    return dir * L.max_acc * (dt - t_stop);
+  };
+  w.v_hi = std::min(reach(v, +1.0), L.max_v);
+  w.v_lo = std::max(reach(v, -1.0), L.min_v);
+  if (w.v_lo > w.v_hi) {  // measured speed beyond the limits: the velocity limit wins
+    const double c = clamp(v, L.min_v, L.max_v);
+    w.v_lo = w.v_hi = c;
+  }
+  w.w_hi = std::min(omega + L.max_alpha * dt, L.max_omega);
+  w.w_lo = std::max(omega - L.max_alpha * dt, -L.max_omega);
+  if (w.w_lo > w.w_hi) {
+    const double c = clamp(omega, -L.max_omega, L.max_omega);
+    w.w_lo = w.w_hi = c;
+  }
+  return w;
+}
+
+double Planner::braking_arc(double v, double omega) const {
+  const double tb = std::max(std::fabs(v) / p_.limits.max_dec, std::fabs(omega) / p_.limits.max_alpha);
+  return 0.5 * std::fabs(v) * tb;
+}
+
+bool Planner::desired_command(const RobotState& s, const Request& r, double* v, double* omega,
+                              std::string* why) const {
+  const Limits& L = p_.limits;
+  if (r.kind == Request::VELOCITY) {
+    if (!std::isfinite(r.v) || !std::isfinite(r.omega) || std::fabs(r.v) > p_.max_request ||
+        std::fabs(r.omega) > p_.max_request) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "rejected velocity request (v=%g, omega=%g): non-finite or above max_request",
+                    r.v, r.omega);
+      *why = buf;
+      return false;
+    }
+    *v = clamp(r.v, L.min_v, L.max_v);
+    *omega = clamp(r.omega, -L.max_omega, L.max_omega);
+    return true;
+  }
+  if (r.kind == Request::GOAL) {
+    if (!std::isfinite(r.x) || !std::isfinite(r.y) || std::fabs(r.x) > 1e6 || std::fabs(r.y) > 1e6 ||
+        std::isinf(r.yaw)) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "rejected goal (x=%g, y=%g, yaw=%g): non-finite or absurd", r.x, r.y, r.yaw);
+      *why = buf;
+      return false;
+    }
+    const double dx = r.x - s.x, dy = r.y - s.y, d = std::hypot(dx, dy);
+    if (d <= p_.goal_tolerance) {
+      *v = 0;
+      const double yaw_err = std::isnan(r.yaw) ? 0.0 : wrap_angle(r.yaw - s.yaw);
+      *omega = std::fabs(yaw_err) > p_.yaw_tolerance ? clamp(p_.goal_k_omega * yaw_err, -L.max_omega, L.max_omega) : 0.0;
+      return true;
+    }
+    goal_controller(s, r.x, r.y, d, v, omega);
+    return true;
+  }
+  *why = "no request";
+  return false;
+}
+
+void Planner::goal_controller(const RobotState& s, double tx, double ty, double remaining, double* v,
+                              double* omega) const {
+  const Limits& L = p_.limits;
+  const double alpha = wrap_angle(std::atan2(ty - s.y, tx - s.x) - s.yaw);
+  const double rem = std::max(0.0, remaining - p_.goal_tolerance);
+  double vd = std::min({p_.goal_k_v * rem, std::sqrt(2.0 * p_.goal_decel * rem), L.max_v, p_.goal_max_v});
+  vd *= std::max(0.0, std::cos(alpha));
+  *v = clamp(vd, 0.0, L.max_v);
+  *omega = clamp(p_.goal_k_omega * alpha, -L.max_omega, L.max_omega);
+}
+
+void Planner::prepare_grid(double cx, double cy) {
+  grid_.build(cx, cy, grid_half_, p_.grid_resolution, obstacles_);
+}
+
+Planner::Evaluation Planner::evaluate(const RobotState& s, double v, double omega, const Request* goal,
+                                      std::vector<Point2>* points) const {
+  Evaluation e;
+  const double R = p_.inflated_radius();
+  const double Rc = R + kModelSlack;  // checked radius (slack for the base's ramp vs the model)
+  const double T1 = p_.control_period;
+  const double D0 = grid_.segment_distance(s.x, s.y, s.x, s.y, Rc + 0.5);
+  // Never plan to get closer than the margin; when already inside it, never closer than now.
+  const double th = std::min(Rc, D0 - 1e-6);
+  e.stop_arc = 0;
+  e.contact_arc = kInf;
+  e.min_clearance = kInf;
+  e.time_to_contact = p_.horizon;
+  const bool want_goal = goal && goal->kind == Request::GOAL;
+  e.min_goal_dist = want_goal ? (nav_active_ ? nav_value(s.x, s.y) : std::hypot(goal->x - s.x, goal->y - s.y)) : 0.0;
+
+  double x = s.x, y = s.y, th_yaw = s.yaw, arc = 0, t = 0;
+  double px = x, py = y, d_prev = grid_.distance(x, y);
+  bool contact = false;
+  if (points) points->push_back({x, y});
+  // Check the arc just travelled from (px, py) to (x, y): a Lipschitz lower bound from the distance
+  // transform first, the exact point-to-chord distance (minus the arc's sagitta) when that is not
+  // conclusive.
+  auto check = [&](double step, double dtheta, double h) {
+    const double dk = grid_.distance(x, y);
+    if (!contact) {
+      double dseg = std::min(dk, d_prev) - 0.5 * step;
+      double dclear = dk;
+      if (dseg < th) {
+        dseg = grid_.segment_distance(px, py, x, y, th + 0.05) - 0.125 * step * std::fabs(dtheta);
+        dclear = dseg;
+      }
+      e.min_clearance = std::min(e.min_clearance, dclear - R);
+      if (dseg < th) {
+        contact = true;
+        e.contact_arc = std::max(0.0, arc - step);
+        e.time_to_contact = std::max(0.0, t - h);
+      }
+    }
+    if (want_goal) e.min_goal_dist = std::min(e.min_goal_dist, nav_active_ ? nav_value(x, y) : std::hypot(goal->x - x, goal->y - y));
+    if (points) points->push_back({x, y});
+    d_prev = dk;
+    px = x;
+    py = y;
+  };
+
+  // Phase 1: linear ramp from the measured velocity to the command over one period.
+  const double v0 = s.v, w0 = s.omega;
+  const double ramp_arc_est = 0.5 * (std::fabs(v0) + std::fabs(v)) * T1;
+  const int n1 = std::max(2, static_cast<int>(std::ceil(ramp_arc_est / p_.path_step)));
+  for (int i = 0; i < n1; ++i) {
+    const double h = T1 / n1;
+    const double fm = (i + 0.5) / n1;
+    const double vm = v0 + (v - v0) * fm, wm = w0 + (omega - w0) * fm;
+    const double dth = wm * h;
+    const double chord = std::fabs(dth) > 1e-9 ? 2.0 * vm / wm * std::sin(0.5 * dth) : vm * h;
+    x += chord * std::cos(th_yaw + 0.5 * dth);
+    y += chord * std::sin(th_yaw + 0.5 * dth);
+    th_yaw += dth;
+    const double step = std::fabs(vm) * h;
+    arc += step;
+    t += h;
+    if (step > 0) check(step, dth, h);
+  }
+  const double ramp_arc = arc;
+  e.stop_arc = ramp_arc + braking_arc(v, omega);
+
+  // Phase 2: constant (v, omega) until the horizon and at least past the stopping point.
+  const double speed = std::fabs(v);
+  if (speed > 1e-9 && !contact) {
+    const double need_arc = std::max(speed * (p_.horizon - T1), e.stop_arc - ramp_arc + p_.path_step);
+    const int n2 = std::max(1, static_cast<int>(std::ceil(need_arc / p_.path_step)));
+    const double h = need_arc / speed / n2;
+    const double dth = omega * h;
+    const double chord = std::fabs(dth) > 1e-9 ? 2.0 * v / omega * std::sin(0.5 * dth) : v * h;
+    const double ch = std::cos(0.5 * dth), sh = std::sin(0.5 * dth);
+    const double cf = std::cos(dth), sf = std::sin(dth);
+    double hx = std::cos(th_yaw), hy = std::sin(th_yaw);
+    const double step = speed * h;
+    for (int i = 0; i < n2; ++i) {
+      // direction of the chord = heading rotated by half the step angle
+      const double mx = hx * ch - hy * sh, my = hx * sh + hy * ch;
+      x += chord * mx;
+      y += chord * my;
+      const double nhx = hx * cf - hy * sf, nhy = hx * sf + hy * cf;
+      hx = nhx;
+      hy = nhy;
+      arc += step;
+      t += h;
+      check(step, dth, h);
+      if (contact) break;  // admissibility is decided; the path beyond contact is fiction
+    }
+    th_yaw = std::atan2(hy, hx);
+  } else if (!contact) {
+    th_yaw += omega * (p_.horizon - T1);
+  }
+  e.end_x = x;
+  e.end_y = y;
+  e.end_yaw = wrap_angle(th_yaw);
+  if (!std::isfinite(e.min_clearance)) e.min_clearance = D0 - R;
+  e.admissible = e.contact_arc >= e.stop_arc;
+  return e;
+}
+
+void Planner::build_navigation(double gx, double gy, double cx, double cy) {
+  // The navigation grid is anchored in odom and re-centred only when the robot has moved
+  // nav_recenter from its centre, so that the navigation function stays consistent while the robot
+  // descends it (a grid moving with the robot makes the path flip between alternatives).
+  const int n = std::max(4, static_cast<int>(std::ceil(2.0 * p_.nav_extent / nav_res_)));
+  if (!nav_anchored_ || std::hypot(cx - nav_ax_, cy - nav_ay_) > p_.nav_recenter) {
+    nav_ax_ = cx;
+    nav_ay_ = cy;
+    nav_anchored_ = true;
+  }
+  nav_n_ = n;
+  nav_ox_ = nav_ax_ - 0.5 * n * nav_res_;
+  nav_oy_ = nav_ay_ - 0.5 * n * nav_res_;
+  nav_grid_.build(nav_ax_, nav_ay_, 0.5 * n * nav_res_, nav_res_, obstacles_, false);
+  // nav_grid_ under-estimates by up to res*sqrt(2); compensate half of it (guidance only)
+  const double comp = 0.7 * nav_res_;
+  const size_t cells = static_cast<size_t>(n) * n;
+  nav_h_.assign(cells, kInf);
+  nav_blocked_.assign(cells, 0);
+  const double R = p_.inflated_radius();
+  nav_cost_.assign(cells, 1.0f);
+  for (int iy = 0; iy < n; ++iy)
+    for (int ix = 0; ix < n; ++ix) {
+      const size_t i = static_cast<size_t>(iy) * n + ix;
+      const double d = nav_grid_.distance(nav_ox_ + (ix + 0.5) * nav_res_, nav_oy_ + (iy + 0.5) * nav_res_) + comp;
+      nav_blocked_[i] = d < R;
+      // blocked cells are traversable only at a high penalty; cells near obstacles cost more so the
+      // path keeps a buffer beyond the margin where there is room
+      nav_cost_[i] = d < R ? 20.0f : static_cast<float>(1.0 + p_.nav_near_cost * std::max(0.0, 1.0 - (d - R) / p_.nav_buffer));
+    }
+  // Seeds: the goal cell, or the border cells when the goal is outside (free ones preferred).
+  std::vector<std::pair<int, double>> seeds;
+  const int gix = static_cast<int>(std::floor((gx - nav_ox_) / nav_res_));
+  const int giy = static_cast<int>(std::floor((gy - nav_oy_) / nav_res_));
+  auto centre_dist = [&](int ix, int iy) {
+    return std::hypot(gx - (nav_ox_ + (ix + 0.5) * nav_res_), gy - (nav_oy_ + (iy + 0.5) * nav_res_));
+  };
+  if (gix >= 0 && giy >= 0 && gix < n && giy < n) {
+    seeds.push_back({giy * n + gix, centre_dist(gix, giy)});
+  } else {
+    for (int pass = 0; pass < 2 && seeds.empty(); ++pass)
+      for (int i = 0; i < n; ++i)
+        for (int side = 0; side < 4; ++side) {
+          const int ix = side == 0 ? 0 : side == 1 ? n - 1 : i;
+          const int iy = side == 2 ? 0 : side == 3 ? n - 1 : i;
+          if (pass == 0 && nav_blocked_[iy * n + ix]) continue;
+          seeds.push_back({iy * n + ix, centre_dist(ix, iy)});
+        }
+  }
+  nav_offset_ = kInf;
+  for (const auto& sd : seeds) nav_offset_ = std::min(nav_offset_, sd.second);
+  // Dial's bucket queue (label-correcting: an improved cell is pushed again), costs relative to
+  // the nearest seed.
+  const double w = 0.02;
+  double spread = 0;
+  for (const auto& sd : seeds) spread = std::max(spread, sd.second - nav_offset_);
+  const double max_edge = 1.41421356 * nav_res_ * (1.0 + std::max(19.0, p_.nav_near_cost));
+  const size_t nb = static_cast<size_t>(std::ceil((spread + max_edge) / w)) + 4;
+  if (nav_buckets_.size() < nb) nav_buckets_.resize(nb);
+  for (auto& bk : nav_buckets_) bk.clear();
+  size_t count = 0;
+  auto push = [&](int idx, double c) {
+    nav_buckets_[static_cast<size_t>(c / w) % nb].push_back({idx, c});
+    ++count;
+  };
+  for (const auto& sd : seeds) {
+    const double c = sd.second - nav_offset_;
+    if (c < nav_h_[sd.first]) {
+      nav_h_[sd.first] = c;
+      push(sd.first, c);
+    }
+  }
+  const int dx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, dy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  const double step[8] = {1, 1, 1, 1, 1.41421356, 1.41421356, 1.41421356, 1.41421356};
+  size_t cur = 0;
+  while (count > 0) {
+    auto& bk = nav_buckets_[cur % nb];
+    if (bk.empty()) {
+      ++cur;
+      continue;
+    }
+    const auto top = bk.back();
+    bk.pop_back();
+    --count;
+    if (top.second > nav_h_[top.first]) continue;  // stale
+    const int ix = top.first % n, iy = top.first / n;
+    for (int k = 0; k < 8; ++k) {
+      const int jx = ix + dx[k], jy = iy + dy[k];
+      if (jx < 0 || jy < 0 || jx >= n || jy >= n) continue;
+      const int j = jy * n + jx;
+      const double c = top.second + step[k] * nav_res_ * nav_cost_[j];
+      if (c < nav_h_[j]) {
+        nav_h_[j] = c;
+        push(j, c);
+      }
+    }
+  }
+}
+
+double Planner::nav_value(double x, double y) const {
+  if (nav_n_ == 0) return 0;
+  const double fx = clamp((x - nav_ox_) / nav_res_ - 0.5, 0.0, nav_n_ - 1.0);
+  const double fy = clamp((y - nav_oy_) / nav_res_ - 0.5, 0.0, nav_n_ - 1.0);
+  const int ix = std::min(static_cast<int>(fx), nav_n_ - 2), iy = std::min(static_cast<int>(fy), nav_n_ - 2);
+  const double ax = fx - ix, ay = fy - iy;
+  auto h = [&](int i, int j) { return nav_h_[static_cast<size_t>(j) * nav_n_ + i]; };
+  return nav_offset_ + (1 - ay) * ((1 - ax) * h(ix, iy) + ax * h(ix + 1, iy)) + ay * ((1 - ax) * h(ix, iy + 1) + ax * h(ix + 1, iy + 1));
+}
+
+void Planner::nav_carrot(double x, double y, double lookahead, double* cx, double* cy) const {
+  int ix = std::min(std::max(static_cast<int>((x - nav_ox_) / nav_res_), 0), nav_n_ - 1);
+  int iy = std::min(std::max(static_cast<int>((y - nav_oy_) / nav_res_), 0), nav_n_ - 1);
+  const int steps = static_cast<int>(std::ceil(lookahead / nav_res_));
+  double travelled = 0;
+  for (int s = 0; s < steps && travelled < lookahead; ++s) {
+    double best = nav_h_[static_cast<size_t>(iy) * nav_n_ + ix];
+    int bx = ix, by = iy;
+    for (int ddy = -1; ddy <= 1; ++ddy)
+      for (int ddx = -1; ddx <= 1; ++ddx) {
+        const int jx = ix + ddx, jy = iy + ddy;
+        if (jx < 0 || jy < 0 || jx >= nav_n_ || jy >= nav_n_) continue;
+        const double hj = nav_h_[static_cast<size_t>(jy) * nav_n_ + jx];
+        if (hj < best) {
+          best = hj;
+          bx = jx;
+          by = jy;
+        }
+      }
+    if (bx == ix && by == iy) break;
+    travelled += nav_res_ * ((bx != ix && by != iy) ? 1.41421356 : 1.0);
+    ix = bx;
+    iy = by;
+  }
+  *cx = nav_ox_ + (ix + 0.5) * nav_res_;
+  *cy = nav_oy_ + (iy + 0.5) * nav_res_;
+}
+
+void Planner::brake(const RobotState& s, double desired_omega, bool allow_rotate, double* v, double* omega) const {
+  const Limits& L = p_.limits;
+  const double dt = p_.control_period;
+  *v = clamp(toward(s.v, 0.0, L.max_dec * dt), L.min_v, L.max_v);
+  if (allow_rotate && p_.rotate_in_place && *v == 0.0)
+    *omega = clamp(toward(s.omega, desired_omega, L.max_alpha * dt), -L.max_omega, L.max_omega);
+  else
+    *omega = clamp(toward(s.omega, 0.0, L.max_alpha * dt), -L.max_omega, L.max_omega);
+}
+
+bool Planner::estop_check(const RobotState& s, double v_out, std::string* why) const {
+  double dir = 0;
+  if (std::fabs(v_out) > 1e-6) dir = v_out > 0 ? 1 : -1;
+  else if (std::fabs(s.v) > 1e-3) dir = s.v > 0 ? 1 : -1;
+  if (dir == 0) return false;  // rotating in place: a circular footprint sweeps nothing new
+  const double hx = dir * std::cos(s.yaw), hy = dir * std::sin(s.yaw);
+  const double cos_half = std::cos(p_.estop_half_angle);
+  const double rf = p_.footprint_radius;
+  const double ring = rf + p_.stop_distance;
+  // (a) any obstacle within stop_distance of the footprint in the sector around the motion direction;
+  // (b) with estop_braking, also any obstacle in the straight corridor of the footprint's width ahead
+  //     closer than stop_distance + one period of travel + the braking distance at the current speed.
+  double ahead = ring;
+  if (p_.estop_braking) {
+    const double speed = std::max(std::fabs(s.v), std::fabs(v_out));
+    ahead += speed * p_.control_period + 0.5 * speed * speed / p_.limits.max_dec;
+  }
+  for (const auto& q : obstacles_) {
+    const double rx = q.x - s.x, ry = q.y - s.y;
+    const double fwd = rx * hx + ry * hy;
+    if (fwd <= 0 || fwd > ahead) continue;
+    const double d2 = rx * rx + ry * ry;
+    const double lat = std::fabs(rx * hy - ry * hx);
+    const bool in_ring = d2 < ring * ring && fwd >= std::sqrt(d2) * cos_half - 1e-12;
+    const bool in_corridor = lat < rf && fwd < ahead;
+    if (in_ring || in_corridor) {
+      *why = fmt("emergency stop: obstacle %.3f m from the footprint in the direction of motion",
+                 std::sqrt(d2) - rf);
+      return true;
+    }
+  }
+  return false;
+}
+
+PlanOutput Planner::finish(PlanOutput out, const RobotState& s, double now, double t0_ms) {
+  (void)s;
+  (void)now;
+  if (out.status.intervened) ++interventions_;
+  out.status.interventions = interventions_;
+  out.status.cycle_ms = now_ms() - t0_ms;
+  return out;
+}
+
+PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
+  const double t0 = now_ms();
+  const Limits& L = p_.limits;
+  PlanOutput out;
+  PlanStatus& st = out.status;
+  rollouts_.clear();
+  chosen_ = -1;
+  st.mode = r.kind == Request::GOAL ? MODE_GOAL : (r.kind == Request::VELOCITY ? MODE_VELOCITY : MODE_IDLE);
+  if (p_.mode == PlannerMode::PASSTHROUGH) st.mode = MODE_PASSTHROUGH;
+
+  // 1. Odometry must be valid and fresh.
+  if (!std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.yaw) || !std::isfinite(s.v) ||
+      !std::isfinite(s.omega)) {
+    st.emergency_stop = true;
+    st.intervened = true;
+    st.reason = "emergency stop: invalid (non-finite) odometry";
+    return finish(out, s, now, t0);
+  }
+  const bool odom_stale = !std::isfinite(now) || !(std::fabs(now - s.stamp) <= p_.odom_timeout);
+  const bool obst_stale = !have_obstacles_ || !std::isfinite(now) || !(std::fabs(now - obstacles_stamp_) <= p_.obstacle_timeout);
+  // Exact clearance now (brute force, cheap for a few thousand points).
+  st.min_clearance = (have_obstacles_ ? DistanceGrid::exact_distance(s.x, s.y, obstacles_) : kInf) - p_.footprint_radius;
+  if (odom_stale || obst_stale) {
+    std::string what = odom_stale ? (std::isfinite(s.stamp) ? fmt("odometry stale (%.3f s old)", now - s.stamp)
+                                                             : std::string("no odometry"))
+                                  : (have_obstacles_ ? fmt("obstacle data stale (%.3f s old)", now - obstacles_stamp_)
+                                                     : std::string("no obstacle data"));
+    st.intervened = true;
+    if (p_.emergency_stop) {
+      st.emergency_stop = true;
+      st.reason = "emergency stop: " + what;
+    } else {
+      brake(s, 0.0, false, &out.v, &out.omega);
+      st.reason = "braking: " + what + " (emergency stop disabled)";
+    }
+    return finish(out, s, now, t0);
+  }
+
+  // 2. The request: fresh and valid, otherwise brake to a stop.
+  double vd = 0, wd = 0;
+  std::string why;
+  bool have_request = false;
+  if (r.kind != Request::NONE && !(std::fabs(now - r.stamp) <= p_.request_timeout)) {
+    why = std::isfinite(r.stamp) ? fmt("request stale (%.3f s old): braking to stop", now - r.stamp)
+                                 : std::string("request without a valid stamp: braking to stop");
+  } else {
+    have_request = desired_command(s, r, &vd, &wd, &why);
+    if (!have_request && r.kind != Request::NONE) why += ": braking to stop";
+  }
+  if (!have_request) {
+    st.mode = p_.mode == PlannerMode::PASSTHROUGH ? MODE_PASSTHROUGH : MODE_IDLE;
+    brake(s, 0.0, false, &out.v, &out.omega);
+    st.nominal_v = out.v;
+    st.nominal_omega = out.omega;
+    st.reason = r.kind == Request::NONE ? "no request: braking to stop" : why;
+    std::string e;
+    if (p_.emergency_stop && estop_check(s, out.v, &e)) {
+      out.v = out.omega = 0;
+      st.emergency_stop = st.intervened = true;
+      st.reason = e;
+    }
+    return finish(out, s, now, t0);
+  }
+
+  // 3. Goal mode with path planning: steer toward a carrot on the navigation function's path.
+  nav_active_ = false;
+  if (p_.mode == PlannerMode::SAFER) {
+    prepare_grid(s.x, s.y);
+    if (r.kind == Request::GOAL && std::hypot(r.x - s.x, r.y - s.y) > p_.goal_tolerance) {
+      build_navigation(r.x, r.y, s.x, s.y);
+      nav_active_ = true;
+      double cx, cy;
+      nav_carrot(s.x, s.y, p_.lookahead, &cx, &cy);
+      const double remaining = nav_value(s.x, s.y);
+      if (std::hypot(cx - s.x, cy - s.y) > 0.5 * p_.nav_resolution)
+        goal_controller(s, cx, cy, std::min(remaining, std::hypot(r.x - s.x, r.y - s.y) + 2.0 * p_.lookahead), &vd, &wd);
+    }
+  }
+
+  // Nominal command: the desired command limited to the dynamic window.
+  const Window W = dynamic_window(s.v, s.omega);
+  const double nv = clamp(vd, W.v_lo, W.v_hi), nw = clamp(wd, W.w_lo, W.w_hi);
+  st.nominal_v = nv;
+  st.nominal_omega = nw;
+
+  if (p_.mode == PlannerMode::PASSTHROUGH) {
+    out.v = nv;
+    out.omega = nw;
+    st.admissible = true;  // not checked: that is the ablation
+    std::string e;
+    if (p_.emergency_stop && estop_check(s, out.v, &e)) {
+      out.v = out.omega = 0;
+      st.emergency_stop = st.intervened = true;
+      st.reason = e;
+    }
+    return finish(out, s, now, t0);
+  }
+
+  // 4. SAFER: focused search around the nominal command, full window as fallback.
+  const double wv = std::max(W.v_hi - W.v_lo, 1e-6), ww = std::max(W.w_hi - W.w_lo, 1e-6);
+  const Request* goal = r.kind == Request::GOAL ? &r : nullptr;
+  const double d_goal0 = goal ? (nav_active_ ? nav_value(s.x, s.y) : std::hypot(goal->x - s.x, goal->y - s.y)) : 0.0;
+  const double prog_scale = std::max(L.max_v, 1e-3) * p_.horizon;
+  double best_score = -kInf, best_v = 0, best_w = 0, best_dev = kInf;
+  bool nominal_ok = false;
+
+  auto consider = [&](double v, double w, bool is_nominal) {
+    std::vector<Point2>* pts = nullptr;
+    if (record_) {
+      rollouts_.push_back({v, w, false, -kInf, {}});
+      pts = &rollouts_.back().points;
+    }
+    const Evaluation e = evaluate(s, v, w, goal, pts);
+    ++st.sampled;
+    if (is_nominal) nominal_ok = e.admissible;
+    if (!e.admissible) return;
+    ++st.admissible_count;
+    const double ev = (v - nv) / wv, ew = (w - nw) / ww;
+    const double dev = std::sqrt(ev * ev + ew * ew);
+    const double sv = (v - s.v) / wv, sw = (w - s.omega) / ww;
+    double score = p_.w_velocity * (1.0 - dev / std::sqrt(2.0));
+    score += p_.w_smoothness * (1.0 - std::sqrt(sv * sv + sw * sw) / std::sqrt(2.0));
+    score += p_.w_clearance * clamp(e.min_clearance, 0.0, p_.clearance_cap) / p_.clearance_cap;
+    score += p_.w_ttc * e.time_to_contact / p_.horizon;
+    if (goal) score += p_.w_progress * (d_goal0 - e.min_goal_dist) / prog_scale;
+    if (record_) {
+      rollouts_.back().admissible = true;
+      rollouts_.back().score = score;
+    }
+    if (score > best_score) {
+      best_score = score;
+      best_v = v;
+      best_w = w;
+      best_dev = dev;
+      if (record_) chosen_ = static_cast<int>(rollouts_.size()) - 1;
+    }
+  };
+  auto sample_box = [&](double vlo, double vhi, double wlo, double whi) {
+    const int nvs = p_.samples_v, nws = p_.samples_omega;
+    for (int i = 0; i < nvs; ++i) {
+      const double v = nvs == 1 ? 0.5 * (vlo + vhi) : vlo + (vhi - vlo) * i / (nvs - 1);
+      for (int j = 0; j < nws; ++j) {
+        const double w = nws == 1 ? 0.5 * (wlo + whi) : wlo + (whi - wlo) * j / (nws - 1);
+        consider(v, w, false);
+      }
+    }
+  };
+
+  consider(nv, nw, true);
+  const double fv = 0.5 * p_.focus_fraction * wv, fw = 0.5 * p_.focus_fraction * ww;
+  double fvlo = nv - fv, fvhi = nv + fv, fwlo = nw - fw, fwhi = nw + fw;
+  // keep the focus box inside the window (shift, not shrink)
+  if (fvlo < W.v_lo) { fvhi += W.v_lo - fvlo; fvlo = W.v_lo; }
+  if (fvhi > W.v_hi) { fvlo -= fvhi - W.v_hi; fvhi = W.v_hi; }
+  if (fwlo < W.w_lo) { fwhi += W.w_lo - fwlo; fwlo = W.w_lo; }
+  if (fwhi > W.w_hi) { fwlo -= fwhi - W.w_hi; fwhi = W.w_hi; }
+  fvlo = std::max(fvlo, W.v_lo);
+  fwlo = std::max(fwlo, W.w_lo);
+  sample_box(fvlo, fvhi, fwlo, fwhi);
+  if (st.admissible_count == 0 || best_dev > p_.focus_accept || force_full_) {
+    st.fallback = true;
+    sample_box(W.v_lo, W.v_hi, W.w_lo, W.w_hi);
+    double bv, bw;
+    brake(s, wd, false, &bv, &bw);
+    consider(bv, bw, false);
+  }
+
+  if (st.admissible_count > 0) {
+    out.v = best_v;
+    out.omega = best_w;
+    st.admissible = true;
+    st.intervened = !nominal_ok || std::fabs(out.v - nv) > p_.intervention_tol_v ||
+                    std::fabs(out.omega - nw) > p_.intervention_tol_omega;
+    if (st.intervened)
+      st.reason = nominal_ok ? "adjusted for clearance" : "requested command not braking-feasible: adjusted";
+  } else {
+    // Nothing admissible: brake at the deceleration limit; rotate in place once stopped (a circular
+    // footprint sweeps no new area while rotating).
+    const bool in_contact = grid_.distance(s.x, s.y) < p_.footprint_radius;
+    brake(s, wd, !in_contact, &out.v, &out.omega);
+    st.admissible = false;
+    st.intervened = true;
+    st.reason = "no admissible trajectory: braking";
+  }
+  if (goal && std::hypot(goal->x - s.x, goal->y - s.y) <= p_.goal_tolerance && !st.intervened) st.reason = "goal reached";
+
+  // 5. Independent emergency stop on the final command.
+  std::string e;
+  if (p_.emergency_stop && estop_check(s, out.v, &e)) {
+    out.v = out.omega = 0;
+    st.emergency_stop = st.intervened = true;
+    st.reason = e;
+  }
+  return finish(out, s, now, t0);
+}
+
+}  // namespace hf_local_planner

@@ -1,0 +1,427 @@
+// Unit tests of the ROS-free planner core: parameters, distance transform, dynamic window,
+// admissibility and braking feasibility, emergency stop, staleness, bad inputs, ablation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "hf_local_planner/distance_grid.h"
+#include "hf_local_planner/params.h"
+#include "hf_local_planner/planner.h"
+
+using namespace hf_local_planner;
+
+namespace {
+
+std::vector<Point2> wall_x(double x, double y0, double y1, double spacing = 0.05) {
+  std::vector<Point2> p;
+  for (double y = y0; y <= y1 + 1e-9; y += spacing) p.push_back({x, y});
+  return p;
+}
+
+RobotState state(double x, double y, double yaw, double v, double w, double stamp) {
+  RobotState s;
+  s.x = x;
+  s.y = y;
+  s.yaw = yaw;
+  s.v = v;
+  s.omega = w;
+  s.stamp = stamp;
+  return s;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- parameters
+TEST(Params, DefaultsAreValidAndMatchRobotYaml) {
+  PlannerParams p = parse_params({});
+  EXPECT_DOUBLE_EQ(p.limits.max_v, 1.6);
+  EXPECT_DOUBLE_EQ(p.limits.min_v, -0.3);
+  EXPECT_DOUBLE_EQ(p.limits.max_omega, 2.0);
+  EXPECT_DOUBLE_EQ(p.limits.max_acc, 1.2);
+  EXPECT_DOUBLE_EQ(p.limits.max_dec, 2.0);
+  EXPECT_DOUBLE_EQ(p.limits.max_alpha, 3.0);
+  EXPECT_DOUBLE_EQ(p.footprint_radius, 0.30);
+  EXPECT_EQ(p.mode, PlannerMode::SAFER);
+}
+
+TEST(Params, UnknownKeyNamesClosest) {
+  try {
+    parse_params({{"safety_margn", 0.3}});
+    FAIL() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_NE(std::string(e.what()).find("safety_margin"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Params, TypeAndRangeErrors) {
+  EXPECT_THROW(parse_params({{"max_v", std::string("fast")}}), ParamError);
+  EXPECT_THROW(parse_params({{"max_v", -1.0}}), ParamError);
+  EXPECT_THROW(parse_params({{"max_v", NAN}}), ParamError);
+  EXPECT_THROW(parse_params({{"samples_v", 2.5}}), ParamError);
+  EXPECT_THROW(parse_params({{"mode", std::string("yolo")}}), ParamError);
+  EXPECT_THROW(parse_params({{"emergency_stop", 1}}), ParamError);
+  EXPECT_THROW(parse_params({{"stop_distance", 0.3}}), ParamError);  // must be < safety_margin
+  EXPECT_NO_THROW(parse_params({{"max_v", 1}}));                      // int accepted for double
+  EXPECT_EQ(parse_params({{"mode", std::string("passthrough")}}).mode, PlannerMode::PASSTHROUGH);
+}
+
+// ---------------------------------------------------------------- distance transform
+TEST(DistanceGrid, ConservativeAndTight) {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  std::vector<Point2> pts;
+  for (int i = 0; i < 400; ++i) pts.push_back({u(rng), u(rng)});
+  DistanceGrid g;
+  const double res = 0.05;
+  g.build(0.2, -0.1, 3.5, res, pts);
+  for (int i = 0; i < 3000; ++i) {
+    const double x = u(rng), y = u(rng);
+    const double exact = DistanceGrid::exact_distance(x, y, pts);
+    const double d = g.distance(x, y);
+    ASSERT_LE(d, exact + 1e-9) << "over-estimate at " << x << "," << y;
+    ASSERT_GE(d, exact - 2.0 * res * std::sqrt(2.0) - 1e-6) << "too loose at " << x << "," << y;
+    const double s = g.segment_distance(x, y, x, y, 10.0);
+    if (std::fabs(x) < 2.5 && std::fabs(y) < 2.5 && exact < 0.7)  // away from the grid border (a bound there)
+      ASSERT_NEAR(s, exact, 1e-9);
+    else
+      ASSERT_LE(s, exact + 1e-9);
+  }
+}
+
+TEST(DistanceGrid, SegmentDistanceExact) {
+  std::vector<Point2> pts = {{1.0, 0.5}, {2.0, -0.3}, {0.0, 2.0}};
+  DistanceGrid g;
+  g.build(0, 0, 3.0, 0.05, pts);
+  EXPECT_NEAR(g.segment_distance(0, 0, 2, 0, 5.0), 0.3, 1e-9);
+  EXPECT_NEAR(g.segment_distance(0, 0, 0.5, 0, 5.0), std::hypot(0.5, 0.5), 1e-9);
+  EXPECT_NEAR(g.segment_distance(0, 0, 0.5, 0, 0.2), 0.2, 1e-12);  // limited
+}
+
+TEST(DistanceGrid, EmptyAndOutside) {
+  DistanceGrid g;
+  g.build(0, 0, 2.0, 0.05, {});
+  EXPECT_GT(g.distance(0, 0), 1.9);
+  // an obstacle outside the grid is still accounted for by the border bound
+  std::vector<Point2> far = {{5.0, 0.0}};
+  g.build(0, 0, 2.0, 0.05, far);
+  EXPECT_LE(g.distance(1.5, 0), DistanceGrid::exact_distance(1.5, 0, far));
+}
+
+// ---------------------------------------------------------------- dynamic window
+TEST(Window, ReachableInOnePeriod) {
+  Planner pl;
+  auto w = pl.dynamic_window(1.0, 0.0);
+  EXPECT_NEAR(w.v_hi, 1.0 + 1.2 * 0.05, 1e-12);
+  EXPECT_NEAR(w.v_lo, 1.0 - 2.0 * 0.05, 1e-12);
+  EXPECT_NEAR(w.w_hi, 3.0 * 0.05, 1e-12);
+  EXPECT_NEAR(w.w_lo, -3.0 * 0.05, 1e-12);
+  w = pl.dynamic_window(1.59, 1.95);  // clipped by the velocity limits
+  EXPECT_NEAR(w.v_hi, 1.6, 1e-12);
+  EXPECT_NEAR(w.w_hi, 2.0, 1e-12);
+  w = pl.dynamic_window(0.05, 0.0);  // brake through zero, then reverse at max_acc
+  EXPECT_NEAR(w.v_lo, -1.2 * (0.05 - 0.05 / 2.0), 1e-12);
+  w = pl.dynamic_window(3.0, 0.0);  // measured above the limit: the limit wins
+  EXPECT_LE(w.v_hi, 1.6);
+}
+
+// ---------------------------------------------------------------- admissibility / braking
+TEST(Admissibility, BrakingFeasibility) {
+  Planner pl;
+  const double R = pl.params().inflated_radius();
+  // wall 2 m ahead: full speed is still admissible
+  pl.set_obstacles(wall_x(2.0, -2, 2), 0.0);
+  pl.prepare_grid(0, 0);
+  RobotState s = state(0, 0, 0, 1.0, 0, 0);
+  auto e = pl.evaluate(s, 1.0, 0.0, nullptr);
+  EXPECT_TRUE(e.admissible);
+  EXPECT_NEAR(e.stop_arc, 0.05 + 0.25, 0.01);  // ramp (1 m/s * 0.05 s) + v^2 / (2 * 2.0)
+  EXPECT_NEAR(e.contact_arc, 2.0 - R - 0.01, 0.06);
+  // wall so close that braking from 1 m/s cannot stop outside the margin
+  pl.set_obstacles(wall_x(R + 0.2, -2, 2), 0.0);
+  pl.prepare_grid(0, 0);
+  e = pl.evaluate(s, 1.0, 0.0, nullptr);
+  EXPECT_FALSE(e.admissible);
+  e = pl.evaluate(s, 0.9, 0.0, nullptr);  // even the hardest braking in one period
+  EXPECT_FALSE(e.admissible);
+  // standing still: rotating in place is always admissible with a circular footprint
+  RobotState st = state(0, 0, 0, 0, 0, 0);
+  e = pl.evaluate(st, 0.0, 0.15, nullptr);
+  EXPECT_TRUE(e.admissible);
+}
+
+TEST(Admissibility, BrakingArcCurvaturePreserved) {
+  Planner pl;
+  EXPECT_NEAR(pl.braking_arc(1.0, 0.0), 0.25, 1e-12);
+  // omega dominates: t_b = 2.0 / 3.0
+  EXPECT_NEAR(pl.braking_arc(0.5, 2.0), 0.5 * 0.5 * (2.0 / 3.0), 1e-12);
+  EXPECT_NEAR(pl.braking_arc(-0.3, 0.0), 0.5 * 0.3 * 0.15, 1e-12);
+}
+
+// Property: every command the planner outputs leaves a braking manoeuvre (one period of ramp, then
+// braking at the limits on the same arc) that stays outside the margin, checked against the exact
+// point distances in random cluttered scenes.
+TEST(Admissibility, ChosenCommandsAreBrakingFeasible) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  PlannerParams p;
+  Planner pl(p);
+  const double R = p.inflated_radius();
+  int checked = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    std::vector<Point2> pts;
+    for (int k = 0; k < 6; ++k) {  // random pillars (as rings of points)
+      const double cx = 0.8 + 3.0 * u(rng), cy = -1.5 + 3.0 * u(rng), r = 0.1 + 0.3 * u(rng);
+      for (int i = 0; i < 40; ++i) pts.push_back({cx + r * std::cos(i * 0.157), cy + r * std::sin(i * 0.157)});
+    }
+    pl.set_obstacles(pts, 0.0);
+    RobotState s = state(0, 0, -0.5 + u(rng), 1.5 * u(rng), -1.0 + 2.0 * u(rng), 0.0);
+    if (DistanceGrid::exact_distance(0, 0, pts) < R + 0.05) continue;
+    const Request r = (trial % 2) ? Request::velocity(1.6, -0.5 + u(rng), 0.0) : Request::goal(5.0, 0.0, 0.0);
+    const PlanOutput o = pl.plan(s, r, 0.0);
+    if (!o.status.admissible) continue;
+    ++checked;
+    // integrate: linear ramp over one period, then curvature-preserving braking at the limits
+    double x = 0, y = 0, th = s.yaw, t = 0;
+    const double dt = 0.001;
+    for (; t < p.control_period; t += dt) {
+      const double f = (t + 0.5 * dt) / p.control_period;
+      const double v = s.v + (o.v - s.v) * f, w = s.omega + (o.omega - s.omega) * f;
+      x += v * dt * std::cos(th + 0.5 * w * dt);
+      y += v * dt * std::sin(th + 0.5 * w * dt);
+      th += w * dt;
+      ASSERT_GE(DistanceGrid::exact_distance(x, y, pts), R - 1e-3) << "trial " << trial;
+    }
+    const double tb = std::max(std::fabs(o.v) / p.limits.max_dec, std::fabs(o.omega) / p.limits.max_alpha);
+    for (double tt = 0; tt < tb; tt += dt) {
+      const double f = 1.0 - (tt + 0.5 * dt) / tb;
+      const double v = o.v * f, w = o.omega * f;
+      x += v * dt * std::cos(th + 0.5 * w * dt);
+      y += v * dt * std::sin(th + 0.5 * w * dt);
+      th += w * dt;
+      ASSERT_GE(DistanceGrid::exact_distance(x, y, pts), R - 1e-3) << "trial " << trial << " braking";
+    }
+  }
+  EXPECT_GT(checked, 50);
+}
+
+TEST(Admissibility, NothingAdmissibleBrakesAtTheLimit) {
+  Planner pl;
+  const double R = pl.params().inflated_radius();
+  // braking from 1.1 m/s needs ~0.36 m beyond the margin; the braking-aware e-stop reaches 0.82 m
+  pl.set_obstacles(wall_x(0.87, -2, 2), 0.0);
+  (void)R;
+  const PlanOutput o = pl.plan(state(0, 0, 0, 1.2, 0.5, 0.0), Request::velocity(1.2, 0.5, 0.0), 0.0);
+  EXPECT_FALSE(o.status.admissible);
+  EXPECT_TRUE(o.status.intervened);
+  EXPECT_FALSE(o.status.emergency_stop);
+  EXPECT_NEAR(o.v, 1.2 - 2.0 * 0.05, 1e-9);
+  EXPECT_NEAR(o.omega, 0.5 - 3.0 * 0.05, 1e-9);
+  EXPECT_NE(o.status.reason.find("no admissible"), std::string::npos);
+}
+
+TEST(Admissibility, RotatesInPlaceWhenStoppedAndBlocked) {
+  Planner pl;
+  const double R = pl.params().inflated_radius();
+  pl.set_obstacles(wall_x(R - 0.05, -2, 2), 0.0);  // already inside the margin, standing
+  const PlanOutput o = pl.plan(state(0, 0, 0, 0, 0, 0.0), Request::velocity(0.5, 1.0, 0.0), 0.0);
+  EXPECT_NEAR(o.v, 0.0, 1e-9);
+  EXPECT_GT(o.omega, 0.1);  // turning toward the request within the window (<= 0.15)
+  EXPECT_LE(o.omega, 3.0 * 0.05 + 1e-9);
+}
+
+TEST(Admissibility, FreeSpaceFollowsTheRequest) {
+  Planner pl;
+  pl.set_obstacles({}, 0.0);
+  const PlanOutput o = pl.plan(state(0, 0, 0, 1.0, 0.1, 0.0), Request::velocity(1.0, 0.1, 0.0), 0.0);
+  EXPECT_NEAR(o.v, 1.0, 1e-9);
+  EXPECT_NEAR(o.omega, 0.1, 1e-9);
+  EXPECT_FALSE(o.status.intervened);
+  EXPECT_GE(o.status.sampled, 500u);
+  EXPECT_TRUE(o.status.reason.empty()) << o.status.reason;
+}
+
+TEST(Admissibility, InterventionsCounted) {
+  Planner pl;
+  const double R = pl.params().inflated_radius();
+  pl.set_obstacles(wall_x(R + 0.3, -2, 2), 0.0);
+  for (int i = 0; i < 5; ++i) pl.plan(state(0, 0, 0, 1.0, 0, 0.0), Request::velocity(1.0, 0.0, 0.0), 0.0);
+  EXPECT_EQ(pl.interventions(), 5u);
+  pl.set_obstacles({}, 0.0);
+  pl.plan(state(0, 0, 0, 1.0, 0, 0.0), Request::velocity(1.0, 0.0, 0.0), 0.0);
+  EXPECT_EQ(pl.interventions(), 5u);
+}
+
+// ---------------------------------------------------------------- goal mode
+TEST(Goal, DrivesTowardAndStopsAtGoal) {
+  Planner pl;
+  pl.set_obstacles({}, 0.0);
+  PlanOutput o = pl.plan(state(0, 0, 0, 0.5, 0, 0.0), Request::goal(3.0, 0.0, 0.0), 0.0);
+  EXPECT_GT(o.v, 0.5);
+  EXPECT_EQ(o.status.mode, MODE_GOAL);
+  o = pl.plan(state(3.0, 0.02, 0, 0.05, 0, 0.0), Request::goal(3.0, 0.0, 0.0), 0.0);
+  EXPECT_NEAR(o.v, 0.0, 1e-9);  // within goal_tolerance: brake
+  // goal behind: turn first
+  o = pl.plan(state(0, 0, 0, 0.0, 0, 0.0), Request::goal(-3.0, 0.1, 0.0), 0.0);
+  EXPECT_NEAR(o.v, 0.0, 0.02);
+  EXPECT_GT(std::fabs(o.omega), 0.1);
+}
+
+// ---------------------------------------------------------------- emergency stop
+TEST(EStop, ObstacleAheadZeroesCommand) {
+  Planner pl;
+  pl.set_obstacles({{0.3 + 0.05, 0.0}}, 0.0);
+  const PlanOutput o = pl.plan(state(0, 0, 0, 0.5, 0, 0.0), Request::velocity(0.5, 0.0, 0.0), 0.0);
+  EXPECT_TRUE(o.status.emergency_stop);
+  EXPECT_TRUE(o.status.intervened);
+  EXPECT_EQ(o.v, 0.0);
+  EXPECT_EQ(o.omega, 0.0);
+  EXPECT_NE(o.status.reason.find("emergency stop"), std::string::npos);
+}
+
+TEST(EStop, NotBehindNorWhileRotating) {
+  PlannerParams p;
+  p.mode = PlannerMode::PASSTHROUGH;  // the e-stop alone (the planner would also act)
+  Planner pl(p);
+  pl.set_obstacles({{-0.35, 0.0}}, 0.0);  // behind while driving forward
+  PlanOutput o = pl.plan(state(0, 0, 0, 0.5, 0, 0.0), Request::velocity(0.5, 0.0, 0.0), 0.0);
+  EXPECT_FALSE(o.status.emergency_stop);
+  EXPECT_GT(o.v, 0.4);
+  pl.set_obstacles({{0.35, 0.0}}, 0.0);  // in front while rotating in place
+  o = pl.plan(state(0, 0, 0, 0.0, 0.5, 0.0), Request::velocity(0.0, 0.5, 0.0), 0.0);
+  EXPECT_FALSE(o.status.emergency_stop);
+  EXPECT_GT(o.omega, 0.4);
+  pl.set_obstacles({{-0.35, 0.0}}, 0.0);  // behind while reversing
+  o = pl.plan(state(0, 0, 0, -0.2, 0, 0.0), Request::velocity(-0.2, 0.0, 0.0), 0.0);
+  EXPECT_TRUE(o.status.emergency_stop);
+}
+
+TEST(EStop, BrakingAwareCorridor) {
+  PlannerParams p;
+  p.mode = PlannerMode::PASSTHROUGH;
+  Planner pl(p);
+  // 0.4 m ahead of the footprint at 1.2 m/s: braking needs 0.36 m + 0.06 m of travel
+  pl.set_obstacles({{0.3 + 0.4, 0.0}}, 0.0);
+  PlanOutput o = pl.plan(state(0, 0, 0, 1.2, 0, 0.0), Request::velocity(1.2, 0.0, 0.0), 0.0);
+  EXPECT_TRUE(o.status.emergency_stop);
+  p.estop_braking = false;
+  Planner plain(p);
+  plain.set_obstacles({{0.3 + 0.4, 0.0}}, 0.0);
+  o = plain.plan(state(0, 0, 0, 1.2, 0, 0.0), Request::velocity(1.2, 0.0, 0.0), 0.0);
+  EXPECT_FALSE(o.status.emergency_stop);
+}
+
+TEST(EStop, CanBeDisabledForAblation) {
+  PlannerParams p;
+  p.mode = PlannerMode::PASSTHROUGH;
+  p.emergency_stop = false;
+  Planner pl(p);
+  pl.set_obstacles({{0.35, 0.0}}, 0.0);
+  const PlanOutput o = pl.plan(state(0, 0, 0, 0.5, 0, 0.0), Request::velocity(0.5, 0.0, 0.0), 0.0);
+  EXPECT_FALSE(o.status.emergency_stop);
+  EXPECT_NEAR(o.v, 0.5, 1e-9);
+}
+
+// ---------------------------------------------------------------- staleness
+TEST(Staleness, ObstaclesOdomAndRequest) {
+  Planner pl;
+  const Request req = Request::velocity(1.0, 0.0, 10.0);
+  // never received obstacles
+  PlanOutput o = pl.plan(state(0, 0, 0, 1.0, 0, 10.0), req, 10.0);
+  EXPECT_TRUE(o.status.emergency_stop);
+  EXPECT_EQ(o.v, 0.0);
+  EXPECT_NE(o.status.reason.find("no obstacle data"), std::string::npos) << o.status.reason;
+  // stale obstacles
+  pl.set_obstacles({}, 9.0);
+  o = pl.plan(state(0, 0, 0, 1.0, 0, 10.0), req, 10.0);
+  EXPECT_TRUE(o.status.emergency_stop);
+  EXPECT_NE(o.status.reason.find("obstacle data stale"), std::string::npos) << o.status.reason;
+  // fresh obstacles, stale odometry
+  pl.set_obstacles({}, 10.0);
+  o = pl.plan(state(0, 0, 0, 1.0, 0, 9.5), req, 10.0);
+  EXPECT_TRUE(o.status.emergency_stop);
+  EXPECT_NE(o.status.reason.find("odometry stale"), std::string::npos) << o.status.reason;
+  // all fresh
+  o = pl.plan(state(0, 0, 0, 1.0, 0, 10.0), req, 10.0);
+  EXPECT_FALSE(o.status.emergency_stop);
+  EXPECT_NEAR(o.v, 1.0, 1e-9);
+  // stale request: brake to a stop at the deceleration limit (not an e-stop)
+  o = pl.plan(state(0, 0, 0, 1.0, 0, 11.0), Request::velocity(1.0, 0.0, 10.0), 11.0);
+  pl.set_obstacles({}, 11.0);
+  o = pl.plan(state(0, 0, 0, 1.0, 0, 11.0), Request::velocity(1.0, 0.0, 10.0), 11.0);
+  EXPECT_FALSE(o.status.emergency_stop);
+  EXPECT_NEAR(o.v, 1.0 - 2.0 * 0.05, 1e-9);
+  EXPECT_NE(o.status.reason.find("stale"), std::string::npos);
+  // no request at all
+  o = pl.plan(state(0, 0, 0, 0.05, 0, 11.0), Request(), 11.0);
+  EXPECT_EQ(o.status.mode, MODE_IDLE);
+  EXPECT_NEAR(o.v, 0.0, 1e-9);
+}
+
+TEST(Staleness, WithoutEStopBrakes) {
+  PlannerParams p;
+  p.emergency_stop = false;
+  Planner pl(p);
+  const PlanOutput o = pl.plan(state(0, 0, 0, 1.0, 0, 10.0), Request::velocity(1.0, 0.0, 10.0), 10.0);
+  EXPECT_FALSE(o.status.emergency_stop);
+  EXPECT_NEAR(o.v, 0.9, 1e-9);
+}
+
+// ---------------------------------------------------------------- bad inputs
+TEST(BadInput, NanAndHugeRequests) {
+  Planner pl;
+  pl.set_obstacles({}, 0.0);
+  const RobotState s = state(0, 0, 0, 1.0, 0, 0.0);
+  for (double bad : {double(NAN), double(INFINITY), -double(INFINITY), 1e9}) {
+    PlanOutput o = pl.plan(s, Request::velocity(bad, 0.0, 0.0), 0.0);
+    EXPECT_NEAR(o.v, 0.9, 1e-9) << bad;  // braking
+    EXPECT_NE(o.status.reason.find("rejected"), std::string::npos) << o.status.reason;
+    o = pl.plan(s, Request::velocity(0.5, bad, 0.0), 0.0);
+    EXPECT_NEAR(o.v, 0.9, 1e-9);
+  }
+  // above the limits but finite: clamped (never above the limits)
+  PlanOutput o = pl.plan(state(0, 0, 0, 1.6, 2.0, 0.0), Request::velocity(50.0, 50.0, 0.0), 0.0);
+  EXPECT_LE(o.v, 1.6);
+  EXPECT_LE(o.omega, 2.0);
+  o = pl.plan(state(0, 0, 0, -0.3, 0, 0.0), Request::velocity(-50.0, 0.0, 0.0), 0.0);
+  EXPECT_GE(o.v, -0.3);
+}
+
+TEST(BadInput, NanGoalOdometryAndPoints) {
+  Planner pl;
+  pl.set_obstacles({{NAN, 1.0}, {2.0, INFINITY}, {3.0, 0.0}}, 0.0);
+  EXPECT_EQ(pl.dropped_points(), 2u);
+  EXPECT_EQ(pl.obstacle_count(), 1u);
+  PlanOutput o = pl.plan(state(0, 0, 0, 1.0, 0, 0.0), Request::goal(NAN, 0.0, 0.0), 0.0);
+  EXPECT_NEAR(o.v, 0.9, 1e-9);
+  EXPECT_NE(o.status.reason.find("rejected goal"), std::string::npos);
+  o = pl.plan(state(0, 0, 0, 1.0, 0, 0.0), Request::goal(1e12, 0.0, 0.0), 0.0);
+  EXPECT_NE(o.status.reason.find("rejected goal"), std::string::npos);
+  o = pl.plan(state(0, 0, 0, 1.0, 0, 0.0), Request::goal(1.0, 0.0, 0.0, INFINITY), 0.0);
+  EXPECT_NE(o.status.reason.find("rejected goal"), std::string::npos);
+  o = pl.plan(state(NAN, 0, 0, 1.0, 0, 0.0), Request::velocity(1.0, 0.0, 0.0), 0.0);
+  EXPECT_TRUE(o.status.emergency_stop);
+  EXPECT_EQ(o.v, 0.0);
+  o = pl.plan(state(0, 0, 0, NAN, 0, 0.0), Request::velocity(1.0, 0.0, 0.0), 0.0);
+  EXPECT_TRUE(o.status.emergency_stop);
+  o = pl.plan(state(0, 0, 0, 1.0, 0, 0.0), Request::velocity(1.0, 0.0, 0.0), NAN);
+  EXPECT_TRUE(o.status.emergency_stop);
+}
+
+// ---------------------------------------------------------------- ablation
+TEST(Passthrough, ClampsToWindowWithoutPlanning) {
+  PlannerParams p;
+  p.mode = PlannerMode::PASSTHROUGH;
+  Planner pl(p);
+  pl.set_obstacles(wall_x(1.5, -2, 2), 0.0);  // the safer planner would slow down here
+  PlanOutput o = pl.plan(state(0, 0, 0, 1.0, 0, 0.0), Request::velocity(1.6, 1.0, 0.0), 0.0);
+  EXPECT_EQ(o.status.mode, MODE_PASSTHROUGH);
+  EXPECT_NEAR(o.v, 1.0 + 1.2 * 0.05, 1e-9);
+  EXPECT_NEAR(o.omega, 3.0 * 0.05, 1e-9);
+  EXPECT_FALSE(o.status.intervened);
+  Planner safer;
+  safer.set_obstacles(wall_x(0.85, -2, 2), 0.0);
+  o = safer.plan(state(0, 0, 0, 1.0, 0, 0.0), Request::velocity(1.6, 0.0, 0.0), 0.0);
+  EXPECT_LT(o.v, 1.0);
+}

@@ -1,0 +1,48 @@
+# local_planner_node (hf_local_planner): SAFER-style dynamic-window planner + independent e-stop.
+# Every key is validated (a misspelled key is fatal and names the closest one); see
+# docs/hf_local_planner.md. The limits (max_v, min_v, max_omega, max_acc, max_dec, max_alpha) and the
+# footprint come from robot.yaml, which the launch snippet loads into the node's namespace first
+# (giving them here as well is an error: one source of truth).
+mode: safer                   # safer | passthrough (ablation "w/o path planning")
+emergency_stop: true          # independent e-stop (obstacle ahead inside stop distance, stale data)
+estop_braking: true           # e-stop distance += braking distance at the current speed + one period
+stop_distance: 0.10           # m from the footprint
+estop_half_angle: 1.5708      # rad around the direction of motion
+safety_margin: 0.25           # m, footprint inflation no admissible trajectory (incl. braking) enters
+control_period: 0.05          # s (20 Hz)
+horizon: 1.5                  # s rollout
+path_step: 0.05               # m between checked rollout points
+samples_v: 21                 # per window (focused and, as fallback, full): 21 x 25 = 525 rollouts
+samples_omega: 25
+focus_fraction: 0.5
+focus_accept: 0.5
+w_velocity: 1.0
+w_progress: 2.0
+w_clearance: 0.6
+w_ttc: 0.6
+w_smoothness: 0.1
+clearance_cap: 1.0            # m
+obstacle_timeout: 0.5         # s
+odom_timeout: 0.25            # s
+request_timeout: 0.5          # s
+goal_tolerance: 0.10          # m
+yaw_tolerance: 0.10           # rad
+goal_k_v: 1.0
+goal_k_omega: 2.0
+goal_max_v: 1.2               # m/s
+goal_decel: 1.0               # m/s^2
+grid_resolution: 0.05         # m
+nav_resolution: 0.10          # m
+nav_extent: 4.0               # m
+nav_recenter: 1.0             # m
+nav_buffer: 0.3               # m
+nav_near_cost: 3.0
+lookahead: 1.0                # m
+max_request: 100.0
+intervention_tol_v: 0.05      # m/s
+intervention_tol_omega: 0.10  # rad/s
+rotate_in_place: true
+# node-only
+tf_timeout: 0.0               # s (0: use what tf has now; never blocks the control loop)
+max_marker_rollouts: 60
+diagnostics_period: 1.0       # s
