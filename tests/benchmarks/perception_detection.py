@@ -50,7 +50,7 @@ def pr_at(scored, n_targets, thr):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    ap.add_argument('--sizes', default='320,384,416,480,640')
+    ap.add_argument('--sizes', default='320,448,640,960')
     args = ap.parse_args()
     imgs = sorted(glob.glob(os.path.join(SEQ, 'img1_first100', '*.jpg')))
     gt_path = os.path.join(SEQ, 'gt', 'gt.txt')

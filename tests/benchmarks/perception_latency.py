@@ -38,29 +38,37 @@ def main():
     frame = make_frame()
     print('perception_latency: 640x480 frame with 2 people, %d threads, %d cores, load average %s'
           % (args.threads, os.cpu_count(), ' '.join('%.2f' % v for v in os.getloadavg())))
-    print('%-6s %-34s %-60s' % ('input', 'detection+pose ms (fps)', 'full path ms (fps): detect / face det / face emb / torso emb'))
+    print('per input size: detection+pose path | full path (2 faces + 2 torsos); wall-clock median and best of '
+          'n frames (best ~ the machine without the other processes), process CPU time per frame; '
+          'stages: detect / face det / face emb / torso emb (ms, best)')
     for size in [int(s) for s in args.sizes.split(',')]:
         pipe = PerceptionPipeline({'pose_input_size': size, 'threads': args.threads})
         for _ in range(3):
             pipe.process(frame, compute_embeddings=True)
-        det = []
+        det, det_cpu = [], []
         for _ in range(args.n):
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             pipe.process(frame, compute_embeddings=False)
             det.append(time.perf_counter() - t)
-        full, stages, nper, nface = [], [], [], []
+            det_cpu.append(time.process_time() - c)
+        full, full_cpu, stages, nper, nface = [], [], [], [], []
         for _ in range(args.n):
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             f = pipe.process(frame, compute_embeddings=True)
             full.append(time.perf_counter() - t)
+            full_cpu.append(time.process_time() - c)
             tm = pipe.timings
             stages.append([tm.get(k, 0.0) for k in ('detect', 'face_detect', 'face_embed', 'torso_embed')])
             nper.append(len(f.persons))
             nface.append(sum(p.face_embedding is not None for p in f.persons))
         d, fu = float(np.median(det)), float(np.median(full))
-        st = np.median(np.array(stages), axis=0) * 1000
-        print('%-6d %6.1f ms (%5.1f fps)                %6.1f ms (%5.1f fps): %.1f / %.1f / %.1f / %.1f   '
-              '[persons %d, faces %d]' % (size, d * 1000, 1 / d, fu * 1000, 1 / fu, *st, min(nper), min(nface)))
+        st = np.min(np.array(stages), axis=0) * 1000
+        print('%-6d median %6.1f ms (%5.1f fps), best %5.1f ms (%5.1f fps), cpu %5.1f ms | full: median %6.1f ms '
+              '(%5.1f fps), best %6.1f ms (%5.1f fps), cpu %5.1f ms; best stages %.1f / %.1f / %.1f / %.1f '
+              '[persons %d, faces %d]'
+              % (size, d * 1000, 1 / d, min(det) * 1000, 1 / min(det), np.median(det_cpu) * 1000,
+                 fu * 1000, 1 / fu, min(full) * 1000, 1 / min(full), np.median(full_cpu) * 1000, *st, min(nper),
+                 min(nface)))
     print('perception_latency: load average after %s' % ' '.join('%.2f' % v for v in os.getloadavg()))
     return 0
 

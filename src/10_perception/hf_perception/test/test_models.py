@@ -36,6 +36,9 @@ def test_corrupt_model_is_a_clear_error(tmp_path, model_dir):
         PoseDetector(str(tmp_path))
     (tmp_path / 'dlib_face_recognition_resnet_model_v1.dat').write_bytes(b'garbage')
     with pytest.raises(ModelError, match='corrupt'):
+        FaceEmbedder(str(tmp_path), backend='dlib')
+    (tmp_path / 'dlib_face_resnet_v1.onnx').write_bytes(b'garbage')
+    with pytest.raises(ModelError, match='corrupt'):
         FaceEmbedder(str(tmp_path))
 
 
@@ -73,6 +76,26 @@ def test_face_detector_and_embedder(model_dir, astronaut, grace_hopper):
     from hf_perception.pipeline import FACE_THRESHOLD
     assert float(embs[0] @ embs[1]) > FACE_THRESHOLD        # same face, mirrored
     assert float(embs[0] @ embs[2]) < FACE_THRESHOLD        # two different people
+
+
+def test_onnx_face_network_equals_dlib(model_dir, astronaut, grace_hopper):
+    """The converted network (dlib_convert) gives dlib's own descriptors on real faces."""
+    from hf_perception.face import FaceDetector, FaceEmbedder
+    fd = FaceDetector(model_dir)
+    onnx_e, dlib_e = FaceEmbedder(model_dir, 'onnx'), FaceEmbedder(model_dir, 'dlib')
+    for img in (astronaut, grace_hopper):
+        box = fd.detect(img)[0][0]
+        rgb = np.ascontiguousarray(img[..., ::-1])
+        a, b = onnx_e.embed(rgb, [box])[0], dlib_e.embed(rgb, [box])[0]
+        assert float(a @ b) > 0.99999 and np.abs(a - b).max() < 1e-4
+
+
+def test_dlib_parser_layout(model_dir):
+    from hf_perception import dlib_convert
+    convs, affines, fc, pools = dlib_convert.parse(os.path.join(model_dir, 'dlib_face_recognition_resnet_model_v1.dat'))
+    assert convs[0]['w'].shape == (32, 3, 7, 7) and convs[0]['stride'] == (2, 2)
+    assert [c['w'].shape[0] for c in convs[1::2]] == [32] * 3 + [64] * 4 + [128] * 3 + [256] * 3 + [256]
+    assert sum(c['stride'] == (2, 2) for c in convs[1:]) == 4 and fc.shape == (256, 128)
 
 
 def test_torso_embedder_shapes_and_similarity(model_dir, astronaut, grace_hopper):

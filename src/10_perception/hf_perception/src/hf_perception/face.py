@@ -17,6 +17,7 @@ from hf_perception.models import ModelError, model_path, onnx_session
 FACE_DET_FILE = 'retinaface_mobilenet025.onnx'
 FACE_REC_FILE = 'dlib_face_recognition_resnet_model_v1.dat'
 FACE_SHAPE_FILE = 'shape_predictor_5_face_landmarks.dat'
+FACE_ONNX_FILE = 'dlib_face_resnet_v1.onnx'
 FACE_MODEL_ID = 'dlib_resnet_v1'
 
 _STRIDES = (8, 16, 32)
@@ -97,19 +98,26 @@ class FaceDetector:
 
 class FaceEmbedder:
     """dlib ResNet face descriptor (128-d), L2-normalised float32. Landmarks from dlib's 5-point model
-    inside the detected face box; the chip is aligned by dlib."""
+    inside the detected face box; the 150x150 chip is aligned by dlib (get_face_chips, padding 0.25, as
+    compute_face_descriptor does). backend 'onnx' runs the converted network (dlib_convert) with
+    onnxruntime, 'dlib' dlib's own implementation; both give the same embedding."""
     model_id = FACE_MODEL_ID
     dim = 128
 
-    def __init__(self, model_dir: str = ''):
+    def __init__(self, model_dir: str = '', backend: str = 'onnx', threads: int = 2):
+        if backend not in ('onnx', 'dlib'):
+            raise ModelError("face embedder backend must be 'onnx' or 'dlib', got %r" % backend)
+        self.backend = backend
+        self._session = onnx_session(model_path(FACE_ONNX_FILE, model_dir), threads) if backend == 'onnx' else None
         try:
             import dlib
         except ImportError as err:
             raise ModelError("the face embedder needs dlib (pip package 'dlib-bin'): %s" % err)
-        rec, shape = model_path(FACE_REC_FILE, model_dir), model_path(FACE_SHAPE_FILE, model_dir)
+        shape = model_path(FACE_SHAPE_FILE, model_dir)
+        rec = model_path(FACE_REC_FILE, model_dir) if backend == 'dlib' else None
         try:
             self._shape = dlib.shape_predictor(shape)
-            self._rec = dlib.face_recognition_model_v1(rec)
+            self._rec = dlib.face_recognition_model_v1(rec) if rec else None
         except RuntimeError as err:
             raise ModelError('cannot load the dlib models %s / %s (corrupt? re-run prepare_models --force): '
                              '%s' % (rec, shape, err))
@@ -125,7 +133,12 @@ class FaceEmbedder:
             rect = dlib.rectangle(int(round(b[0])), int(round(b[1])), int(round(b[0] + b[2])),
                                   int(round(b[1] + b[3])))
             shapes.append(self._shape(rgb, rect))
-        descs = self._rec.compute_face_descriptor(rgb, shapes)
+        if self._session is not None:
+            from hf_perception.dlib_convert import preprocess
+            chips = dlib.get_face_chips(rgb, shapes, size=150, padding=0.25)
+            descs = self._session.run(None, {'chips': preprocess(np.stack(chips))})[0]
+        else:
+            descs = self._rec.compute_face_descriptor(rgb, shapes)
         out = []
         for d in descs:
             v = np.asarray(d, np.float32)

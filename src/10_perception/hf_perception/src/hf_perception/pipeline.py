@@ -59,6 +59,8 @@ SCHEMA = {
                            non_negative),
     'use_face': Param(True, bool, 'compute face embeddings'),
     'use_torso': Param(True, bool, 'compute torso embeddings'),
+    'face_backend': Param('onnx', str, "face ResNet runtime: 'onnx' (converted, fast) or 'dlib'",
+                          one_of('onnx', 'dlib')),
     'torso_cnn_weight': Param(0.5, float, 'weight of the CNN part of hf_torso_v1 (colour: sqrt(1-w^2))',
                               unit_interval),
     'depth_inner_fraction': Param(0.5, float, 'central fraction of the torso box used for the median depth',
@@ -84,7 +86,7 @@ class PerceptionPipeline:
                                      c['nms_iou'], c['max_persons'], c['threads'])
         self.face_detector = FaceDetector(c['model_dir'], c['face_score_threshold'], 0.4,
                                           c['face_crop_size'], c['threads']) if c['use_face'] else None
-        self.face_embedder = FaceEmbedder(c['model_dir']) if c['use_face'] else None
+        self.face_embedder = FaceEmbedder(c['model_dir'], c['face_backend'], c['threads']) if c['use_face'] else None
         self.torso_embedder = TorsoEmbedder(c['model_dir'], cnn_weight=c['torso_cnn_weight'],
                                             threads=c['threads']) if c['use_torso'] else None
         self.timings: Dict[str, float] = {}
