@@ -2,19 +2,51 @@ cmake_minimum_required(VERSION 3.10)
 project(hf_visual_servo)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)   # the core is linked into the pybind11 module
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-find_package(catkin REQUIRED COMPONENTS roscpp geometry_msgs sensor_msgs hf_msgs)
+find_package(catkin REQUIRED COMPONENTS roscpp geometry_msgs sensor_msgs diagnostic_msgs hf_msgs tf2 tf2_ros tf2_eigen)
+find_package(VISP REQUIRED COMPONENTS visp_core visp_vs visp_visual_features)
+find_package(Eigen3 REQUIRED)
+find_package(pybind11 REQUIRED)
 
-catkin_package(INCLUDE_DIRS include LIBRARIES ${PROJECT_NAME}_core CATKIN_DEPENDS roscpp geometry_msgs sensor_msgs hf_msgs)
-include_directories(include ${catkin_INCLUDE_DIRS})
+catkin_python_setup()
 
-# ROS-free core library
-add_library(${PROJECT_NAME}_core src/core.cpp)
-target_link_libraries(${PROJECT_NAME}_core)
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS roscpp geometry_msgs sensor_msgs diagnostic_msgs hf_msgs tf2 tf2_ros tf2_eigen
+  DEPENDS VISP)
+include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+
+# ROS-free core library (ViSP + Eigen)
+add_library(${PROJECT_NAME}_core src/camera_model.cpp src/visual_servo.cpp)
+target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_core ${VISP_LIBRARIES})
+
+# Thin ROS node
+add_executable(servo_node src/servo_node.cpp)
+target_link_libraries(servo_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(servo_node ${catkin_EXPORTED_TARGETS})
+
+# pybind11 module: from hf_visual_servo import servo_core (devel and install python paths)
+pybind11_add_module(servo_core MODULE src/python_module.cpp)
+target_link_libraries(servo_core PRIVATE ${PROJECT_NAME}_core)
+set_target_properties(servo_core PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+
+install(TARGETS ${PROJECT_NAME}_core servo_node
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS servo_core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_${PROJECT_NAME}_core test/test_core.cpp)
-  target_link_libraries(test_${PROJECT_NAME}_core ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_${PROJECT_NAME}_servo test/test_servo.cpp)
+  target_link_libraries(test_${PROJECT_NAME}_servo ${PROJECT_NAME}_core)
+  find_package(rostest REQUIRED)
+  add_rostest(test/visual_servo.test)
 endif()

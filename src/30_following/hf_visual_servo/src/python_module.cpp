@@ -1,0 +1,155 @@
+// pybind11 module hf_visual_servo.servo_core: the same C++ core as servo_node, for the in-process harness.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "hf_visual_servo/visual_servo.h"
+
+namespace py = pybind11;
+using hf_visual_servo::CameraModel;
+using hf_visual_servo::ServoParams;
+using hf_visual_servo::ServoResult;
+using hf_visual_servo::VisualServo;
+
+namespace {
+
+ServoParams paramsFromDict(const py::dict& d) {
+  ServoParams p;
+  for (const auto& item : d) {
+    const std::string key = py::str(item.first);
+    const py::handle v = item.second;
+    if (py::isinstance<py::bool_>(v)) throw std::invalid_argument("hf_visual_servo: " + key + " must be a number, got a bool");
+    if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) {
+      p.set(key, v.cast<double>());
+    } else if (py::isinstance<py::str>(v)) {
+      throw std::invalid_argument("hf_visual_servo: " + key + " must be a number, got a string");
+    } else {
+      std::vector<double> vec;
+      try {
+        vec = v.cast<std::vector<double>>();
+      } catch (const py::cast_error&) {
+        throw std::invalid_argument("hf_visual_servo: " + key + " has an unsupported type");
+      }
+      p.setVector(key, vec);
+    }
+  }
+  p.validate();
+  return p;
+}
+
+Eigen::Isometry3d toIsometry(const py::object& m) {
+  std::vector<std::vector<double>> rows;
+  try {
+    rows = m.attr("tolist")().cast<std::vector<std::vector<double>>>();  // numpy array
+  } catch (...) {
+    rows = m.cast<std::vector<std::vector<double>>>();
+  }
+  if (rows.size() != 4) throw std::invalid_argument("camera_to_base must be 4x4");
+  Eigen::Matrix4d M;
+  for (int i = 0; i < 4; ++i) {
+    if (rows[i].size() != 4) throw std::invalid_argument("camera_to_base must be 4x4");
+    for (int j = 0; j < 4; ++j) {
+      if (!std::isfinite(rows[i][j])) throw std::invalid_argument("camera_to_base has NaN/inf");
+      M(i, j) = rows[i][j];
+    }
+  }
+  Eigen::Isometry3d T;
+  T.matrix() = M;
+  return T;
+}
+
+struct PyServo {
+  explicit PyServo(const py::dict& d) : servo(paramsFromDict(d)) {}
+  ServoResult run(double bx, double by, double bw, double bh, int iw, int ih, double fx, double fy, double cx,
+                  double cy, const std::string& model, const std::vector<double>& D, const py::object& c2b) {
+    const CameraModel cam(model, fx, fy, cx, cy, D);  // throws ValueError on bad intrinsics
+    if (c2b.is_none()) return servo.compute(bx, by, bw, bh, iw, ih, cam);
+    const Eigen::Isometry3d T = toIsometry(c2b);
+    return servo.compute(bx, by, bw, bh, iw, ih, cam, &T);
+  }
+  VisualServo servo;
+};
+
+py::dict resultToDict(const ServoResult& r) {
+  py::dict d;
+  d["ok"] = r.ok;
+  d["reason"] = r.reason;
+  d["v"] = r.v;
+  d["omega"] = r.omega;
+  d["v_law"] = r.v_law;
+  d["omega_law"] = r.omega_law;
+  d["bearing"] = r.bearing;
+  d["bearing_desired"] = r.bearing_desired;
+  d["alpha"] = r.alpha;
+  d["alpha_desired"] = r.alpha_desired;
+  d["range_estimate"] = r.range_estimate;
+  d["error_bearing"] = r.error_bearing;
+  d["error_height"] = r.error_height;
+  d["saturated"] = r.saturated;
+  return d;
+}
+
+py::dict paramsToDict(const ServoParams& p) {
+  py::dict d;
+  d["gain_v"] = p.gain_v;
+  d["gain_omega"] = p.gain_omega;
+  d["desired_height_fraction"] = p.desired_height_fraction;
+  d["desired_height_fraction_pinhole"] = p.desired_height_fraction_pinhole;
+  d["desired_bearing"] = p.desired_bearing;
+  d["person_height"] = p.person_height;
+  d["max_v"] = p.max_v;
+  d["max_reverse"] = p.max_reverse;
+  d["max_omega"] = p.max_omega;
+  d["deadband_bearing"] = p.deadband_bearing;
+  d["deadband_height"] = p.deadband_height;
+  d["turn_slowdown_angle"] = p.turn_slowdown_angle;
+  d["min_box_height_px"] = p.min_box_height_px;
+  d["camera_xyz"] = std::vector<double>(p.camera_xyz.begin(), p.camera_xyz.end());
+  d["camera_rpy"] = std::vector<double>(p.camera_rpy.begin(), p.camera_rpy.end());
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(servo_core, m) {
+  m.doc() = "hf_visual_servo C++ core (ViSP vpServo): box -> (v, omega) for a differential-drive base";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const std::invalid_argument& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  py::class_<PyServo>(m, "VisualServo")
+      .def(py::init<const py::dict&>(), py::arg("params") = py::dict(),
+           "Strictly validated parameters (unknown key -> ValueError naming the closest key).")
+      .def(
+          "compute",
+          [](PyServo& s, double bx, double by, double bw, double bh, int iw, int ih, double fx, double fy, double cx,
+             double cy, const std::string& model, const std::vector<double>& D, const py::object& c2b) -> py::object {
+            const ServoResult r = s.run(bx, by, bw, bh, iw, ih, fx, fy, cx, cy, model, D, c2b);
+            if (!r.ok) return py::none();
+            return py::make_tuple(r.v, r.omega);
+          },
+          py::arg("box_x"), py::arg("box_y"), py::arg("box_w"), py::arg("box_h"), py::arg("image_w"),
+          py::arg("image_h"), py::arg("fx"), py::arg("fy"), py::arg("cx"), py::arg("cy"),
+          py::arg("model") = "equidistant", py::arg("D") = std::vector<double>(), py::arg("camera_to_base") = py::none(),
+          "(v, omega) in m/s, rad/s within the limits, or None when the box is unusable (NaN, empty, outside the "
+          "image, too small). ValueError for bad intrinsics / model / camera_to_base.")
+      .def(
+          "compute_detailed",
+          [](PyServo& s, double bx, double by, double bw, double bh, int iw, int ih, double fx, double fy, double cx,
+             double cy, const std::string& model, const std::vector<double>& D, const py::object& c2b) {
+            return resultToDict(s.run(bx, by, bw, bh, iw, ih, fx, fy, cx, cy, model, D, c2b));
+          },
+          py::arg("box_x"), py::arg("box_y"), py::arg("box_w"), py::arg("box_h"), py::arg("image_w"),
+          py::arg("image_h"), py::arg("fx"), py::arg("fy"), py::arg("cx"), py::arg("cy"),
+          py::arg("model") = "equidistant", py::arg("D") = std::vector<double>(), py::arg("camera_to_base") = py::none(),
+          "dict: ok, reason, v, omega, v_law, omega_law, bearing(_desired), alpha(_desired), range_estimate, "
+          "error_bearing, error_height, saturated")
+      .def_property_readonly("params", [](const PyServo& s) { return paramsToDict(s.servo.params()); });
+  m.def("known_params", &ServoParams::keys);
+}

@@ -1,0 +1,189 @@
+// servo_node: thin ROS wrapper around hf_visual_servo::VisualServo.
+//   tracking/target (hf_msgs/TargetState) + fisheye/camera_info + rgbd/rgb/camera_info
+//   -> visual_servo/cmd_request (geometry_msgs/Twist), only while state == TRACKING and the box is usable.
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <geometry_msgs/Twist.h>
+#include <hf_msgs/TargetState.h>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "hf_visual_servo/visual_servo.h"
+
+namespace hf_visual_servo {
+
+class ServoNode {
+ public:
+  ServoNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : tf_listener_(tf_buffer_) {
+    ServoParams sp;
+    XmlRpc::XmlRpcValue all;
+    if (pnh.getParam(pnh.getNamespace(), all) && all.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
+      for (auto it = all.begin(); it != all.end(); ++it) {
+        const std::string& key = it->first;
+        XmlRpc::XmlRpcValue& v = it->second;
+        const auto t = v.getType();
+        if (key == "base_frame") {
+          if (t != XmlRpc::XmlRpcValue::TypeString) throw std::invalid_argument("base_frame must be a string");
+          base_frame_ = static_cast<std::string>(v);
+        } else if (key == "tf_timeout" || key == "max_target_age") {
+          if (t != XmlRpc::XmlRpcValue::TypeDouble && t != XmlRpc::XmlRpcValue::TypeInt)
+            throw std::invalid_argument(key + " must be a number");
+          const double x = t == XmlRpc::XmlRpcValue::TypeDouble ? static_cast<double>(v) : static_cast<int>(v);
+          if (!(std::isfinite(x) && x >= 0)) throw std::invalid_argument(key + " must be finite and >= 0");
+          (key == "tf_timeout" ? tf_timeout_ : max_target_age_) = x;
+        } else if (t == XmlRpc::XmlRpcValue::TypeDouble) {
+          sp.set(key, static_cast<double>(v));
+        } else if (t == XmlRpc::XmlRpcValue::TypeInt) {
+          sp.set(key, static_cast<int>(v));
+        } else if (t == XmlRpc::XmlRpcValue::TypeArray) {
+          std::vector<double> vec;
+          for (int i = 0; i < v.size(); ++i) {
+            if (v[i].getType() == XmlRpc::XmlRpcValue::TypeDouble) vec.push_back(static_cast<double>(v[i]));
+            else if (v[i].getType() == XmlRpc::XmlRpcValue::TypeInt) vec.push_back(static_cast<int>(v[i]));
+            else throw std::invalid_argument(key + " must be a list of numbers");
+          }
+          sp.setVector(key, vec);
+        } else {
+          sp.set(key, 0.0);  // unknown key -> error naming the closest key; known key -> type error below
+          throw std::invalid_argument(key + " must be a number");
+        }
+      }
+    }
+    servo_ = std::make_unique<VisualServo>(sp);  // validates
+    pub_cmd_ = nh.advertise<geometry_msgs::Twist>("visual_servo/cmd_request", 5);
+    pub_diag_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("diagnostics", 5);
+    sub_target_ = nh.subscribe("tracking/target", 5, &ServoNode::onTarget, this);
+    sub_fisheye_ = nh.subscribe<sensor_msgs::CameraInfo>(
+        "fisheye/camera_info", 1, [this](const sensor_msgs::CameraInfoConstPtr& m) { info_["fisheye"] = m; });
+    sub_rgbd_ = nh.subscribe<sensor_msgs::CameraInfo>(
+        "rgbd/rgb/camera_info", 1, [this](const sensor_msgs::CameraInfoConstPtr& m) { info_["rgbd"] = m; });
+    diag_timer_ = nh.createTimer(ros::Duration(1.0), &ServoNode::publishDiagnostics, this);
+  }
+
+ private:
+  void skip(const std::string& reason, bool warn) {
+    ++skipped_[reason];
+    last_problem_ = reason;
+    if (warn) ROS_WARN_THROTTLE(2.0, "hf_visual_servo: no command (%s)", reason.c_str());
+  }
+
+  Eigen::Isometry3d cameraToBase(const std::string& frame) {
+    auto it = camera_pose_.find(frame);
+    if (it != camera_pose_.end()) return it->second;  // static mount: looked up once
+    try {
+      const auto t = tf_buffer_.lookupTransform(base_frame_, frame, ros::Time(0), ros::Duration(tf_timeout_));
+      const Eigen::Isometry3d T = tf2::transformToEigen(t);
+      camera_pose_[frame] = T;
+      return T;
+    } catch (const tf2::TransformException& e) {
+      ROS_WARN_THROTTLE(5.0, "hf_visual_servo: no tf %s <- %s (%s); using camera_xyz/camera_rpy", base_frame_.c_str(),
+                        frame.c_str(), e.what());
+      return servo_->params().defaultCameraToBase();
+    }
+  }
+
+  void onTarget(const hf_msgs::TargetStateConstPtr& msg) {
+    try {
+      process(*msg);
+    } catch (const std::exception& e) {  // bad camera_info etc.: report, never die
+      skip(std::string("error: ") + e.what(), true);
+    }
+  }
+
+  void process(const hf_msgs::TargetState& msg) {
+    ++received_;
+    if (msg.state != hf_msgs::TargetState::TRACKING) return skip("target not TRACKING", false);
+    auto it = info_.find(msg.camera);
+    if (msg.camera != "fisheye" && msg.camera != "rgbd") return skip("unknown camera '" + msg.camera + "'", true);
+    if (it == info_.end() || !it->second) return skip("no camera_info for " + msg.camera + " yet", true);
+    const sensor_msgs::CameraInfo& info = *it->second;
+    const ros::Time now = ros::Time::now();
+    if (max_target_age_ > 0 && !now.isZero() && !msg.header.stamp.isZero() &&
+        (now - msg.header.stamp).toSec() > max_target_age_)
+      return skip("stale target (older than max_target_age)", true);
+    int iw = static_cast<int>(msg.image_width), ih = static_cast<int>(msg.image_height);
+    if (iw == 0 || ih == 0) {
+      iw = static_cast<int>(info.width);
+      ih = static_cast<int>(info.height);
+    } else if (info.width != 0 && info.height != 0 && (info.width != msg.image_width || info.height != msg.image_height)) {
+      return skip("image size of the target differs from camera_info (binned/rescaled?)", true);
+    }
+    const CameraModel cam(info.distortion_model, info.K[0], info.K[4], info.K[2], info.K[5],
+                          std::vector<double>(info.D.begin(), info.D.end()));
+    const Eigen::Isometry3d T = cameraToBase(info.header.frame_id);
+    const ServoResult r = servo_->compute(msg.bbox.x, msg.bbox.y, msg.bbox.width, msg.bbox.height, iw, ih, cam, &T);
+    if (!r.ok) return skip(r.reason, true);
+    geometry_msgs::Twist cmd;
+    cmd.linear.x = r.v;
+    cmd.angular.z = r.omega;
+    pub_cmd_.publish(cmd);
+    ++published_;
+    last_ = r;
+    last_problem_.clear();
+  }
+
+  void publishDiagnostics(const ros::TimerEvent&) {
+    diagnostic_msgs::DiagnosticArray arr;
+    arr.header.stamp = ros::Time::now();
+    diagnostic_msgs::DiagnosticStatus st;
+    st.name = ros::this_node::getName() + ": visual servo";
+    st.hardware_id = "none";
+    const bool problem = !last_problem_.empty() && last_problem_ != "target not TRACKING";
+    st.level = problem ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
+    st.message = last_problem_.empty() ? "ok" : last_problem_;
+    auto kv = [&st](const std::string& k, const std::string& v) {
+      diagnostic_msgs::KeyValue x;
+      x.key = k;
+      x.value = v;
+      st.values.push_back(x);
+    };
+    kv("targets received", std::to_string(received_));
+    kv("commands published", std::to_string(published_));
+    for (const auto& s : skipped_) kv("skipped: " + s.first, std::to_string(s.second));
+    kv("last v", std::to_string(last_.v));
+    kv("last omega", std::to_string(last_.omega));
+    kv("last bearing error (rad)", std::to_string(last_.error_bearing));
+    kv("last log height error", std::to_string(last_.error_height));
+    kv("fisheye camera_info", info_.count("fisheye") ? "yes" : "no");
+    kv("rgbd camera_info", info_.count("rgbd") ? "yes" : "no");
+    arr.status.push_back(st);
+    pub_diag_.publish(arr);
+  }
+
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  std::unique_ptr<VisualServo> servo_;
+  std::string base_frame_ = "base_link";
+  double tf_timeout_ = 0.05, max_target_age_ = 0.5;
+  ros::Publisher pub_cmd_, pub_diag_;
+  ros::Subscriber sub_target_, sub_fisheye_, sub_rgbd_;
+  ros::Timer diag_timer_;
+  std::map<std::string, sensor_msgs::CameraInfoConstPtr> info_;
+  std::map<std::string, Eigen::Isometry3d> camera_pose_;
+  std::map<std::string, std::size_t> skipped_;
+  std::size_t received_ = 0, published_ = 0;
+  std::string last_problem_;
+  ServoResult last_;
+};
+
+}  // namespace hf_visual_servo
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "visual_servo");
+  ros::NodeHandle nh, pnh("~");
+  try {
+    hf_visual_servo::ServoNode node(nh, pnh);
+    ros::spin();
+  } catch (const std::exception& e) {
+    ROS_FATAL("hf_visual_servo: %s", e.what());
+    return 1;
+  }
+  return 0;
+}
