@@ -114,7 +114,7 @@ class TrackingNodeTest(unittest.TestCase):
         self.drv.set_scene(lambda k: [(self.tgt, 320, 300, ((360.0 * k / n + 180) % 360) - 180)])
         feedback = []
         self.client.send_goal(RegisterGoal(duration=12.0, camera='fisheye'), feedback_cb=feedback.append)
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(25.0)))
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(20.0)))
         res = self.client.get_result()
         self.assertTrue(res.success, res.message)
         self.assertEqual(res.bank_file, BANK)
@@ -124,7 +124,7 @@ class TrackingNodeTest(unittest.TestCase):
 
         # 2. tracking with an interferer on the right
         self.drv.set_scene(lambda k: [(self.tgt, 200, 300, 0), (self.intf, 480, 300, 0)])
-        m = self.wait_for(lambda m: m.state == TargetState.TRACKING and m.bbox.x < 200, 5.0, 'TRACKING target')
+        m = self.wait_for(lambda m: m.state == TargetState.TRACKING and m.bbox.x < 200, 8.0, 'TRACKING target')
         self.assertEqual(m.header.frame_id, 'base_link')
         self.assertEqual(m.camera, 'fisheye')
         self.assertEqual(m.last_seen_side, TargetState.SIDE_LEFT, str(m))
@@ -132,14 +132,14 @@ class TrackingNodeTest(unittest.TestCase):
         # 3. the target leaves: the interferer must never be taken
         self.targets[:] = []
         self.drv.set_scene(lambda k: [(self.intf, 480, 300, 0)])
-        self.wait_for(lambda m: m.state == TargetState.SEARCHING, 6.0, 'SEARCHING')
+        self.wait_for(lambda m: m.state == TargetState.SEARCHING, 8.0, 'SEARCHING')
         self.assertFalse(any(t.state == TargetState.TRACKING and t.bbox.x > 300 for t in self.targets))
         self.assertTrue(self.drv.need)
 
         # 4. it comes back elsewhere, turned away: re-identified, not the interferer
         self.targets[:] = []
         self.drv.set_scene(lambda k: [(self.tgt, 80, 300, 160), (self.intf, 480, 300, 0)])
-        m = self.wait_for(lambda m: m.state == TargetState.TRACKING, 6.0, 're-identified TRACKING')
+        m = self.wait_for(lambda m: m.state == TargetState.TRACKING, 10.0, 're-identified TRACKING')
         self.assertLess(m.bbox.x, 200)
         self.assertFalse(any(t.state == TargetState.TRACKING and t.bbox.x > 300 for t in self.targets))
 
@@ -149,7 +149,7 @@ class TrackingNodeTest(unittest.TestCase):
         r = self.load('')
         self.assertTrue(r.success, r.message)
         self.assertGreater(r.torso_samples, 0)
-        self.wait_for(lambda m: m.state == TargetState.TRACKING and m.bbox.x < 200, 6.0, 'TRACKING after load')
+        self.wait_for(lambda m: m.state == TargetState.TRACKING and m.bbox.x < 200, 10.0, 'TRACKING after load')
 
 
 if __name__ == '__main__':

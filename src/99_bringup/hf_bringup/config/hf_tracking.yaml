@@ -4,7 +4,7 @@
 bank_file: ~/.ros/hf_tracking/bank.npz   # loaded at start when it exists; saved after each registration
 base_frame: base_link
 tf_timeout: 0.1
-cameras: [fisheye, rgbd]
+subscribe_cameras: [fisheye, rgbd]   # perception/<camera>/persons subscribed
 core:
   use_reid: true                 # ablation w/o re-id (paper baseline: nearest track after a loss)
   use_motion: true               # ablation w/o motion model (re-id on every frame with embeddings)

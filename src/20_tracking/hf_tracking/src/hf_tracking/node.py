@@ -23,7 +23,7 @@ NODE_SCHEMA = {
                        'and by tracking/save_bank with an empty path ("" = none)'),
     'base_frame': Param('base_link', str, 'frame of tracking/target positions'),
     'tf_timeout': Param(0.1, float, 's to wait for camera -> base_frame', positive),
-    'cameras': Param(['fisheye', 'rgbd'], list, 'cameras: subscribes perception/<camera>/persons'),
+    'subscribe_cameras': Param(['fisheye', 'rgbd'], list, 'subscribes perception/<camera>/persons for each'),
 }
 
 
@@ -56,7 +56,7 @@ class TrackingNode:
         self.pub_target = rospy.Publisher('tracking/target', TargetState, queue_size=5)
         self.pub_need = rospy.Publisher('tracking/need_embeddings', Bool, queue_size=1, latch=True)
         self.pub_tracks = {c: rospy.Publisher('tracking/%s/tracks' % c, PersonArray, queue_size=5)
-                           for c in self.p['cameras']}
+                           for c in self.p['subscribe_cameras']}
         self.pub_diag = rospy.Publisher('diagnostics', DiagnosticArray, queue_size=1)
         self._need = None
         self._last_diag = rospy.Time(0)
@@ -69,7 +69,7 @@ class TrackingNode:
                 rospy.logerr('tracking: ignoring bank_file: %s', err)
         self._publish_need()
         rospy.Subscriber('following/active_camera', String, self.on_camera, queue_size=1)
-        for c in self.p['cameras']:
+        for c in self.p['subscribe_cameras']:
             rospy.Subscriber('perception/%s/persons' % c, PersonArray, self.on_persons, callback_args=c,
                              queue_size=2)
         rospy.Service('tracking/clear_bank', ClearBank, self.on_clear)
@@ -80,7 +80,7 @@ class TrackingNode:
         self.action.start()
         rospy.loginfo('tracking_node: use_reid=%s use_motion=%s use_face=%s use_torso=%s, cameras %s',
                       self.core.cfg['use_reid'], self.core.cfg['use_motion'], self.core.cfg['use_face'],
-                      self.core.cfg['use_torso'], ', '.join(self.p['cameras']))
+                      self.core.cfg['use_torso'], ', '.join(self.p['subscribe_cameras']))
 
     # ------------------------------------------------------------------ inputs
     def camera_to_base(self, frame_id):

@@ -46,7 +46,7 @@ DEFAULT_CAMERAS = {
 }
 
 CAMERA_SCHEMA = {
-    'model': Param('pinhole', str, 'equidistant | pinhole', lambda x: x in ('equidistant', 'pinhole')),
+    'model': Param('pinhole', str, 'equidistant or pinhole', lambda x: x in ('equidistant', 'pinhole')),
     'focal_px': Param(457.0, float, 'focal length in pixels', positive),
     'rate_hz': Param(15.0, float, 'nominal frame rate (Kalman step)', positive),
 }
