@@ -90,6 +90,10 @@ class PerceptionPipeline:
         self.torso_embedder = TorsoEmbedder(c['model_dir'], cnn_weight=c['torso_cnn_weight'],
                                             threads=c['threads']) if c['use_torso'] else None
         self.timings: Dict[str, float] = {}
+        # another CNN/colour weighting is another embedding space: give it another id so banks do not mix
+        default_w = SCHEMA['torso_cnn_weight'].default
+        if abs(c['torso_cnn_weight'] - default_w) > 1e-9:
+            self.torso_model = '%s_cnn%.2f' % (TORSO_MODEL_ID, c['torso_cnn_weight'])
 
     # ---------------------------------------------------------------- stages
     def detect(self, bgr: np.ndarray):
