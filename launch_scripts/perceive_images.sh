@@ -6,5 +6,7 @@ set -euo pipefail
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 export PATH=/usr/bin:$PATH
 # shellcheck disable=SC1091
-source "$HERE/env.bash" >/dev/null
+source "$HERE/env.bash" >/dev/null 2>&1 || true
+# work from the sources too when the catkin workspace is not built (the core needs no ROS)
+export PYTHONPATH="${PYTHONPATH:+$PYTHONPATH:}$HF_ROOT/src/10_perception/hf_perception/src:$HF_ROOT/src/00_interfaces/hf_common/src"
 exec python3 -m hf_perception.cli "$@"

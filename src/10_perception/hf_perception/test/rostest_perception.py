@@ -169,6 +169,30 @@ class PerceptionNodesTest(unittest.TestCase):
         self.assertGreater(p.position.z, 0.0)
         self.assertEqual(len(p.face_embedding), 128)
 
+    def test_4_embeddings_only_when_needed_and_active(self):
+        from std_msgs.msg import String
+        active = rospy.Publisher('following/active_camera', String, queue_size=1, latch=True)
+        depth = np.full((480, 640), 2000, np.uint16)
+        active.publish(String('fisheye'))     # need is true, but rgbd is not the active camera
+        time.sleep(0.5)
+        m = self.send_until(lambda: self.send_rgbd(self.img, 'bgr8', depth), 'rgbd')
+        self.assertIsNotNone(m)
+        self.assertFalse(m.embeddings_computed)
+        self.assertEqual(len(m.persons), 1)
+        self.assertEqual(len(m.persons[0].face_embedding), 0)
+        self.assertEqual(len(m.persons[0].torso_embedding), 0)
+        active.publish(String('rgbd'))
+        self.need.publish(Bool(False))         # active, but not needed (embedding_rate 0)
+        time.sleep(0.5)
+        m = self.send_until(lambda: self.send_rgbd(self.img, 'bgr8', depth), 'rgbd')
+        self.assertFalse(m.embeddings_computed)
+        self.assertEqual(len(m.persons[0].torso_embedding), 0)
+        self.need.publish(Bool(True))
+        time.sleep(0.5)
+        m = self.send_until(lambda: self.send_rgbd(self.img, 'bgr8', depth), 'rgbd')
+        self.assertTrue(m.embeddings_computed)
+        self.assertGreater(len(m.persons[0].torso_embedding), 0)
+
 
 if __name__ == '__main__':
     rostest.rosrun('hf_perception', 'perception_nodes', PerceptionNodesTest, sys.argv)
