@@ -259,7 +259,7 @@ Planner::Evaluation Planner::evaluate(const RobotState& s, double v, double omeg
   e.end_x = x;
   e.end_y = y;
   e.end_yaw = wrap_angle(th_yaw);
-  if (!std::isfinite(e.min_clearance)) e.min_clearance = D0 - R;
+  if (!std::isfinite(e.min_clearance)) e.min_clearance = std::max(d_prev, std::min(D0, Rc + 0.5)) - R;  // not moving
   e.admissible = e.contact_arc >= e.stop_arc;
   return e;
 }
@@ -554,7 +554,9 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
 
   // 4. SAFER: focused search around the nominal command, full window as fallback.
   const double wv = std::max(W.v_hi - W.v_lo, 1e-6), ww = std::max(W.w_hi - W.w_lo, 1e-6);
-  const Request* goal = r.kind == Request::GOAL ? &r : nullptr;
+  // at the goal (within goal_tolerance) only the goal controller's (0, yaw correction) matters
+  const Request* goal =
+      r.kind == Request::GOAL && std::hypot(r.x - s.x, r.y - s.y) > p_.goal_tolerance ? &r : nullptr;
   const double d_goal0 = goal ? (nav_active_ ? nav_value(s.x, s.y) : std::hypot(goal->x - s.x, goal->y - s.y)) : 0.0;
   const double prog_scale = std::max(L.max_v, 1e-3) * p_.horizon;
   double best_score = -kInf, best_v = 0, best_w = 0, best_dev = kInf;
@@ -638,7 +640,7 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
     st.intervened = true;
     st.reason = "no admissible trajectory: braking";
   }
-  if (goal && std::hypot(goal->x - s.x, goal->y - s.y) <= p_.goal_tolerance && !st.intervened) st.reason = "goal reached";
+  if (r.kind == Request::GOAL && !goal && !st.intervened) st.reason = "goal reached";
 
   // 5. Independent emergency stop on the final command.
   std::string e;

@@ -425,3 +425,8 @@ TEST(Passthrough, ClampsToWindowWithoutPlanning) {
   o = safer.plan(state(0, 0, 0, 1.0, 0, 0.0), Request::velocity(1.6, 0.0, 0.0), 0.0);
   EXPECT_LT(o.v, 1.0);
 }
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

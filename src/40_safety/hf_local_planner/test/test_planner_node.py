@@ -84,10 +84,15 @@ class Loop(object):
         rospy.Timer(rospy.Duration(0.1), self._cloud)
         rospy.Timer(rospy.Duration(0.05), self._request)
 
-    def reset(self, walls=(), request=None):
+    def reset(self, walls=(), request=None, oy=0.0):
+        """Robot back to (0, oy) at rest; the scene (and a goal) shifted by oy: with the map, every test
+        gets its own area because the OctoMap remembers the previous scene."""
         with self.lock:
-            self.x = self.y = self.yaw = self.v = self.w = 0.0
-            self.walls = list(walls)
+            self.x = self.yaw = self.v = self.w = 0.0
+            self.y = oy
+            self.walls = [(x0, y0 + oy, x1, y1 + oy) for (x0, y0, x1, y1) in walls]
+            if request is not None and request[0] == 'goal':
+                request = (request[0], request[1], request[2] + oy, request[3])
             self.request = request
             self.publish_clouds = True
             self.min_clear = float('inf')
@@ -211,6 +216,15 @@ class TestPlannerNode(unittest.TestCase):
         end = rospy.Time.now() + rospy.Duration(30.0)
         while rospy.Time.now() < end and cls.loop.pub_odom.get_num_connections() == 0:
             rospy.sleep(0.1)
+        # and until it has fresh odometry and obstacle data (no e-stop for 1 s)
+        end = rospy.Time.now() + rospy.Duration(30.0)
+        while rospy.Time.now() < end:
+            cls.loop.reset()
+            rospy.sleep(1.0)
+            with cls.loop.lock:
+                st = list(cls.loop.statuses)
+            if len(st) > 10 and not any(m.emergency_stop for m in st):
+                break
 
     def run_for(self, seconds):
         end = rospy.Time.now() + rospy.Duration(seconds)
@@ -226,7 +240,7 @@ class TestPlannerNode(unittest.TestCase):
         return 0.08 if self.with_map else 0.02
 
     def test_a_stops_before_wall(self):
-        self.loop.reset(walls=[wall(2.5, -3.0, 3.0)], request=('velocity', 0.8, 0.0))
+        self.loop.reset(walls=[wall(2.5, -3.0, 3.0)], request=('velocity', 0.8, 0.0), oy=0.0)
         self.run_for(6.0)
         L = self.loop
         self.assertFalse(L.collided, 'collision')
@@ -242,7 +256,7 @@ class TestPlannerNode(unittest.TestCase):
 
     def test_b_passes_doorway(self):
         if self.with_map:  # straight through a 1.6 m doorway on a velocity request
-            self.loop.reset(walls=doorway(2.5, 0.8), request=('velocity', 0.8, 0.0))
+            self.loop.reset(walls=doorway(2.5, 0.8), request=('velocity', 0.8, 0.0), oy=12.0)
         else:  # a goal behind an offset doorway
             self.loop.reset(walls=[wall(2.5, -4.0, 0.3), wall(2.5, 1.8, 4.0)],  # 1.5 m gap at y 0.3..1.8
                             request=('goal', 5.0, 0.5, 'odom'))
@@ -253,7 +267,7 @@ class TestPlannerNode(unittest.TestCase):
         self.assertGreaterEqual(L.min_clear, MARGIN - self.tolerance(), 'clearance %.3f' % L.min_clear)
 
     def test_c_stale_obstacles_stop(self):
-        self.loop.reset(walls=[], request=('velocity', 0.5, 0.0))
+        self.loop.reset(walls=[], request=('velocity', 0.5, 0.0), oy=-12.0)
         self.run_for(2.0)
         self.assertGreater(self.loop.v, 0.3)
         with self.loop.lock:
@@ -265,7 +279,7 @@ class TestPlannerNode(unittest.TestCase):
         self.assertEqual(self.loop.cmd, (0.0, 0.0))
 
     def test_d_nan_request_rejected(self):
-        self.loop.reset(walls=[], request=('velocity', 0.6, 0.0))
+        self.loop.reset(walls=[], request=('velocity', 0.6, 0.0), oy=-12.0)
         self.run_for(2.0)
         self.assertGreater(self.loop.v, 0.3)
         with self.loop.lock:
@@ -277,14 +291,15 @@ class TestPlannerNode(unittest.TestCase):
         self.assertLess(abs(self.loop.v), 0.05)
 
     def test_e_goal_in_unknown_frame_rejected(self):
-        self.loop.reset(walls=[], request=('goal', 3.0, 0.0, 'nowhere'))
+        oy = -24.0
+        self.loop.reset(walls=[], request=('goal', 3.0, 0.0, 'nowhere'), oy=oy)
         self.run_for(2.5)
-        self.assertLess(math.hypot(self.loop.x, self.loop.y), 0.05, 'moved on a goal in an unknown frame')
+        self.assertLess(math.hypot(self.loop.x, self.loop.y - oy), 0.05, 'moved on a goal in an unknown frame')
         self.assertAlmostEqual(self.loop.cmd[0], 0.0, places=6)
         with self.loop.lock:
-            self.loop.request = ('goal', 1.5, 0.0, 'odom')  # then a valid goal is followed
+            self.loop.request = ('goal', 1.5, oy, 'odom')  # then a valid goal is followed
         self.run_for(5.0)
-        self.assertLess(math.hypot(self.loop.x - 1.5, self.loop.y), 0.25,
+        self.assertLess(math.hypot(self.loop.x - 1.5, self.loop.y - oy), 0.25,
                         'did not reach the goal: %.2f, %.2f' % (self.loop.x, self.loop.y))
 
 

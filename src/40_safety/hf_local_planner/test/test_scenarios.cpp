@@ -51,3 +51,8 @@ TEST(MarginLoop, ClearanceFollowsTheMargin) {
     EXPECT_GE(r.min_clearance, 0.4) << sc.name;
   }
 }
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
