@@ -128,20 +128,32 @@ def test_lose_and_reidentify_target_not_interferer(world):
 
 
 def test_similar_interferer_alone_never_accepted(world):
-    """An interferer dressed like the target (torso cos 0.95 to the target's) without a face match."""
+    """An interferer dressed like the target (clothes cos 0.85, as hf_sim's interferer) seen from the back
+    (torso only, no face) while the target is away: never accepted."""
+    rng, tgt, _ = world
+    lookalike = S.Identity(rng, like=tgt, torso_cos=0.85)
+    tt, t = _registered(world)
+    tracked = 0
+    for k in range(90):
+        info, t = step(tt, t, [S.person(lookalike, 560, 300, 180, rng=rng)])
+        tracked += info.state == T.TRACKING
+    assert tracked == 0, info.message
+    assert info.state == T.SEARCHING
+
+
+def test_twin_next_to_target_never_wins(world):
+    """Near-identical clothes (cos 0.97), both from the back, target present: the margin keeps re-id from
+    choosing between them; once the target shows its face it is re-identified; the twin never is."""
     rng, tgt, _ = world
     twin = S.Identity(rng, like=tgt, torso_cos=0.97)
     tt, t = _registered(world)
-    for k in range(60):
-        info, t = step(tt, t, [S.person(twin, 300, 300, 180, rng=rng)])     # back view: torso only
-        if info.state == T.TRACKING:
-            # may only happen if its torso scores above threshold; then the decision had a margin and
-            # the target is absent: check that the score really was above the threshold
-            assert info.torso_similarity >= 0.8
-    tt2, t2 = _registered(world)
-    for k in range(30):
-        info, t2 = step(tt2, t2, [S.person(tgt, 200, 300, 180, rng=rng), S.person(twin, 450, 300, 180, rng=rng)])
-    # with the target present the twin never wins (margin) and the target is tracked
+    for k in range(45):
+        info, t = step(tt, t, [S.person(tgt, 200, 300, 180, rng=rng), S.person(twin, 450, 300, 180, rng=rng)])
+        assert info.state != T.TRACKING      # indistinguishable from the back: no choice is made
+    assert 'ambiguous' in info.message
+    for k in range(15):                      # the target turns around: its face decides
+        info, t = step(tt, t, [S.person(tgt, 200, 300, 0, rng=rng), S.person(twin, 450, 300, 180, rng=rng)])
+        assert not (info.state == T.TRACKING and info.bbox[0] > 300)
     assert info.state == T.TRACKING and info.bbox[0] < 300
 
 

@@ -34,6 +34,8 @@ SORT_SCHEMA = {
                                 unit_interval),
     'lost_center_gate': Param(1.5, float, 'max centre distance / sqrt(track area) for lost tracks',
                               non_negative),
+    'lost_gate_ramp': Param(5, int, 'frames over which the lost-track gate grows from 0 to full (a person '
+                            'does not jump far in one frame); 0 = full gate at once', lambda x: x >= 0),
     'lost_velocity_decay': Param(1.0, float, 'velocity factor per missed frame of a lost track',
                                  unit_interval),
     'max_size_change': Param(1.6, float, 'max height ratio between a lost track and its new detection',
@@ -261,6 +263,8 @@ class SortTracker:
             scale = math.sqrt(max(ref[2] * ref[3], 1e-6))
             # the gate widens slowly with the time the track has been lost
             gate = c['lost_center_gate'] * (1.0 + 0.05 * min(t.time_since_update, 20))
+            if c['lost_gate_ramp'] > 0:
+                gate *= min(1.0, t.time_since_update / float(c['lost_gate_ramp']))
             d = np.linalg.norm(dc - pc[i], axis=1) / scale
             ratio = np.maximum(dets[:, 3] / ref[3], ref[3] / dets[:, 3])
             ok = ((iou[i] >= c['lost_iou_threshold']) | (d <= gate)) & (d <= 2 * gate) & \

@@ -701,6 +701,9 @@ class TargetTracker:
 
     def _reidentify(self, cam, persons, emb, has_emb, stamp):
         c = self.cfg
+        if not persons:
+            self.status = 'target lost: nobody in view'
+            return
         if not has_emb:
             self.status = 'target lost: waiting for embeddings'
             return
