@@ -79,7 +79,10 @@ def test_rgbd_lost_holds_goal_then_searches_toward_last_side_then_gives_up():
     assert d.mode == T.F_GOAL
     goal = d.local_goal
     d = c.update(1.0, tgt(1.0, state=T.REIDENTIFYING, camera='rgbd', box=None, side=T.SIDE_LEFT), None, (0.5, 0, 0))
-    assert d.mode == T.F_HOLD_GOAL and d.local_goal == goal
+    # paper: the last known position of the target is the goal (0.5 m short of it, hold_goal_distance)
+    assert d.mode == T.F_HOLD_GOAL
+    assert math.hypot(d.local_goal[0] - 3.0, d.local_goal[1] - 0.5) == pytest.approx(0.5, abs=1e-6)
+    assert math.hypot(goal[0] - 3.0, goal[1] - 0.5) == pytest.approx(1.2, abs=1e-6)
     d = c.update(2.5, tgt(2.5, state=T.SEARCHING, camera='rgbd', box=None, side=T.SIDE_LEFT), None, (0.5, 0, 0))
     assert d.mode == T.F_SEARCH and d.cmd_request[0] == 0.0 and d.cmd_request[1] > 0
     assert d.active_camera == 'fisheye'          # the wide camera searches
@@ -149,3 +152,11 @@ def test_goal_lead_uses_target_velocity():
     L = math.hypot(lx, ly)
     assert d.local_goal[0] == pytest.approx(lx * (L - 1.2) / L, abs=1e-3)
     assert d.local_goal[1] == pytest.approx(ly * (L - 1.2) / L, abs=1e-3)
+
+
+def test_hold_last_goal_mode():
+    c = FollowingController({'initial_camera': 'rgbd', 'hold_goal_mode': 'last'})
+    d = c.update(0.0, tgt(0.0, camera='rgbd', pos=(3.0, 0.5, 0)), None, (0, 0, 0))
+    goal = d.local_goal
+    d = c.update(1.0, tgt(1.0, state=T.REIDENTIFYING, camera='rgbd', box=None), None, (0.5, 0, 0))
+    assert d.mode == T.F_HOLD_GOAL and d.local_goal == goal

@@ -139,7 +139,7 @@ class FakeTracker:
         return T.TargetInfo(stamp=frame.stamp, state=T.REIDENTIFYING, camera=frame.camera)
 
 
-def fake_servo(info, camera):
+def fake_servo(info, camera, camera_to_base=None):
     d = math.hypot(info.position[0], info.position[1])
     return (max(0.0, min(1.6, 1.2 * (d - 1.3))), 1.5 * math.atan2(info.position[1], info.position[0]))
 

@@ -47,6 +47,13 @@ SCHEMA = {
                             'this (0 = the paper: at the target position, follow_distance short)', non_negative),
     'velocity_filter': Param(0.3, float, 'EMA weight of a new target velocity sample (goal lead)',
                              lambda x: 0 < x <= 1),
+    'hold_goal_mode': Param('target', str, "what the held goal is when the target is lost on rgbd: 'target' = "
+                            "the target's last known position (paper), extrapolated by its velocity for up to "
+                            "hold_extrapolation s and hold_goal_distance short of it; 'last' = the last goal",
+                            one_of('target', 'last')),
+    'hold_extrapolation': Param(1.0, float, 's of target-velocity extrapolation of the held goal', non_negative),
+    'hold_goal_distance': Param(0.5, float, 'm the held goal stays short of the last known target position',
+                                non_negative),
     'hold_goal_time': Param(2.0, float, 's the last goal is kept when the target is lost on rgbd (paper: 2 s)',
                             non_negative),
     'lost_grace_time': Param(0.3, float, 's the last command is kept on fisheye before searching '
@@ -54,6 +61,8 @@ SCHEMA = {
     'search_omega': Param(0.8, float, 'rad/s rotation while searching', positive),
     'search_camera': Param('fisheye', str, 'camera used while searching (the fisheye sees ~180 deg)',
                            one_of(*CAMERAS)),
+    'lost_switch_immediately': Param(True, bool, 'target lost on rgbd: switch to search_camera at once (the goal '
+                                     'is still held for hold_goal_time); False: only after the hold'),
     'give_up_time': Param(20.0, float, 's of searching after which the robot stops (GAVE_UP)', positive),
     'target_timeout': Param(0.5, float, 's after which tracking/target is stale: stop', positive),
     'servo_timeout': Param(0.3, float, 's after which visual_servo/cmd_request is stale: stop', positive),
@@ -130,6 +139,7 @@ class FollowingController:
         self._last_cmd = (0.0, 0.0)
         self._last_side = T.SIDE_UNKNOWN
         self._last_distance = T.NAN
+        self._lost_camera = None             # active camera when the target was lost
         self._tgt_odom = None                # (t, x, y) of the target in odom, for its velocity
         self._tgt_vel = (0.0, 0.0)
 
@@ -269,6 +279,7 @@ class FollowingController:
                 self._last_side = target.last_seen_side
             self._last_distance = math.hypot(*xy) if xy is not None else T.NAN
             self._last_seen_time = now
+            self._lost_camera = None
             switched = self._camera_rules(now, target, xy, bearing)
             if switched:
                 # the tracker needs a frame of the new camera: keep the last command for this cycle
@@ -304,14 +315,29 @@ class FollowingController:
         side = target.last_seen_side if target.last_seen_side != T.SIDE_UNKNOWN else self._last_side
         if lost_for > c['give_up_time']:
             return stop(T.F_GAVE_UP, 'target lost for %.1f s: gave up' % lost_for)
-        if cam == 'rgbd' and self._last_goal is not None and lost_for <= c['hold_goal_time'] \
+        if self._lost_camera is None:
+            self._lost_camera = cam
+        switched = False
+        if cam == 'rgbd' and c['lost_switch_immediately'] and cam != c['search_camera']:
+            switched = self._switch(now, c['search_camera'])
+            cam = self.active_camera
+        if self._lost_camera == 'rgbd' and self._last_goal is not None and lost_for <= c['hold_goal_time'] \
                 and c['action_mode'] != 'servo_only':
-            return Decision(T.F_HOLD_GOAL, cam, None, self._last_goal,
-                            'target lost %.1f s: keeping the last goal' % lost_for, self._last_distance)
+            goal = self._last_goal
+            if c['hold_goal_mode'] == 'target' and self._tgt_odom is not None and odom_pose is not None:
+                k = min(lost_for, c['hold_extrapolation'])
+                tx = self._tgt_odom[1] + self._tgt_vel[0] * k
+                ty = self._tgt_odom[2] + self._tgt_vel[1] * k
+                dx, dy = tx - odom_pose[0], ty - odom_pose[1]
+                dd = math.hypot(dx, dy)
+                f = max(0.0, dd - c['hold_goal_distance']) / dd if dd > 1e-6 else 0.0
+                goal = (odom_pose[0] + dx * f, odom_pose[1] + dy * f, math.atan2(dy, dx) if dd > 1e-6 else odom_pose[2])
+            return Decision(T.F_HOLD_GOAL, cam, None, goal,
+                            'target lost %.1f s: keeping the last goal' % lost_for, self._last_distance,
+                            camera_switched=switched)
         if cam == 'fisheye' and lost_for <= c['lost_grace_time']:
             return Decision(T.F_SEARCH, cam, self._last_cmd, None,
                             'target lost %.2f s: keeping the last command' % lost_for, self._last_distance)
-        switched = False
         if cam != c['search_camera'] and self._dwell_ok(now):
             switched = self._switch(now, c['search_camera'])
         self._last_goal = None

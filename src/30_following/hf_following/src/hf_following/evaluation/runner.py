@@ -20,6 +20,8 @@ from hf_following.evaluation import metrics as M
 from hf_following.evaluation.paper import VARIANT_SWITCHES
 
 CONTROL_DT = 0.05
+SERVO_NODE_ONLY = ('base_frame', 'tf_timeout', 'max_target_age')                  # servo_node only
+PLANNER_NODE_ONLY = ('tf_timeout', 'max_marker_rollouts', 'diagnostics_period')   # local_planner_node only
 
 
 @dataclass
@@ -107,21 +109,30 @@ def make_components(spec: TrialSpec) -> Components:
     ccfg.update(spec.overrides.get('controller', {}))
     controller = FollowingController(ccfg)
 
-    vs = servo_core.VisualServo(dict(spec.overrides.get('servo', {})))
+    scfg = {k: v for k, v in _load_yaml('hf_visual_servo.yaml').items() if k not in SERVO_NODE_ONLY}
+    scfg.update(spec.overrides.get('servo', {}))
+    vs = servo_core.VisualServo(scfg)
 
-    def servo(target, camera):
+    def servo(target, camera, camera_to_base=None):
         fx, fy, cx, cy, w, h, model = intr[camera]
         b = target.bbox
+        kw = {} if camera_to_base is None else {'camera_to_base': np.asarray(camera_to_base, float)}
         return vs.compute(float(b[0]), float(b[1]), float(b[2]), float(b[3]), int(target.image_width or w),
-                          int(target.image_height or h), fx, fy, cx, cy, model)
+                          int(target.image_height or h), fx, fy, cx, cy, model, **kw)
 
-    pcfg = dict(spec.overrides.get('planner', {}))
+    from hf_local_planner import robot_params
+    pcfg = robot_params()
+    pcfg.update({k: v for k, v in _load_yaml('hf_local_planner.yaml').items() if k not in PLANNER_NODE_ONLY})
     if sw['action_mode'] == 'servo_only':
         pcfg['mode'] = 'passthrough'
+    pcfg.update(spec.overrides.get('planner', {}))
     pl = planner_core.Planner(pcfg)
 
     def planner(pose, vel, request, obstacles, now):
-        return pl.plan(pose, vel, request, obstacles, now)
+        kind, val = request
+        req = ('goal',) + tuple(float(x) for x in val) if kind == 'goal' else \
+            ('velocity', float(val[0]), float(val[1]))
+        return pl.plan(tuple(pose), tuple(vel), req, obstacles, now)
 
     perception = make_perception(intr) if spec.mode == 'rendered' else None
     return Components(sim, tracker, controller, servo, planner, intr, perception)
@@ -182,6 +193,20 @@ def _to_map(robot_map, robot_odom, xy_base):
     x, y, yaw = robot_map
     c, s = math.cos(yaw), math.sin(yaw)
     return x + c * xy_base[0] - s * xy_base[1], y + s * xy_base[0] + c * xy_base[1]
+
+
+def _target_path_clearance(sim, rec):
+    """Smallest distance from the target's true path to a static obstacle (m): where it is below the robot's
+    footprint radius, the robot cannot physically follow the target's route."""
+    world = getattr(sim, 'world', None)
+    if world is None or not rec.rows:
+        return math.nan
+    try:
+        from hf_sim.geometry import clearance
+    except ImportError:
+        return math.nan
+    pts = np.array([(r['tx'], r['ty']) for r in rec.rows[::4]])
+    return float(np.min(clearance(world, pts)))
 
 
 def run_trial(spec: TrialSpec, components: Optional[Components] = None):
@@ -253,7 +278,7 @@ def _run(spec, comp):
         odom_v = (float(od[3]), float(od[4])) if od is not None and len(od) >= 5 else (v_cmd, w_cmd)
         servo_cmd = None
         if info is not None and info.state == T.TRACKING and info.bbox is not None and info.camera == active:
-            r = comp.servo(info, active)
+            r = comp.servo(info, active, c2b.get(active))
             if r is not None:
                 servo_cmd = (float(r[0]), float(r[1]), now)
         d = ctrl.update(now, info, servo_cmd, odom)
@@ -298,6 +323,7 @@ def _run(spec, comp):
                                   torso=info.torso_similarity if info else math.nan, v=v_cmd, w=w_cmd))
         obs = sim.step(v_cmd, w_cmd)
     m = M.trial_metrics(rec)
+    m['target_path_clearance'] = _target_path_clearance(sim, rec)
     m['mode_steps'] = state_counts
     m['planner_interventions'] = interventions
     m['steps'] = steps
