@@ -1,7 +1,9 @@
 // servo_node: thin ROS wrapper around hf_visual_servo::VisualServo.
 //   tracking/target (hf_msgs/TargetState) + fisheye/camera_info + rgbd/rgb/camera_info
 //   -> visual_servo/cmd_request (geometry_msgs/Twist), only while state == TRACKING and the box is usable.
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <map>
 #include <memory>
 #include <set>
@@ -19,14 +21,43 @@
 
 namespace hf_visual_servo {
 
+namespace {
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+}  // namespace
+
 class ServoNode {
  public:
   ServoNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : tf_listener_(tf_buffer_) {
     ServoParams sp;
     XmlRpc::XmlRpcValue all;
+    std::vector<std::string> known = ServoParams::keys();
+    known.insert(known.end(), {"base_frame", "tf_timeout", "max_target_age"});
     if (pnh.getParam(pnh.getNamespace(), all) && all.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
       for (auto it = all.begin(); it != all.end(); ++it) {
         const std::string& key = it->first;
+        if (std::find(known.begin(), known.end(), key) == known.end()) {
+          std::string best, msg = pnh.getNamespace() + ": unknown parameter '" + key + "'";
+          std::size_t best_d = 1000;
+          for (const auto& k : known) {
+            const std::size_t d = editDistance(key, k);
+            if (d < best_d) { best_d = d; best = k; }
+          }
+          if (best_d <= std::max<std::size_t>(3, key.size() / 3)) msg += " (did you mean '" + best + "'?)";
+          std::sort(known.begin(), known.end());
+          msg += "; known:";
+          for (const auto& k : known) msg += " " + k;
+          throw std::invalid_argument(msg);
+        }
         XmlRpc::XmlRpcValue& v = it->second;
         const auto t = v.getType();
         if (key == "base_frame") {

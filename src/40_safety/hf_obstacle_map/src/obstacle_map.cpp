@@ -69,11 +69,21 @@ void MapParams::validate() const {
 ObstacleMap::ObstacleMap(const MapParams& params) : params_(params) {
   params_.validate();
   tree_ = makeTree(params_);
+  ring_n_ = 2 * static_cast<int>(std::ceil(params_.max_ray_range / params_.resolution)) + 5;
+  ring_nz_ = static_cast<int>(std::ceil((params_.max_obstacle_z - params_.min_obstacle_z) / params_.resolution)) + 4;
+  clamped_.assign(static_cast<std::size_t>(ring_n_) * ring_n_ * ring_nz_, kNoTag);
+}
+
+uint32_t& ObstacleMap::clampedTag(const octomap::OcTreeKey& k, octomap::key_type kz0) {
+  const int iz = std::min(ring_nz_ - 1, static_cast<int>(k[2]) - static_cast<int>(kz0));
+  const std::size_t ix = k[0] % ring_n_, iy = k[1] % ring_n_;
+  return clamped_[(static_cast<std::size_t>(iz) * ring_n_ + iy) * ring_n_ + ix];
 }
 
 void ObstacleMap::clear() {
   tree_ = makeTree(params_);
   updates_ = 0;
+  std::fill(clamped_.begin(), clamped_.end(), kNoTag);
 }
 
 UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, const Eigen::Vector3f& sensor_origin,
@@ -132,15 +142,30 @@ UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, c
   // Ground / ceiling hits: free space along the ray, endpoint not marked (it is not an obstacle).
   if (clearing) st.clearing_points = castAll(*clearing, false);
   // Occupied wins over free (same rule as OctoMap's insertPointCloud).
-  std::size_t n_free = 0;
+  // Most free cells are already clamped at clamp_min, where a free update changes nothing (OctoMap itself
+  // returns early after a search). A ring-buffer cache of "clamped free" cells, written only here and
+  // invalidated by every occupied update, skips those searches exactly.
+  const float clamp_min_log = tree_->getClampingThresMinLog();
+  std::size_t n_free = 0, n_cached = 0;
   for (const auto& k : free_keys_) {
     if (occupied_cells.count(k)) continue;
-    tree_->updateNode(k, false, true);
+    uint32_t& tag = clampedTag(k, kz0);
+    const uint32_t t = (static_cast<uint32_t>(k[0]) << 16) | k[1];
+    if (tag == t) {
+      ++n_cached;
+      continue;
+    }
+    const octomap::OcTreeNode* n = tree_->updateNode(k, false, true);
+    tag = (n != nullptr && n->getLogOdds() <= clamp_min_log) ? t : kNoTag;
     ++n_free;
   }
-  for (const auto& k : occupied_cells) tree_->updateNode(k, true, true);
+  for (const auto& k : occupied_cells) {
+    tree_->updateNode(k, true, true);
+    if (k[2] >= kz0 && k[2] <= kz1) clampedTag(k, kz0) = kNoTag;
+  }
   tree_->updateInnerOccupancy();
   st.free_cells = n_free;
+  st.free_cells_cached = n_cached;
   st.occupied_cells = occupied_cells.size();
   st.insert_ms = msSince(t0);
 
@@ -172,6 +197,7 @@ std::size_t ObstacleMap::pruneOutside(const Eigen::Vector2f& center, double radi
     if (inside(it)) rolling->setLeafAtDepth(it.getKey(), it.getDepth(), it->getLogOdds());
   rolling->updateInnerOccupancy();
   tree_ = std::move(fresh);
+  std::fill(clamped_.begin(), clamped_.end(), kNoTag);  // dropped cells are unknown again
   return outside;
 }
 

@@ -8,6 +8,7 @@
 // ground), e.g. $HF_ROOT/../shared/data/pointclouds/kitti_velodyne_hdl64/velodyne (skipped when absent).
 #include <dirent.h>
 #include <sys/stat.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -35,6 +36,12 @@ double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
   return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
+}
+// Thread CPU time (ms): less sensitive than wall time to other processes on a shared machine.
+double cpuMs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 double ms(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -69,27 +76,34 @@ int main(int argc, char** argv) {
   int scans = 60;
   std::size_t points = 20000;
   std::string kitti;
+  FilterParams fp;  // defaults = config/hf_obstacle_map.yaml
+  MapParams mp;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--scans" && i + 1 < argc) scans = std::max(5, std::atoi(argv[++i]));
     else if (a == "--points" && i + 1 < argc) points = static_cast<std::size_t>(std::max(100, std::atoi(argv[++i])));
     else if (a == "--kitti" && i + 1 < argc) kitti = argv[++i];
+    else if (a == "--resolution" && i + 1 < argc) mp.resolution = std::atof(argv[++i]);
+    else if (a == "--max-ray-range" && i + 1 < argc) mp.max_ray_range = std::atof(argv[++i]);
+    else if (a == "--map-radius" && i + 1 < argc) mp.map_radius = std::atof(argv[++i]);
     else {
-      std::cerr << "usage: octomap_benchmark [--scans N] [--points N] [--kitti DIR_OR_BIN]\n";
+      std::cerr << "usage: octomap_benchmark [--scans N] [--points N] [--kitti DIR_OR_BIN] [--resolution M]"
+                   " [--max-ray-range M] [--map-radius M]\n";
       return 2;
     }
   }
   std::string source;
   const std::vector<Ray2> pattern = defaultMid360Pattern(&source);
   const Scene scene = Scene::office();
-  FilterParams fp;   // defaults = config/hf_obstacle_map.yaml
-  MapParams mp;
+  // The node derives the published z band from the filter's band (see obstacle_map_node.cpp).
+  mp.min_obstacle_z = fp.ground_z - mp.resolution;
+  mp.max_obstacle_z = fp.ceiling_z + mp.resolution;
   CloudFilter filter(fp);
   ObstacleMap map(mp);
   Eigen::Isometry3f base_T_sensor = Eigen::Isometry3f::Identity();
   base_T_sensor.translation() = Eigen::Vector3f(0.f, 0.f, 0.55f);
 
-  std::vector<double> n_free, t_filter, t_insert, t_prune, t_project, t_total, n_obst, n_clear, n_raw;
+  std::vector<double> n_cached, c_insert, c_filter, n_free, t_filter, t_insert, t_prune, t_project, t_total, n_obst, n_clear, n_raw;
   std::size_t offset = 0;
   const int warmup = 3;
   for (int s = 0; s < scans + warmup; ++s) {
@@ -98,20 +112,26 @@ int main(int argc, char** argv) {
     Cloud raw = simulateScan(scene, pattern, offset, points, base + base_T_sensor.translation(), 40.f, 0.01f, s + 1);
     offset += points;
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpuMs();
     Cloud obst, clear;
     filter.apply(raw, base_T_sensor, obst, &clear);
     // base_link -> odom is a pure translation here; the node uses pcl::transformPointCloud with the tf.
     for (auto& p : obst.points) { p.x += base.x(); p.y += base.y(); }
     for (auto& p : clear.points) { p.x += base.x(); p.y += base.y(); }
     const double f_ms = ms(t0);
+    const double c1 = cpuMs();
     const UpdateStats st = map.update(obst, &clear, base + base_T_sensor.translation(), base.head<2>());
+    const double c2 = cpuMs();
     const auto t2 = std::chrono::steady_clock::now();
     const auto obstacles = map.obstacles2d();
     const double p_ms = ms(t2);
     if (s < warmup) continue;
     t_filter.push_back(f_ms);
+    c_filter.push_back(c1 - c0);
+    c_insert.push_back(c2 - c1 - st.prune_ms);  // insert only (prune runs inside update every N scans)
     t_insert.push_back(st.insert_ms);
     n_free.push_back(static_cast<double>(st.free_cells));
+    n_cached.push_back(static_cast<double>(st.free_cells_cached));
     t_prune.push_back(st.prune_ms);
     t_project.push_back(p_ms);
     t_total.push_back(ms(t0));
@@ -125,6 +145,11 @@ int main(int argc, char** argv) {
   const char* build = "Debug (timings not representative)";
 #endif
   std::printf("octomap_benchmark_build: %s\n", build);
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {  // the machine may be shared: say how busy it was
+    double l1 = 0;
+    if (std::fscanf(f, "%lf", &l1) == 1) std::printf("octomap_benchmark_loadavg_1min: %.2f\n", l1);
+    std::fclose(f);
+  }
   std::printf("octomap_scan_pattern: %s\n", source.c_str());
   std::printf("octomap_scans: %d\n", scans);
   std::printf("octomap_scan_points_median: %.0f\n", median(n_raw));
@@ -133,8 +158,11 @@ int main(int argc, char** argv) {
   std::printf("octomap_resolution_m: %.3f\n", mp.resolution);
   std::printf("octomap_max_ray_range_m: %.2f\n", mp.max_ray_range);
   std::printf("octomap_free_cells_updated_median: %.0f\n", median(n_free));
+  std::printf("octomap_free_cells_skipped_clamped_median: %.0f\n", median(n_cached));
   std::printf("filter_ms_median: %.3f\n", median(t_filter));
   std::printf("octomap_insert_ms_median: %.3f\n", median(t_insert));
+  std::printf("filter_cpu_ms_median: %.3f\n", median(c_filter));
+  std::printf("octomap_insert_cpu_ms_median: %.3f\n", median(c_insert));
   std::printf("octomap_insert_ms_p90: %.3f\n", percentile(t_insert, 0.9));
   double prune_sum = 0.0, prune_max = 0.0;
   for (double t : t_prune) { prune_sum += t; prune_max = std::max(prune_max, t); }

@@ -32,6 +32,7 @@ struct UpdateStats {
   std::size_t obstacle_points = 0;  // endpoints marked occupied
   std::size_t clearing_points = 0;  // free-only rays
   std::size_t free_cells = 0;       // cells updated as free
+  std::size_t free_cells_cached = 0;  // free cells skipped: already clamped free (no change possible)
   std::size_t occupied_cells = 0;   // cells updated as occupied
   std::size_t pruned = 0;           // leaves deleted by the rolling window
   double insert_ms = 0.0;           // ray casting + tree update
@@ -68,6 +69,10 @@ class ObstacleMap {
   std::unique_ptr<octomap::OcTree> tree_;
   Eigen::Vector2f center_ = Eigen::Vector2f::Zero();
   unsigned updates_ = 0;
+  static constexpr uint32_t kNoTag = 0xFFFFFFFFu;
+  uint32_t& clampedTag(const octomap::OcTreeKey& k, octomap::key_type kz0);
+  int ring_n_ = 0, ring_nz_ = 0;
+  std::vector<uint32_t> clamped_;             // ring buffer (x, y mod ring_n_): tag of a clamped-free cell
   std::vector<uint8_t> seen_;                 // scratch: free-cell dedup grid
   std::vector<octomap::OcTreeKey> free_keys_;  // scratch: free cells of one update
 };
