@@ -9,4 +9,5 @@ if [ $# -lt 2 ]; then
 fi
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 source "$HERE/env.bash" >/dev/null
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"   # tiny Kalman matrices: threads only cost
 exec python3 -m hf_tracking.mot "$@"

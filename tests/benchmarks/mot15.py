@@ -14,6 +14,10 @@ import argparse
 import os
 import sys
 
+# one OpenBLAS thread: tiny 4x4 Kalman inversions are several times slower with thread hand-offs
+# (env.bash sets OMP_NUM_THREADS=2); set before numpy is imported. Same for both trackers compared.
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+
 import motmetrics as mm
 import numpy as np
 import pandas as pd

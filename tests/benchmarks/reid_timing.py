@@ -11,6 +11,8 @@ import os
 import sys
 import time
 
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')   # see mot15.py
+
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'src', '20_tracking',
