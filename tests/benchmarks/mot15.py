@@ -19,7 +19,6 @@ import sys
 os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 
 import motmetrics as mm
-import numpy as np
 import pandas as pd
 
 from hf_tracking.mot import read_detections, run_tracker

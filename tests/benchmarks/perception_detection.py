@@ -22,8 +22,9 @@ SEQ = os.path.join(HF_ROOT, '..', 'shared', 'data', 'mot15', 'PETS09-S2L1')
 MIN_H = 50.0
 
 
-def match_frame(dets, gts, iou_fn):
-    """dets: [(box, score)], gts: [box]. Returns [(score, label)] label 1 TP, 0 FP, -1 ignored; n targets."""
+def match_frame(dets, gts, iou_fn, hit=None):
+    """dets: [(box, score)], gts: [box]. Returns [(score, label)] label 1 TP, 0 FP, -1 ignored; n targets.
+    `hit`, when a list, receives (gt height, best score of a matching detection or 0) per care gt box."""
     care = [g[3] > MIN_H for g in gts]
     used = [False] * len(gts)
     out = []
@@ -39,6 +40,10 @@ def match_frame(dets, gts, iou_fn):
         else:
             used[bj] = True
             out.append((score, 1 if care[bj] else -1))
+            if hit is not None and care[bj]:
+                hit.append((gts[bj][3], score))
+    if hit is not None:
+        hit.extend((g[3], 0.0) for g, c, u in zip(gts, care, used) if c and not u)
     return out, sum(care)
 
 
@@ -50,7 +55,8 @@ def pr_at(scored, n_targets, thr):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    ap.add_argument('--sizes', default='320,448,640,960')
+    ap.add_argument('--sizes', default='320,448,480,640')
+    ap.add_argument('--borders', default='16', help='comma list of pose border values (px) to compare')
     args = ap.parse_args()
     imgs = sorted(glob.glob(os.path.join(SEQ, 'img1_first100', '*.jpg')))
     gt_path = os.path.join(SEQ, 'gt', 'gt.txt')
@@ -67,27 +73,35 @@ def main():
     print('perception_detection: PETS09-S2L1 %d frames %dx%d, %d gt boxes > %.0f px'
           % (len(frames), frames[0][1].shape[1], frames[0][1].shape[0],
              int(sum(1 for r in gt if r[0] <= frames[-1][0] and r[5] > MIN_H)), MIN_H))
-    print('%-6s %-9s %-24s %-28s' % ('input', 'ms/frame', 'recall / precision @%.2f' % default_thr,
+    print('%-6s %-9s %-24s %-28s' % ('in/brd', 'ms/frame', 'recall / precision @%.2f' % default_thr,
                                      'best recall @precision>=0.9 (thr)'))
-    for size in [int(s) for s in args.sizes.split(',')]:
-        det = PoseDetector(input_size=size, score_threshold=0.05)
-        scored, n_targets, times = [], 0, []
+    for size, border in [(int(s), int(b)) for s in args.sizes.split(',') for b in args.borders.split(',')]:
+        det = PoseDetector(input_size=size, score_threshold=0.02, border=border)
+        scored, n_targets, times, hits = [], 0, [], []
         for fno, img in frames:
             t = time.perf_counter()
             dets = det.detect(img)
             times.append(time.perf_counter() - t)
             gts = [tuple(r[2:6]) for r in gt[gt[:, 0] == fno]]
-            s, n = match_frame([(d.bbox, d.score) for d in dets], gts, iou)
+            s, n = match_frame([(d.bbox, d.score) for d in dets], gts, iou, hits)
             scored += s
             n_targets += n
         r, p = pr_at(scored, n_targets, default_thr)
         best = (0.0, 0.0, None)
-        for thr in np.arange(0.05, 0.95, 0.01):
+        for thr in np.arange(0.02, 0.95, 0.01):
             rr, pp = pr_at(scored, n_targets, thr)
             if pp >= 0.9 and rr > best[0]:
                 best = (rr, pp, thr)
-        print('%-6d %-9.1f %.3f / %.3f            %.3f / %.3f (%.2f)'
-              % (size, 1000 * float(np.median(times)), r, p, best[0], best[1], best[2] or float('nan')))
+        scale = (size - 2 * border) / float(max(frames[0][1].shape[:2]))
+        bins = []
+        for lo, hi in ((0, 40), (40, 60), (60, 80), (80, 1e9)):
+            sel = [sc for h, sc in hits if lo <= h * scale < hi]
+            if sel:
+                bins.append('%s px: %.2f (%d)' % ('%d-%d' % (lo, hi) if hi < 1e9 else '>=%d' % lo,
+                                                  np.mean([sc >= default_thr for sc in sel]), len(sel)))
+        print('%-3d/%-2d %-9.1f %.3f / %.3f            %.3f / %.3f (%.2f)    recall@%.2f by height at the network '
+              'input: %s' % (size, border, 1000 * float(np.median(times)), r, p, best[0], best[1],
+                             best[2] or float('nan'), default_thr, ', '.join(bins)))
     return 0
 
 

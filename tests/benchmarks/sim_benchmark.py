@@ -93,7 +93,7 @@ def truth_box(cam, T_map_base, person, view, tex_alpha_box):
     """Projected box of a person's billboard (the silhouette's bounding rectangle) in `cam`."""
     x, y = T_map_base[0, 3], T_map_base[1, 3]
     to_robot = math.atan2(y - person.pos[1], x - person.pos[0])
-    (u0, u1, v0, v1) = tex_alpha_box
+    u0, u1, v0, v1 = tex_alpha_box[:4]
     H = person.height
     W = H * tex_alpha_box[4]
     ys = np.linspace((u0 - 0.5) * W, (u1 - 0.5) * W, 15)

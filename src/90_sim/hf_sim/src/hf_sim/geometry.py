@@ -15,7 +15,7 @@ def subset(world, lo, hi):
     cl, ch = a['cyl_aabb']
     mb = (bl[:, 0] <= hi[0]) & (bh[:, 0] >= lo[0]) & (bl[:, 1] <= hi[1]) & (bh[:, 1] >= lo[1])
     mc = (cl[:, 0] <= hi[0]) & (ch[:, 0] >= lo[0]) & (cl[:, 1] <= hi[1]) & (ch[:, 1] >= lo[1])
-    out = {k: a[k][mb] for k in ('box_c', 'box_h', 'box_yaw', 'box_z')}
+    out = {k: a[k][mb] for k in ('box_c', 'box_h', 'box_yaw', 'box_z', 'box_cos', 'box_sin')}
     out.update({k: a[k][mc] for k in ('cyl_c', 'cyl_r', 'cyl_z')})
     return out
 
@@ -26,7 +26,7 @@ def _arr(world, a):
 
 def _box_local(world, pts, a=None):
     a = _arr(world, a)
-    c, s = np.cos(a['box_yaw']), np.sin(a['box_yaw'])
+    c, s = a['box_cos'], a['box_sin']
     d = pts[:, None, :] - a['box_c'][None]          # N x B x 2
     lx = c[None] * d[..., 0] + s[None] * d[..., 1]
     ly = -s[None] * d[..., 0] + c[None] * d[..., 1]
@@ -82,7 +82,7 @@ def _ray_boxes(world, o, d, a=None):
     if not len(a['box_c']):
         return np.zeros((len(d), 0)), np.zeros((len(d), 0))
     o = np.broadcast_to(np.asarray(o, float).reshape(-1, 2), d.shape)
-    c, s = np.cos(a['box_yaw']), np.sin(a['box_yaw'])
+    c, s = a['box_cos'], a['box_sin']
     rel = o[:, None, :] - a['box_c'][None]
     ox = c * rel[..., 0] + s * rel[..., 1]
     oy = -s * rel[..., 0] + c * rel[..., 1]

@@ -66,7 +66,7 @@ def _fmt(a):
 
 
 class Renderer:
-    def __init__(self, world, people, robot_cfg, cameras, seed=0, lidar=True, fisheye_sub_height=600):
+    def __init__(self, world, people, robot_cfg, cameras, seed=0, lidar=True, fisheye_sub_height=640):
         os.environ.setdefault('MUJOCO_GL', 'egl')
         import mujoco
         self.mj = mujoco
@@ -176,7 +176,7 @@ class Renderer:
             else:
                 for j, yaw in enumerate((-60.0, 0.0, 60.0)):
                     R = cam.T_base_cam[:3, :3] @ _rot_y_optical(math.radians(yaw))
-                    cams.append('<camera name="fe%d" pos="%g %g %g" xyaxes="%s" fovy="110"/>'
+                    cams.append('<camera name="fe%d" pos="%g %g %g" xyaxes="%s" fovy="118"/>'
                                 % (j, pos[0], pos[1], pos[2], _fmt(np.r_[R[:, 0], -R[:, 1]])))
         r = self.robot_cfg['robot']
         bodies.append('<body name="robot" mocap="true"><geom type="cylinder" size="%g 0.25" pos="0 0 0.25" '
@@ -217,7 +217,7 @@ class Renderer:
         fe = self.cameras['fisheye']
         u, v = np.meshgrid(np.arange(fe.width) + 0.0, np.arange(fe.height) + 0.0)
         rays = fe.unproject(np.c_[u.ravel(), v.ravel()])            # optical frame of the fisheye
-        f = self.sub_h / 2.0 / math.tan(math.radians(55))
+        f = self.sub_h / 2.0 / math.tan(math.radians(59))
         best = np.full(len(rays), -np.inf)
         mx = np.zeros(len(rays), np.float32)
         my = np.zeros(len(rays), np.float32)

@@ -121,10 +121,10 @@ _EARS = [KP['l_ear'], KP['r_ear']]
 
 def _hull_body():
     pts = []
-    for z, r in ((0.02, 0.16), (0.45, 0.16), (0.9, 0.2), (1.2, 0.21), (1.45, 0.24)):
-        for a in np.linspace(0, 2 * math.pi, 8, endpoint=False):
+    for z, r in ((0.02, 0.16), (0.7, 0.19), (1.45, 0.24)):
+        for a in np.linspace(0, 2 * math.pi, 6, endpoint=False):
             pts.append([r * math.cos(a), r * math.sin(a), z])
-    for a in np.linspace(0, 2 * math.pi, 6, endpoint=False):
+    for a in np.linspace(0, 2 * math.pi, 4, endpoint=False):
         pts.append([0.1 * math.cos(a), 0.1 * math.sin(a), 1.62])
     pts.append([0.0, 0.0, 1.75])
     return np.array(pts)

@@ -112,6 +112,7 @@ class Simulation:
         self._emb_tokens = {c: 1.0 for c in self.cameras}
         self._cmd = (0.0, 0.0)
         self._contacts = set()
+        self._near_static = self._near_people = True
         self._obstacle_points = np.zeros((0, 2))
         self.phase = self.scenario.phase(0.0)
         self.crossings = 0
@@ -173,7 +174,10 @@ class Simulation:
         # contacts are only possible this step when something is within reach (cheap pre-check)
         xy0 = np.array(self.robot.pose[:2])
         reach = self.robot_radius + self.robot.lim.max_v * CONTROL_PERIOD + 0.05
-        near = (geometry.clearance(self.world, xy0[None], (pc, pr))[0] < reach) or bool(self._contacts)
+        self._near_static = (geometry.clearance(self.world, xy0[None])[0] < reach) or bool(self._contacts)
+        self._near_people = bool(len(pc)) and (
+            float((np.hypot(pc[:, 0] - xy0[0], pc[:, 1] - xy0[1]) - pr).min()) < reach or bool(self._contacts))
+        near = self._near_static or self._near_people
         for _ in range(n_ticks):
             vv, ww, new_pose = self.robot.propose(self._cmd[0], self._cmd[1], TICK)
             contacts = self._contacts_at(new_pose[:2], pc, pr) if near else []
@@ -231,12 +235,12 @@ class Simulation:
     def _contacts_at(self, xy, pc, pr, margin=0.0):
         out = []
         r = self.robot_radius + margin
-        clr = geometry.clearance(self.world, np.array([xy]))[0]
+        clr = geometry.clearance(self.world, np.array([xy]))[0] if self._near_static else np.inf
         if clr < r:
             name = self._nearest_obstacle_within(xy, r)
             out.append({'other': name, 'kind': 'obstacle', 'position': tuple(xy)})
-        if len(pc):
-            d = np.linalg.norm(pc - np.asarray(xy)[None], axis=1) - pr - r
+        if len(pc) and self._near_people:
+            d = np.hypot(pc[:, 0] - xy[0], pc[:, 1] - xy[1]) - pr - r
             for k in np.nonzero(d < 0)[0]:
                 p = self.people[k]
                 u = (p.pos - np.asarray(xy)) / (np.linalg.norm(p.pos - np.asarray(xy)) + 1e-9)

@@ -98,6 +98,7 @@ class World:
                 'box_names': [o.name for o in b], 'cyl_names': [o.name for o in c],
             }
             A = self._arrays
+            A['box_cos'], A['box_sin'] = np.cos(A['box_yaw']), np.sin(A['box_yaw'])
             half = np.hypot(A['box_h'][:, 0], A['box_h'][:, 1])[:, None]
             A['box_aabb'] = (A['box_c'] - half, A['box_c'] + half)
             A['cyl_aabb'] = (A['cyl_c'] - A['cyl_r'][:, None], A['cyl_c'] + A['cyl_r'][:, None])

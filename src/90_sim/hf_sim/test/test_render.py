@@ -1,0 +1,77 @@
+"""Rendered mode (MuJoCo + EGL): images, registered depth, fisheye remap, Mid-360 lidar. Skipped without EGL."""
+import math
+import os
+
+import numpy as np
+import pytest
+
+os.environ.setdefault('MUJOCO_GL', 'egl')
+
+
+def _egl_ok():
+    try:
+        import mujoco
+        m = mujoco.MjModel.from_xml_string('<mujoco><worldbody><geom type="sphere" size="1"/></worldbody></mujoco>')
+        r = mujoco.Renderer(m, 8, 8)
+        r.close()
+        return True
+    except Exception:  # noqa: BLE001 - no GL context on this machine
+        return False
+
+
+pytestmark = pytest.mark.skipif(not _egl_ok(), reason='no EGL/OpenGL for MuJoCo rendering')
+
+
+def test_silhouette_mesh_covers_the_alpha():
+    from hf_sim.render import silhouette_mesh
+    a = np.zeros((200, 80), np.uint8)
+    a[20:200, 20:60] = 255
+    v, f, t, w = silhouette_mesh(a, 1.8)
+    assert w == pytest.approx(0.72)
+    assert v[:, 2].max() == pytest.approx(1.8 * (1 - 20 / 200), abs=0.03)
+    assert abs(v[:, 1]).max() == pytest.approx(0.18, abs=0.02)
+    n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
+    assert (n[:, 0] > 0).all()                      # every triangle faces +x (the viewer)
+    assert ((t >= 0) & (t <= 1)).all()
+
+
+@pytest.fixture(scope='module')
+def sim():
+    from hf_sim.simulation import Simulation
+    from hf_sim.world import load_world
+    s = Simulation(load_world('office_a'), seed=1, mode='rendered')
+    yield s
+    s.close()
+
+
+def test_rendered_frames(sim):
+    from hf_sim import geometry
+    imgs, lidar = {}, None
+    for _ in range(4):
+        obs = sim.step(0.0, 0.0)
+        imgs.update(obs.images)
+        lidar = obs.lidar_points if obs.lidar_points is not None else lidar
+    assert set(imgs) == {'fisheye', 'rgbd'}
+    fe, rg = imgs['fisheye']['rgb'], imgs['rgbd']['rgb']
+    assert fe.shape == (480, 640, 3) and rg.shape == (480, 640, 3) and fe.dtype == np.uint8
+    assert fe.std() > 10 and rg.std() > 10
+    d = imgs['rgbd']['depth']
+    assert d.dtype == np.float32 and d.shape == (480, 640)
+    valid = d[np.isfinite(d)]
+    assert (valid > 0).all() and (valid <= 10.0).all()
+    # the registering target stands 1.5 m ahead of the robot, i.e. 1.32 m ahead of the rgbd camera
+    assert np.nanmedian(d[220:260, 310:330]) == pytest.approx(1.32, abs=0.1)
+    # depth is registered to rgb: the person's pixels (depth < 2 m) differ in colour from the wall behind
+    near = d < 2.0
+    assert near.mean() > 0.02
+    # the fisheye sees the same person near the image centre (not the grey wall colour)
+    assert np.abs(fe[200:280, 300:340].astype(int) - fe[20:40, 300:340].mean((0, 1))).mean() > 20
+    # lidar: ~20k points, 3D, on surfaces of the world or the people
+    assert lidar.shape[1] == 4 and 15000 <= len(lidar) <= 20000
+    T = sim.T_map_base() @ sim.T_base_lidar
+    pw = lidar[:, :3] @ T[:3, :3].T + T[:3, 3]
+    low = (pw[:, 2] > 0.1) & (pw[:, 2] < 1.5)          # not floor / ceiling
+    people = (np.array([p.pos for p in sim.people]), np.array([p.radius for p in sim.people]))
+    clr = np.abs(geometry.clearance(sim.world, pw[low, :2], people))
+    assert np.median(clr) < 0.03
+    assert pw[:, 2].min() < 0.05 and pw[:, 2].max() > 2.0          # sees the floor and the ceiling
