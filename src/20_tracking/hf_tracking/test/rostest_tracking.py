@@ -1,6 +1,5 @@
 #!/usr/bin/env python3
 """rostest: drive tracking_node with generated PersonArray messages (register -> track -> lose -> re-id)."""
-import math
 import os
 import threading
 import unittest

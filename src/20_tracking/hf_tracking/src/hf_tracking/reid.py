@@ -9,7 +9,7 @@ Safeguards: the best candidate must beat the second best by `margin`, and (in th
 """
 import math
 from dataclasses import dataclass
-from typing import List, Optional, Sequence, Tuple
+from typing import List, Optional, Sequence
 
 import numpy as np
 

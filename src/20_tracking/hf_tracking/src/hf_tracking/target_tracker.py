@@ -707,10 +707,8 @@ class TargetTracker:
         if not has_emb:
             self.status = 'target lost: waiting for embeddings'
             return
+        # (a lost target track that is still alive may also come back by motion: then a check is due)
         cand = self._candidates(cam, persons, stamp)
-        if cam.target_id != T.NO_TRACK:
-            # the lost target track may still come back by motion; re-id looks at everyone else too
-            pass
         scores = [self._score(emb[i]) for i in cand]
         d = reid.decide(scores, c['reid_margin'])
         if d.index < 0:
