@@ -329,3 +329,21 @@ def test_face_veto_rejects_look_alike_with_another_face(world):
     tt2, t2 = _registered(world, {'face_veto': 10.0})           # paper behaviour: the torso alone accepts
     s = tt2._score(tt2._embeddings(twin(300)))
     assert s.excess > 0.1
+
+
+def test_wrong_handover_is_dropped_by_the_reid_check(world):
+    """On the switch only the interferer stands at the target's bearing in the new camera: the bearing
+    hand-over takes it provisionally, the re-id check (embeddings requested) drops it."""
+    rng, tgt, intf = world
+    tt, t = _registered(world)
+    for k in range(5):
+        info, t = step(tt, t, [S.person(tgt, 250, 300, 0, rng=rng, emb=False)])
+    tt.set_active_camera('rgbd')
+    b = math.atan2(-(250 - 320), 262.0)
+    u = 320 - 457.0 * math.tan(b)
+    tracked = 0
+    for k in range(20):
+        info, t = step(tt, t, [S.person(intf, u, 150, 0, rng=rng, emb=tt.need_embeddings)], camera='rgbd')
+        tracked += info.state == T.TRACKING
+    assert info.state != T.TRACKING and tracked <= 4
+    assert any('swap' in w for w in tt.pop_warnings())
