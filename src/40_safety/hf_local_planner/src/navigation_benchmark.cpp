@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
@@ -16,6 +17,12 @@
 using namespace hf_local_planner;
 
 namespace {
+
+double thread_cpu_ms() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -51,43 +58,69 @@ std::vector<Point2> scene(int n, unsigned seed) {
   return pts;
 }
 
+struct Series {
+  std::vector<double> ms, cpu, sampled;
+  void append(const Series& o) {
+    ms.insert(ms.end(), o.ms.begin(), o.ms.end());
+    cpu.insert(cpu.end(), o.cpu.begin(), o.cpu.end());
+    sampled.insert(sampled.end(), o.sampled.begin(), o.sampled.end());
+  }
+};
+
+// `cycles` planner cycles at 20 Hz, the robot jittering around (-1, 0) at ~1 m/s among `pts`;
+// goal: a target walking ahead (the goal moves 5 cm per cycle), velocity: a servo-like request.
+// New obstacle data every `obstacle_every` cycles (the obstacle map publishes at 10 Hz: 2).
+Series series(const std::vector<Point2>& pts, bool goal, int cycles, int obstacle_every, bool force_full) {
+  Series out;
+  Planner planner{PlannerParams()};
+  planner.set_force_full_window(force_full);
+  std::mt19937 rng(goal ? 3 : 4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < cycles; ++i) {
+    const double t = 0.05 * i;
+    if (i % obstacle_every == 0) planner.set_obstacles(pts, t);
+    RobotState s;
+    s.x = 0.25 * u(rng) - 1.0;
+    s.y = 0.1 * u(rng);
+    s.yaw = 0.2 * u(rng);
+    s.v = 0.8 + 0.2 * u(rng);
+    s.omega = 0.3 * u(rng);
+    s.stamp = t;
+    const double gx = 4.0 + 2.0 * std::sin(0.025 * i);  // 5 cm per cycle at most
+    const Request r = goal ? Request::goal(gx, 0.0, t) : Request::velocity(1.0, 0.2 * u(rng), t);
+    const double c0 = thread_cpu_ms();
+    const PlanOutput o = planner.plan(s, r, t);
+    out.cpu.push_back(thread_cpu_ms() - c0);
+    out.ms.push_back(o.status.cycle_ms);
+    out.sampled.push_back(o.status.sampled);
+  }
+  return out;
+}
+
 void cycle_benchmark(int cycles, int npoints, bool verbose) {
   const std::vector<Point2> pts = scene(npoints, 7);
-  auto bench = [&](const PlannerParams& p, bool force, std::vector<double>* ms, std::vector<double>* sampled) {
-    Planner planner(p);
-    planner.set_force_full_window(force);
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (int i = 0; i < cycles; ++i) {
-      const double t = 0.05 * i;
-      planner.set_obstacles(pts, t);
-      RobotState s;
-      s.x = 0.5 * u(rng) - 1.0;
-      s.y = 0.2 * u(rng);
-      s.yaw = 0.2 * u(rng);
-      s.v = 0.8 + 0.2 * u(rng);
-      s.omega = 0.3 * u(rng);
-      s.stamp = t;
-      const Request r = (i % 2) ? Request::velocity(1.0, 0.2 * u(rng), t) : Request::goal(7.0, 0.0, t);
-      const PlanOutput o = planner.plan(s, r, t);
-      ms->push_back(o.status.cycle_ms);
-      sampled->push_back(o.status.sampled);
-    }
-  };
-  PlannerParams p;
-  std::vector<double> ms, sampled;
-  bench(p, false, &ms, &sampled);
-  std::printf("planner_cycle_ms_median: %.3f\n", median(ms));
-  std::printf("planner_cycle_ms_p95: %.3f\n", pct(ms, 0.95));
-  std::printf("planner_sampled_trajectories_median: %.0f\n", median(sampled));
+  const int half = std::max(1, cycles / 2);
+  const Series vel = series(pts, false, half, 2, false), goal = series(pts, true, half, 2, false);
+  Series all = vel;
+  all.append(goal);
+  std::printf("planner_cycle_ms_median: %.3f\n", median(all.ms));
+  std::printf("planner_cycle_ms_p95: %.3f\n", pct(all.ms, 0.95));
+  std::printf("planner_cycle_cpu_ms_median: %.3f\n", median(all.cpu));
+  std::printf("planner_cycle_ms_median_velocity_request: %.3f\n", median(vel.ms));
+  std::printf("planner_cycle_ms_median_goal_request: %.3f\n", median(goal.ms));
+  std::printf("planner_sampled_trajectories_median: %.0f\n", median(all.sampled));
   std::printf("planner_obstacle_points: %d\n", npoints);
-  std::printf("planner_horizon_s: %.2f\n", p.horizon);
-  ms.clear();
-  sampled.clear();
-  bench(p, true, &ms, &sampled);  // always search the focused and the full window
-  std::printf("planner_cycle_ms_median_full_window: %.3f\n", median(ms));
-  std::printf("planner_sampled_trajectories_full_window: %.0f\n", median(sampled));
-  if (verbose) std::printf("# cycle benchmark: %d cycles, %zu points\n", cycles, pts.size());
+  std::printf("planner_horizon_s: %.2f\n", PlannerParams().horizon);
+  // worst cases: new obstacle data every cycle; and the full window searched every cycle
+  Series every = series(pts, false, half, 1, false);
+  every.append(series(pts, true, half, 1, false));
+  std::printf("planner_cycle_ms_median_obstacles_every_cycle: %.3f\n", median(every.ms));
+  std::printf("planner_cycle_cpu_ms_median_obstacles_every_cycle: %.3f\n", median(every.cpu));
+  Series full = series(pts, false, half, 1, true);
+  full.append(series(pts, true, half, 1, true));
+  std::printf("planner_cycle_ms_median_full_window: %.3f\n", median(full.ms));
+  std::printf("planner_sampled_trajectories_full_window: %.0f\n", median(full.sampled));
+  if (verbose) std::printf("# cycle benchmark: %d cycles per series, %zu points\n", half, pts.size());
 }
 
 void safety(bool verbose) {

@@ -41,7 +41,10 @@ Planner::Planner(const PlannerParams& params) : p_(params) {
   nav_res_ = p_.nav_resolution;
   const double vmax = std::max(p_.limits.max_v, -p_.limits.min_v);
   const double reach = std::max(vmax * p_.horizon, vmax * p_.control_period + braking_arc(vmax, p_.limits.max_omega));
-  grid_half_ = reach + p_.inflated_radius() + p_.path_step + 2.0 * p_.grid_resolution;
+  // The grid is anchored in odom and re-centred when the robot has moved nav_recenter away, so that
+  // it is rebuilt only on new obstacle data or re-centring (and the navigation function shares it).
+  grid_half_ = std::max(reach + p_.inflated_radius() + p_.path_step + 2.0 * p_.grid_resolution + p_.nav_recenter,
+                        p_.nav_extent + p_.nav_resolution);
 }
 
 void Planner::set_obstacles(const std::vector<Point2>& pts, double stamp) {
@@ -54,6 +57,7 @@ void Planner::set_obstacles(const std::vector<Point2>& pts, double stamp) {
   }
   obstacles_stamp_ = stamp;
   have_obstacles_ = std::isfinite(stamp);
+  ++obstacles_version_;
 }
 
 void Planner::set_obstacles(const double* xy, size_t n, size_t stride, double stamp) {
@@ -67,12 +71,14 @@ void Planner::set_obstacles(const double* xy, size_t n, size_t stride, double st
   }
   obstacles_stamp_ = stamp;
   have_obstacles_ = std::isfinite(stamp);
+  ++obstacles_version_;
 }
 
 void Planner::clear_obstacles() {
   obstacles_.clear();
   have_obstacles_ = false;
   obstacles_stamp_ = kNever;
+  ++obstacles_version_;
 }
 
 Planner::Window Planner::dynamic_window(double v, double omega) const {
@@ -157,7 +163,16 @@ void Planner::goal_controller(const RobotState& s, double tx, double ty, double 
 }
 
 void Planner::prepare_grid(double cx, double cy) {
-  grid_.build(cx, cy, grid_half_, p_.grid_resolution, obstacles_);
+  const bool moved = !grid_built_ || std::hypot(cx - grid_ax_, cy - grid_ay_) > p_.nav_recenter;
+  if (!moved && grid_version_ == obstacles_version_) return;
+  if (moved) {
+    grid_ax_ = cx;
+    grid_ay_ = cy;
+  }
+  grid_.build(grid_ax_, grid_ay_, grid_half_, p_.grid_resolution, obstacles_);
+  grid_version_ = obstacles_version_;
+  grid_built_ = true;
+  ++grid_builds_;
 }
 
 Planner::Evaluation Planner::evaluate(const RobotState& s, double v, double omega, const Request* goal,
@@ -265,21 +280,22 @@ Planner::Evaluation Planner::evaluate(const RobotState& s, double v, double omeg
 }
 
 void Planner::build_navigation(double gx, double gy, double cx, double cy) {
-  // The navigation grid is anchored in odom and re-centred only when the robot has moved
-  // nav_recenter from its centre, so that the navigation function stays consistent while the robot
-  // descends it (a grid moving with the robot makes the path flip between alternatives).
+  // The navigation grid shares the anchor of the distance grid (see prepare_grid), so that the
+  // navigation function stays consistent while the robot descends it (a grid moving with the robot
+  // makes the path flip between alternatives). Rebuilt only when the distance grid was rebuilt or
+  // the goal moved by half a cell.
+  (void)cx;
+  (void)cy;
+  if (nav_builds_ == grid_builds_ && std::hypot(gx - nav_gx_, gy - nav_gy_) <= 0.5 * nav_res_) return;
+  nav_builds_ = grid_builds_;
+  nav_gx_ = gx;
+  nav_gy_ = gy;
   const int n = std::max(4, static_cast<int>(std::ceil(2.0 * p_.nav_extent / nav_res_)));
-  if (!nav_anchored_ || std::hypot(cx - nav_ax_, cy - nav_ay_) > p_.nav_recenter) {
-    nav_ax_ = cx;
-    nav_ay_ = cy;
-    nav_anchored_ = true;
-  }
   nav_n_ = n;
-  nav_ox_ = nav_ax_ - 0.5 * n * nav_res_;
-  nav_oy_ = nav_ay_ - 0.5 * n * nav_res_;
-  nav_grid_.build(nav_ax_, nav_ay_, 0.5 * n * nav_res_, nav_res_, obstacles_, false);
-  // nav_grid_ under-estimates by up to res*sqrt(2); compensate half of it (guidance only)
-  const double comp = 0.7 * nav_res_;
+  nav_ox_ = grid_ax_ - 0.5 * n * nav_res_;
+  nav_oy_ = grid_ay_ - 0.5 * n * nav_res_;
+  // the distance grid under-estimates by up to 2*sqrt(2)*res; compensate a part (guidance only)
+  const double comp = p_.grid_resolution;
   const size_t cells = static_cast<size_t>(n) * n;
   nav_h_.assign(cells, kInf);
   nav_blocked_.assign(cells, 0);
@@ -288,7 +304,7 @@ void Planner::build_navigation(double gx, double gy, double cx, double cy) {
   for (int iy = 0; iy < n; ++iy)
     for (int ix = 0; ix < n; ++ix) {
       const size_t i = static_cast<size_t>(iy) * n + ix;
-      const double d = nav_grid_.distance(nav_ox_ + (ix + 0.5) * nav_res_, nav_oy_ + (iy + 0.5) * nav_res_) + comp;
+      const double d = grid_.distance(nav_ox_ + (ix + 0.5) * nav_res_, nav_oy_ + (iy + 0.5) * nav_res_) + comp;
       nav_blocked_[i] = d < R;
       // blocked cells are traversable only at a high penalty; cells near obstacles cost more so the
       // path keeps a buffer beyond the margin where there is room

@@ -122,6 +122,8 @@ class Planner {
                       std::vector<Point2>* points = nullptr) const;
   void prepare_grid(double cx, double cy);
   const DistanceGrid& grid() const { return grid_; }
+  // Rebuild the distance grid when the obstacles changed or the robot (cx, cy) moved nav_recenter
+  // from the grid's anchor (no-op otherwise).
   // Navigation function toward a goal (Dijkstra over the local grid, obstacles inflated by the
   // footprint + margin are traversable only at a high penalty; a goal outside the grid is reached
   // through the grid border). Call prepare_grid first.
@@ -153,9 +155,13 @@ class Planner {
   // navigation function
   int nav_n_ = 0;
   double nav_res_ = 0.1, nav_ox_ = 0, nav_oy_ = 0;
-  bool nav_active_ = false, nav_anchored_ = false;
-  double nav_ax_ = 0, nav_ay_ = 0;
-  DistanceGrid nav_grid_;
+  bool nav_active_ = false;
+  double nav_gx_ = 0, nav_gy_ = 0;
+  uint64_t nav_builds_ = 0;
+  // distance grid anchor / cache
+  uint64_t obstacles_version_ = 0, grid_version_ = 0, grid_builds_ = 0;
+  bool grid_built_ = false;
+  double grid_ax_ = 0, grid_ay_ = 0;
   std::vector<double> nav_h_;
   double nav_offset_ = 0;
   std::vector<std::vector<std::pair<int, double>>> nav_buckets_;
