@@ -119,7 +119,7 @@ UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, c
       const double len = d.norm();
       bool hit = mark_endpoint;
       if (len > params_.max_ray_range) {
-        end = origin + d * static_cast<float>(params_.max_ray_range / len);
+        end = origin + d.normalized() * static_cast<float>(params_.max_ray_range);  // as OctoMap
         hit = false;
       }
       if (hit) occupied_cells.insert(k);

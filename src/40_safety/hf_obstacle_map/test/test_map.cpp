@@ -134,6 +134,56 @@ TEST(ObstacleMap, OfficeSceneWithMid360Pattern) {
   EXPECT_EQ(cellsNear(map, 0.f, 0.f, 0.9f), 0u) << "nothing around the robot";
 }
 
+TEST(ObstacleMap, SameResultAsOctomapInsertPointCloud) {
+  // With a z band holding the whole room and no clearing rays, ObstacleMap's insertion (dense dedup grid +
+  // clamped-free cache) must give exactly OctoMap's discretised insertPointCloud (same log-odds everywhere).
+  MapParams mp;
+  mp.max_ray_range = 6.0;
+  mp.map_radius = 50.0;
+  mp.prune_every = 1000;
+  mp.min_obstacle_z = -1.0;
+  mp.max_obstacle_z = 3.0;
+  ObstacleMap map(mp);
+  octomap::OcTree ref(mp.resolution);
+  ref.setProbHit(mp.prob_hit);
+  ref.setProbMiss(mp.prob_miss);
+  ref.setClampingThresMin(mp.clamp_min);
+  ref.setClampingThresMax(mp.clamp_max);
+  ref.setOccupancyThres(mp.occupancy_threshold);
+  const auto pattern = generatedMid360Pattern(100000);
+  Scene scene = Scene::office();
+  for (int s = 0; s < 12; ++s) {
+    scene.cylinders.back().x = 1.8f - 0.15f * s;  // the person walks
+    const Eigen::Vector3f origin(0.3f * s - 1.0f, 0.2f, 0.55f);
+    Cloud raw = simulateScan(scene, pattern, s * 8000, 8000, origin);
+    octomap::Pointcloud pc;
+    Cloud world;
+    for (const auto& p : raw.points) {
+      pc.push_back(p.x + origin.x(), p.y + origin.y(), p.z + origin.z());
+      world.push_back(pcl::PointXYZ(p.x + origin.x(), p.y + origin.y(), p.z + origin.z()));
+    }
+    ref.insertPointCloud(pc, octomap::point3d(origin.x(), origin.y(), origin.z()), mp.max_ray_range, false, true);
+    const UpdateStats st = map.update(world, nullptr, origin, origin.head<2>());
+    if (s > 4) EXPECT_GT(st.free_cells_cached, 0u) << "the cache should skip clamped cells";
+  }
+  std::size_t compared = 0, differ = 0;
+  auto compare = [&](const octomap::OcTree& a, const octomap::OcTree& b) {
+    for (auto it = a.begin_leafs(); it != a.end_leafs(); ++it) {
+      const octomap::OcTreeNode* n = b.search(it.getCoordinate());
+      ++compared;
+      if (n == nullptr || std::abs(n->getLogOdds() - it->getLogOdds()) > 1e-4f) {
+        if (++differ < 6)
+          ADD_FAILURE() << "leaf " << it.getCoordinate() << " size " << it.getSize() << ": " << it->getLogOdds()
+                        << " vs " << (n ? n->getLogOdds() : -999.f);
+      }
+    }
+  };
+  compare(ref, map.tree());
+  compare(map.tree(), ref);
+  EXPECT_GT(compared, 10000u);
+  EXPECT_EQ(differ, 0u) << "of " << compared << " leaves";
+}
+
 TEST(ObstacleMap, RejectsBadParameters) {
   MapParams p;
   p.prob_hit = 0.4;
