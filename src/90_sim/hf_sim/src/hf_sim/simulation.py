@@ -107,6 +107,9 @@ class Simulation:
         self.sensor = PersonSensor(self.cameras, DetectorModel(p_max=self.p['detect_p_max']), self.embedder,
                                    self.identities, r_sens)
         self.need_embeddings = False
+        # cameras simulated in sensor mode; a harness that only uses the active camera's frames may set
+        # e.g. sim.cameras_enabled = {'fisheye'} to save time (rendered mode renders both regardless)
+        self.cameras_enabled = set(self.cameras)
         self._tick = 0
         self._last_emb = {c: 0.0 for c in self.cameras}
         self._emb_tokens = {c: 1.0 for c in self.cameras}
@@ -204,6 +207,7 @@ class Simulation:
         cams_due = [n for n, c in self.cameras.items() if self._crossed(k0, self._tick, c.rate)]
         if cams_due:
             if self.mode == 'sensor':
+                cams_due = [n for n in cams_due if n in self.cameras_enabled]
                 emb = {}
                 for n in cams_due:
                     # token bucket per camera: on average at most embedding_rate frames/s carry embeddings
