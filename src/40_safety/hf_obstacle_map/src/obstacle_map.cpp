@@ -141,29 +141,41 @@ UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, c
   st.obstacle_points = castAll(obstacles, true);
   // Ground / ceiling hits: free space along the ray, endpoint not marked (it is not an obstacle).
   if (clearing) st.clearing_points = castAll(*clearing, false);
-  // Occupied wins over free (same rule as OctoMap's insertPointCloud).
+  // Occupied wins over free (same rule as OctoMap's insertPointCloud): occupied cells are marked 2 in the
+  // dedup grid, so the free loop needs no hash lookup.
+  auto gridIndex = [&](const octomap::OcTreeKey& k) {
+    const int ix = static_cast<int>(k[0]) - static_cast<int>(ko[0]) + R;
+    const int iy = static_cast<int>(k[1]) - static_cast<int>(ko[1]) + R;
+    if (k[2] < kz0 || k[2] > kz1 || ix < 0 || iy < 0 || ix >= nx || iy >= nx) return std::size_t(-1);
+    return (static_cast<std::size_t>(k[2] - kz0) * nx + iy) * nx + ix;
+  };
+  for (const auto& k : occupied_cells) {
+    const std::size_t i = gridIndex(k);
+    if (i != std::size_t(-1)) seen_[i] = 2;
+  }
   // Most free cells are already clamped at clamp_min, where a free update changes nothing (OctoMap itself
   // returns early after a search). A ring-buffer cache of "clamped free" cells, written only here and
-  // invalidated by every occupied update, skips those searches exactly.
+  // invalidated by every occupied update, skips those searches exactly. Updates are not lazy: OctoMap keeps
+  // the inner nodes (and pruning) up to date along each updated path, cheaper than a full
+  // updateInnerOccupancy() pass over the tree every scan now that few cells are updated.
   const float clamp_min_log = tree_->getClampingThresMinLog();
   std::size_t n_free = 0, n_cached = 0;
   for (const auto& k : free_keys_) {
-    if (occupied_cells.count(k)) continue;
+    if (seen_[gridIndex(k)] == 2) continue;  // free keys are always inside the grid
     uint32_t& tag = clampedTag(k, kz0);
     const uint32_t t = (static_cast<uint32_t>(k[0]) << 16) | k[1];
     if (tag == t) {
       ++n_cached;
       continue;
     }
-    const octomap::OcTreeNode* n = tree_->updateNode(k, false, true);
+    const octomap::OcTreeNode* n = tree_->updateNode(k, false, false);
     tag = (n != nullptr && n->getLogOdds() <= clamp_min_log) ? t : kNoTag;
     ++n_free;
   }
   for (const auto& k : occupied_cells) {
-    tree_->updateNode(k, true, true);
+    tree_->updateNode(k, true, false);
     if (k[2] >= kz0 && k[2] <= kz1) clampedTag(k, kz0) = kNoTag;
   }
-  tree_->updateInnerOccupancy();
   st.free_cells = n_free;
   st.free_cells_cached = n_cached;
   st.occupied_cells = occupied_cells.size();

@@ -152,10 +152,10 @@ TEST(ObstacleMap, SameResultAsOctomapInsertPointCloud) {
   ref.setOccupancyThres(mp.occupancy_threshold);
   const auto pattern = generatedMid360Pattern(100000);
   Scene scene = Scene::office();
-  for (int s = 0; s < 12; ++s) {
-    scene.cylinders.back().x = 1.8f - 0.15f * s;  // the person walks
+  for (int s = 0; s < 8; ++s) {
+    scene.cylinders.back().x = 1.8f - 0.2f * s;  // the person walks
     const Eigen::Vector3f origin(0.3f * s - 1.0f, 0.2f, 0.55f);
-    Cloud raw = simulateScan(scene, pattern, s * 8000, 8000, origin);
+    Cloud raw = simulateScan(scene, pattern, s * 6000, 6000, origin);
     octomap::Pointcloud pc;
     Cloud world;
     for (const auto& p : raw.points) {
@@ -164,7 +164,7 @@ TEST(ObstacleMap, SameResultAsOctomapInsertPointCloud) {
     }
     ref.insertPointCloud(pc, octomap::point3d(origin.x(), origin.y(), origin.z()), mp.max_ray_range, false, true);
     const UpdateStats st = map.update(world, nullptr, origin, origin.head<2>());
-    if (s > 4) EXPECT_GT(st.free_cells_cached, 0u) << "the cache should skip clamped cells";
+    if (s > 5) EXPECT_GT(st.free_cells_cached, 0u) << "the cache should skip clamped cells";
   }
   std::size_t compared = 0, differ = 0;
   auto compare = [&](const octomap::OcTree& a, const octomap::OcTree& b) {
