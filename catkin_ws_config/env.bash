@@ -13,6 +13,8 @@ export PYOPENGL_PLATFORM="${PYOPENGL_PLATFORM:-$MUJOCO_GL}"
 export HF_MODEL_DIR="${HF_MODEL_DIR:-$HF_ROOT/models}"
 # Keep onnxruntime / torch / OpenBLAS from oversubscribing the robot's cores.
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-2}"
+# filterpy's 4x4 inversions run 2-6x slower with OpenBLAS threading on a busy 2-core robot.
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 # catkin_install_python() rewrites node shebangs to /usr/bin/python3 (PYTHON_EXECUTABLE): put the venv's
 # site-packages on PYTHONPATH so nodes started by roslaunch/rosrun/rostest see the pip packages too.
 for _hf_sp in "$HF_ROOT"/.venv/lib/python3*/site-packages; do
