@@ -19,6 +19,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -88,8 +89,8 @@ void load_params(ros::NodeHandle& pnh, hf_local_planner::PlannerParams* pp, Node
       errors.push_back(key + " has an unsupported type (lists / dicts are not parameters of this node)");
       continue;
     }
-    if (mapped != key && (planner_values.count(mapped) || node_values.count(mapped))) {
-      errors.push_back(key + " conflicts with '" + mapped + "' given twice");
+    if (planner_values.count(mapped) || node_values.count(mapped)) {  // e.g. max_v and robot/limits/max_v
+      errors.push_back(key + ": '" + mapped + "' is given twice (robot.yaml is the source of the limits)");
       continue;
     }
     if (std::find(kNodeKeys.begin(), kNodeKeys.end(), mapped) != kNodeKeys.end()) node_values[mapped] = v;
@@ -179,7 +180,19 @@ class LocalPlannerNode {
   }
 
   void cloud_cb(const sensor_msgs::PointCloud2::ConstPtr& m) {
-    const double stamp = m->header.stamp.isZero() ? ros::Time::now().toSec() : m->header.stamp.toSec();
+    const double now = ros::Time::now().toSec();
+    const double stamp = m->header.stamp.isZero() ? now : m->header.stamp.toSec();
+    if (stamp < last_cloud_stamp_) {
+      reject("obstacle cloud older than the previous one (out of order): ignored");
+      return;
+    }
+    if (now - stamp > planner_.params().obstacle_timeout) {
+      char buf[128];
+      std::snprintf(buf, sizeof(buf), "obstacle cloud %.3f s old (obstacle_timeout %.3f s): ignored", now - stamp,
+                    planner_.params().obstacle_timeout);
+      reject(buf);
+      return;
+    }
     bool has_x = false, has_y = false;
     for (const auto& f : m->fields) {
       if (f.name == "x") has_x = f.datatype == sensor_msgs::PointField::FLOAT32;
@@ -218,6 +231,8 @@ class LocalPlannerNode {
       else ++bad;
     }
     planner_.set_obstacles(pts_, stamp);
+    last_cloud_stamp_ = stamp;
+    if (pts_.empty()) ++empty_clouds_;
     dropped_ += bad;
     ++clouds_;
   }
@@ -383,6 +398,7 @@ class LocalPlannerNode {
     kv("min_clearance_m", std::to_string(st.min_clearance));
     kv("obstacle_clouds", std::to_string(clouds_));
     kv("obstacle_points", std::to_string(planner_.obstacle_count()));
+    kv("empty_clouds (free space)", std::to_string(empty_clouds_));
     kv("dropped_non_finite_points", std::to_string(dropped_));
     kv("rejected_inputs", std::to_string(rejections_));
     kv("last_rejection", last_rejection_);
@@ -404,6 +420,8 @@ class LocalPlannerNode {
   hf_local_planner::Request request_;
   hf_local_planner::PlanOutput last_;
   std::vector<hf_local_planner::Point2> pts_;
+  double last_cloud_stamp_ = -1e300;
+  size_t empty_clouds_ = 0;
   size_t dropped_ = 0, clouds_ = 0, rejections_ = 0, reported_rejections_ = 0, cycles_ = 0, estops_ = 0;
   std::string last_rejection_;
 };
