@@ -129,6 +129,17 @@ std::vector<Scenario> scenarios() {
     s.duration = 9.0;
     both(s, E::PASS, E::PASS, 8.0, 0.0, 6.0);
   }
+  {  // a 1.3 m doorway (the narrowest door of the hf_sim worlds) in a 0.1 m thick wall, entered at an angle
+    Scenario s;
+    s.name = "narrow_doorway";
+    for (double dx : {-0.05, 0.05}) wall_with_door(&s.walls, 4.0 + dx, -10.0, 10.0, -0.15, 1.15);
+    s.start_y = -0.8;
+    s.duration = 12.0;
+    both(s, E::STOP, E::PASS, 7.0, 0.5, 6.0);
+    s.name = "narrow_doorway_centred";  // the same door straight ahead: both variants pass
+    s.start_y = 0.5;
+    both(s, E::PASS, E::PASS, 7.0, 0.5, 6.0);
+  }
   {  // a 1.5 m doorway offset to the left: the goal variant must steer through it, the velocity
      // variant (straight into the wall) must stop
     Scenario s;
