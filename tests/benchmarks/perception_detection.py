@@ -76,7 +76,9 @@ def main():
     print('%-6s %-9s %-24s %-28s' % ('in/brd', 'ms/frame', 'recall / precision @%.2f' % default_thr,
                                      'best recall @precision>=0.9 (thr)'))
     for size, border in [(int(s), int(b)) for s in args.sizes.split(',') for b in args.borders.split(',')]:
-        det = PoseDetector(input_size=size, score_threshold=0.02, border=border)
+        det = PoseDetector(input_size=size, score_threshold=0.02, border=border,
+                           confident_score=SCHEMA['confident_score'].default,
+                           low_score_min_keypoints=SCHEMA['low_score_min_keypoints'].default)
         scored, n_targets, times, hits = [], 0, [], []
         for fno, img in frames:
             t = time.perf_counter()

@@ -12,7 +12,8 @@ perception_fisheye:
   model_dir: ''                   # '' = $HF_MODEL_DIR
   threads: 2
   pose_input_size: 448            # letterbox long side (multiple of 32): speed vs small-person recall
-  person_score_threshold: 0.25
+  pose_border: 32                 # grey border around the letterboxed image (YOLO11n-pose misses people at the input edges)
+  person_score_threshold: 0.03    # PETS09: recall 0.82 at precision 0.92
   keypoint_threshold: 0.5
   face_detector: crop
   face_match_iou: 0.3             # paper: 0.75; RetinaFace boxes vs the ear-to-ear square overlap 0.4-0.8
@@ -33,7 +34,8 @@ perception_rgbd:
   model_dir: ''
   threads: 2
   pose_input_size: 448
-  person_score_threshold: 0.25
+  pose_border: 32                 # grey border around the letterboxed image (YOLO11n-pose misses people at the input edges)
+  person_score_threshold: 0.03    # PETS09: recall 0.82 at precision 0.92
   keypoint_threshold: 0.5
   face_detector: crop
   face_match_iou: 0.3

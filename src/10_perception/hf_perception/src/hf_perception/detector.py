@@ -18,14 +18,17 @@ class Detection:
     keypoints: np.ndarray                     # (17, 3) x, y, conf in image pixels
 
 
-def letterbox(image: np.ndarray, size: int, stride: int = 32, pad_value: int = 114):
-    """Resize so the long side is `size` (keeping the aspect ratio), pad the short side up to a multiple of
-    `stride`. Returns (padded image, scale, (pad_x, pad_y))."""
+def letterbox(image: np.ndarray, size: int, stride: int = 32, pad_value: int = 114, border: int = 0):
+    """Resize so the long side is `size` - 2 `border` (keeping the aspect ratio), pad both sides with at least
+    `border` pixels up to multiples of `stride`. Returns (padded image, scale, (pad_x, pad_y)).
+
+    The border matters for YOLO11n-pose: image content that touches the left/right input edges gets far lower
+    person scores (PETS09: 0.02 -> 0.6 for the same people with a 16 px border); see docs/hf_perception.md."""
     h, w = image.shape[:2]
-    scale = float(size) / max(h, w)
+    scale = float(size - 2 * border) / max(h, w)
     nw, nh = max(1, int(round(w * scale))), max(1, int(round(h * scale)))
     resized = cv2.resize(image, (nw, nh), interpolation=cv2.INTER_LINEAR) if (nw, nh) != (w, h) else image
-    pw, ph = (-nw) % stride, (-nh) % stride
+    pw, ph = (-(nw + 2 * border)) % stride + 2 * border, (-(nh + 2 * border)) % stride + 2 * border
     px, py = pw // 2, ph // 2
     out = cv2.copyMakeBorder(resized, py, ph - py, px, pw - px, cv2.BORDER_CONSTANT,
                              value=(pad_value,) * 3)
@@ -35,8 +38,9 @@ def letterbox(image: np.ndarray, size: int, stride: int = 32, pad_value: int = 1
 class PoseDetector:
     """`detect(bgr) -> [Detection]`, persons sorted by score."""
 
-    def __init__(self, model_dir: str = '', input_size: int = 416, score_threshold: float = 0.35,
-                 nms_iou: float = 0.5, max_persons: int = 20, threads: int = 2):
+    def __init__(self, model_dir: str = '', input_size: int = 448, score_threshold: float = 0.03,
+                 nms_iou: float = 0.5, max_persons: int = 20, threads: int = 2, border: int = 32,
+                 confident_score: float = 0.25, low_score_min_keypoints: int = 8):
         if input_size % 32 or not 64 <= input_size <= 1280:
             raise ModelError('pose input_size must be a multiple of 32 in [64, 1280], got %d' % input_size)
         self.session = onnx_session(model_path(POSE_MODEL_FILE, model_dir), threads)
@@ -45,10 +49,18 @@ class PoseDetector:
         self.score_threshold = score_threshold
         self.nms_iou = nms_iou
         self.max_persons = max_persons
+        if not 0 <= border < input_size // 4:
+            raise ModelError('pose border must be in [0, input_size/4), got %d' % border)
+        self.border = int(border)
+        # a detection scored below confident_score must be supported by its pose: at least
+        # low_score_min_keypoints keypoints with confidence >= 0.3 (small people score low but have full poses;
+        # the low-scored clutter does not)
+        self.confident_score = float(confident_score)
+        self.low_score_min_keypoints = int(low_score_min_keypoints)
 
     def detect(self, bgr: np.ndarray) -> List[Detection]:
         h, w = bgr.shape[:2]
-        img, scale, (px, py) = letterbox(bgr, self.input_size)
+        img, scale, (px, py) = letterbox(bgr, self.input_size, border=self.border)
         blob = cv2.dnn.blobFromImage(img, 1.0 / 255.0, swapRB=True)   # NCHW float32 RGB
         out = self.session.run(None, {self.input_name: blob})[0][0]    # (56, N)
         scores = out[4]
@@ -64,6 +76,8 @@ class PoseDetector:
         dets = []
         for i in idx:
             k = out[5:, i].reshape(17, 3).astype(np.float32).copy()
+            if scores[i] < self.confident_score and int((k[:, 2] >= 0.3).sum()) < self.low_score_min_keypoints:
+                continue
             k[:, 0] = (k[:, 0] - px) / scale
             k[:, 1] = (k[:, 1] - py) / scale
             x, y, bw_, bh_ = boxes[i]

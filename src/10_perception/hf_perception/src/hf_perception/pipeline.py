@@ -16,7 +16,7 @@ from typing import Dict, Optional
 import cv2
 import numpy as np
 
-from hf_common.params import Param, non_negative, one_of, positive, unit_interval, validate
+from hf_common.params import Param, ParamError, non_negative, one_of, positive, unit_interval, validate
 from hf_common.types import Person, PersonFrame, box_valid
 from hf_perception import geometry as G
 from hf_perception.camera import CameraModel, ground_position, rgbd_position
@@ -40,7 +40,15 @@ SCHEMA = {
     'threads': Param(2, int, 'onnxruntime intra-op threads per model', lambda x: 1 <= x <= 64, '1..64'),
     'pose_input_size': Param(448, int, 'letterbox long side for YOLO11n-pose (multiple of 32)', _mult32,
                              'multiple of 32 in [64, 1280]'),
-    'person_score_threshold': Param(0.25, float, 'minimum person detection score', unit_interval),
+    'pose_border': Param(32, int, 'minimum grey border (px at the network input) around the letterboxed image; '
+                         'YOLO11n-pose misses people when the image touches the input edges (see docs)',
+                         lambda x: 0 <= x <= 128, '0..128'),
+    'person_score_threshold': Param(0.03, float, 'minimum person detection score (YOLO11n-pose scores small '
+                                    'people low: PETS09 precision 0.92 at 0.03)', unit_interval),
+    'confident_score': Param(0.25, float, 'detections scored below this need low_score_min_keypoints keypoints '
+                             '(confidence >= 0.3)', unit_interval),
+    'low_score_min_keypoints': Param(8, int, 'keypoint support needed below confident_score',
+                                     lambda x: 0 <= x <= 17, '0..17'),
     'nms_iou': Param(0.5, float, 'person NMS IoU', unit_interval),
     'max_persons': Param(20, int, 'most persons per frame', lambda x: x >= 1, '>= 1'),
     'min_person_height': Param(16.0, float, 'drop person boxes lower than this (pixels)', non_negative),
@@ -82,8 +90,11 @@ class PerceptionPipeline:
 
     def __init__(self, config: Optional[Dict] = None, where: str = 'hf_perception'):
         self.cfg = c = validate(SCHEMA, dict(config or {}), where)
+        if c['pose_border'] * 4 >= c['pose_input_size']:
+            raise ParamError('%s: pose_border=%d must be < pose_input_size/4' % (where, c['pose_border']))
         self.detector = PoseDetector(c['model_dir'], c['pose_input_size'], c['person_score_threshold'],
-                                     c['nms_iou'], c['max_persons'], c['threads'])
+                                     c['nms_iou'], c['max_persons'], c['threads'], c['pose_border'],
+                                     c['confident_score'], c['low_score_min_keypoints'])
         self.face_detector = FaceDetector(c['model_dir'], c['face_score_threshold'], 0.4,
                                           c['face_crop_size'], c['threads']) if c['use_face'] else None
         self.face_embedder = FaceEmbedder(c['model_dir'], c['face_backend'], c['threads']) if c['use_face'] else None
