@@ -4,7 +4,7 @@ seed: 0
 mode: sensor
 condition: markers
 course: ''
-n_markers: 3
+n_markers: 5
 time_limit: 240.0
 registration_duration: 20.0
 torso_similarity: 0.80

@@ -28,7 +28,7 @@ NODE_SCHEMA = {
     'condition': Param('markers', str, "target behaviour after registration: 'markers' or 'courses'",
                        one_of('markers', 'courses')),
     'course': Param('', str, "course name for condition 'courses' ('' = by seed)"),
-    'n_markers': Param(3, int, 'markers the target visits (condition markers)', lambda x: x >= 1),
+    'n_markers': Param(5, int, 'markers the target visits (condition markers)', lambda x: x >= 1),
     'time_limit': Param(240.0, float, 's of sim time after which the phase is done', positive),
     'registration_duration': Param(20.0, float, 's of the target\'s 360-degree turn', positive),
     'torso_similarity': Param(0.80, float, 'cosine between interferer and target clothing (sensor mode)',

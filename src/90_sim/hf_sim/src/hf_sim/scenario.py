@@ -10,7 +10,7 @@ SCENARIO_SCHEMA = {
     'condition': Param('markers', str, 'target behaviour after registration: markers | courses',
                        one_of('markers', 'courses')),
     'course': Param('', str, "course name for condition 'courses' ('' = chosen by the seed)"),
-    'n_markers': Param(3, int, 'markers visited in condition markers', lambda x: x >= 1),
+    'n_markers': Param(5, int, 'markers visited in condition markers', lambda x: x >= 1),
     'pause_min': Param(1.0, float, 's, shortest pause at a marker', non_negative),
     'pause_max': Param(3.0, float, 's, longest pause at a marker', non_negative),
     'registration_distance': Param(1.5, float, 'm in front of the robot where the target registers', positive),
@@ -161,7 +161,9 @@ class Scenario:
         if w.sum() <= 0:
             w = np.array([1.0, 0, 0])
         kind = ['wander', 'cross', 'pass_close'][int(rng.choice(3, p=w / w.sum()))]
-        if kind != 'wander' and self.last_kind.get(per.name) == kind and rng.random() < 0.5:
+        if per.name not in self.last_kind and cfg['cross_weight'] > 0:
+            kind = 'cross'          # the first thing after registration: cut between robot and target
+        elif kind != 'wander' and self.last_kind.get(per.name) == kind and rng.random() < 0.5:
             kind = 'wander'
         self.last_kind[per.name] = kind
         self.behaviours.append((now, per.name, kind))

@@ -117,6 +117,11 @@ _KP_BODY = np.array([
 ])
 _FACE_KP = [KP['nose'], KP['l_eye'], KP['r_eye']]
 _EARS = [KP['l_ear'], KP['r_ear']]
+_LEFT_LIMBS = [i for i in range(5, 17) if i % 2 == 1]
+_RIGHT_LIMBS = [i for i in range(5, 17) if i % 2 == 0]
+_TORSO = [KP['l_shoulder'], KP['r_shoulder'], KP['l_hip'], KP['r_hip']]
+# keypoints + head centre, head top, head bottom, torso centre
+_KPX = np.concatenate([_KP_BODY, [[0.0, 0.0, 1.62], [0.0, 0.0, 1.73], [0.0, 0.0, 1.51], [0.0, 0.0, 1.2]]])
 
 
 def _hull_body():
@@ -136,6 +141,7 @@ _VIS = np.array([[0, 0, 1.62], [0, 0, 1.3], [0, 0.13, 1.3], [0, -0.13, 1.3], [0,
                  [0, -0.1, 0.75], [0, 0.1, 0.35], [0, -0.1, 0.35], [0, 0, 0.1]])
 TORSO_CENTER_Z = 1.2 / 1.75
 _ALL = np.concatenate([_VIS, _HULL])
+_KP_NEAR = np.abs(_KP_BODY[:, 2][:, None] - _VIS[:, 2][None]).argmin(1)   # nearest visibility sample
 
 
 def body_points(person_pos, yaw, height, pts):
@@ -261,59 +267,53 @@ class PersonSensor:
         to_cam = math.atan2(origin[1] - per.pos[1], origin[0] - per.pos[0])
         vp = math.atan2(math.sin(per.yaw - to_cam), math.cos(per.yaw - to_cam))
         vp_deg = math.degrees(vp)
-        # keypoints
-        kp_world = body_points(per.pos, per.yaw, per.height, _KP_BODY)
-        kp_uv, kp_ok = cam.project((kp_world - origin[None]) @ R_cm.T)
-        kps = np.zeros((17, 3), np.float32)
-        kp_in = kp_ok & cam.in_image(kp_uv)
-        # approximate keypoint occlusion with the nearest visibility sample (head / torso / legs)
-        vis_z = _VIS[:, 2] * per.height / 1.75
-        kp_z = kp_world[:, 2]
-        near = np.abs(kp_z[:, None] - vis_z[None]).argmin(1)
-        kp_vis = kp_in & vis[near]
+        # keypoints (+ head centre, head top/bottom and torso centre in one projection)
+        kp_world = body_points(per.pos, per.yaw, per.height, _KPX)
+        kp_c = (kp_world - origin[None]) @ R_cm.T
+        kp_uv, kp_ok = cam.project(kp_c)
+        kp_in = kp_ok[:17] & cam.in_image(kp_uv[:17])
+        # keypoint occlusion approximated by the visibility sample at the nearest height
+        conf = np.where(kp_in & vis[_KP_NEAR], 0.9, 0.0)
         avp = abs(vp_deg)
-        for i in range(17):
-            if not kp_vis[i]:
-                continue
-            conf = 0.9
-            if i in _FACE_KP and avp > 85:
-                continue
-            if i in _EARS:
-                side = 1 if i == KP['l_ear'] else -1
-                if avp > 135 or (avp > 45 and side * vp > 0 and avp > 100):
-                    continue
-                # the ear turned away from the camera is hidden in a profile view
-                if 45 < avp < 135 and side * math.sin(vp) > 0.3:
-                    continue
-            if i >= 5 and 45 < avp < 135:
-                # far-side limbs are partly hidden by the body in a profile view
-                side = 1 if i % 2 == 1 else -1
-                if side * math.sin(vp) > 0.5:
-                    conf = 0.5
-            ks = det.kp_sigma_rel * h_px
-            kps[i] = (kp_uv[i, 0] + rng.normal() * ks, kp_uv[i, 1] + rng.normal() * ks,
-                      conf * (0.9 + 0.1 * rng.random()))
+        sv = math.sin(vp)
+        if avp > 85:
+            conf[_FACE_KP] = 0.0
+        if avp > 135:
+            conf[_EARS] = 0.0
+        elif avp > 45:
+            # in a profile the ear (and the limbs) on the far side are hidden (partly)
+            if sv > 0.3:
+                conf[KP['l_ear']] = 0.0
+            elif sv < -0.3:
+                conf[KP['r_ear']] = 0.0
+            if sv > 0.5:
+                conf[_LEFT_LIMBS] *= 0.55
+            elif sv < -0.5:
+                conf[_RIGHT_LIMBS] *= 0.55
+        ks = det.kp_sigma_rel * h_px
+        noise = rng.normal(size=(17, 2)) * ks
+        jitter = 0.9 + 0.1 * rng.random(17)
+        kps = np.zeros((17, 3), np.float32)
+        on = conf > 0
+        kps[on, :2] = kp_uv[:17][on] + noise[on]
+        kps[on, 2] = conf[on] * jitter[on]
         # torso box from the shoulders and hips
-        tors = [KP['l_shoulder'], KP['r_shoulder'], KP['l_hip'], KP['r_hip']]
         torso_bbox = None
-        if (kps[tors, 2] > 0).sum() >= 3:
-            t = kps[tors][kps[tors, 2] > 0][:, :2]
+        tv = kps[_TORSO, 2] > 0
+        if tv.sum() >= 3:
+            t = kps[_TORSO][tv][:, :2]
             tx0, ty0 = t.min(0)
             tx1, ty1 = t.max(0)
             pad = 0.1 * max(tx1 - tx0, 5.0)
             torso_bbox = (float(tx0 - pad), float(ty0), float(tx1 - tx0 + 2 * pad), float(max(ty1 - ty0, 2.0)))
         # face box
         face_bbox = None
-        head = body_points(per.pos, per.yaw, per.height, np.array([[0.0, 0, 1.62]]))[0]
-        if avp < self.emb.face_max_yaw_deg and vis[0]:
-            hc = (head - origin) @ R_cm.T
-            huv2, hok = cam.project(np.array([hc, hc + [0, 0.11, 0], hc - [0, 0.11, 0]]))
-            fh = float(abs(huv2[1, 1] - huv2[2, 1]))
-            if hok.all() and fh >= self.emb.face_min_px and dist <= self.emb.face_max_dist:
-                face_bbox = (float(huv2[0, 0] - 0.4 * fh), float(huv2[0, 1] - 0.5 * fh), 0.8 * fh, fh)
+        if avp < self.emb.face_max_yaw_deg and vis[0] and dist <= self.emb.face_max_dist and kp_ok[17:20].all():
+            fh = float(abs(kp_uv[19, 1] - kp_uv[18, 1]))
+            if fh >= self.emb.face_min_px:
+                face_bbox = (float(kp_uv[17, 0] - 0.4 * fh), float(kp_uv[17, 1] - 0.5 * fh), 0.8 * fh, fh)
         # position in the optical frame (torso centre) + noise
-        tc = body_points(per.pos, per.yaw, per.height, np.array([[0.0, 0.0, 1.2]]))[0]
-        pos_c = (tc - origin) @ R_cm.T
+        pos_c = kp_c[20]
         if cam.name == 'rgbd':
             if dist <= cam.max_depth and vis[1:5].any():
                 s = det.rgbd_pos_sigma + det.rgbd_pos_sigma_sq * dist ** 2
