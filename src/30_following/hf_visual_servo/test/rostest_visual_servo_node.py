@@ -96,8 +96,8 @@ class TestServoNode(unittest.TestCase):
         for c in cmds:
             self.assertGreater(c.linear.x, 0.0)
             self.assertLess(c.angular.z, 0.0)
-            self.assertLessEqual(c.linear.x, 1.2 + 1e-9)
-            self.assertLessEqual(abs(c.angular.z), 1.5 + 1e-9)
+            self.assertLessEqual(c.linear.x, 1.5 + 1e-9)
+            self.assertLessEqual(abs(c.angular.z), 1.8 + 1e-9)
         # Too close (box 95 % of the height) and left: reverse (bounded), turn left.
         cmds = self.commands_for(self.target((150.0, 12.0, 150.0, 0.95 * H)))
         self.assertGreaterEqual(len(cmds), 3)

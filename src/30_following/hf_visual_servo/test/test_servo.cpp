@@ -144,6 +144,7 @@ TEST(ServoLaw, LimitsAndSlowdown) {
   ServoParams p;
   p.gain_v = 10.0;
   p.gain_omega = 10.0;
+  p.turn_slowdown_angle = 1.0;
   VisualServo servo(p);
   double x, y, w, h;
   personBox(8.0, 0.0, 0.9, &x, &y, &w, &h);
@@ -237,7 +238,43 @@ TEST(ServoLaw, ClosedLoopConvergesOnStandingPerson) {
   EXPECT_NEAR(std::hypot(px - cx, py - cy), 1.2, 0.1);
   const double err = std::atan2(py - cy, px - cx) - yaw;
   EXPECT_NEAR(std::atan2(std::sin(err), std::cos(err)), 0.0, 0.05);
-  EXPECT_LE(max_abs_omega, 1.5 + 1e-9);
+  EXPECT_LE(max_abs_omega, servo.params().max_omega + 1e-9);
+}
+
+TEST(ServoLaw, ClosedLoopFollowsWalkingPerson) {
+  // Person walks at 1 m/s along a gentle curve; the servo (20 Hz, no delay) must keep up at a bounded
+  // distance, facing the person, never exceeding its limits.
+  VisualServo servo{ServoParams{}};
+  double rx = 0, ry = 0, yaw = 0, px = 1.2, py = 0.0, pyaw = 0.0;
+  const double dt = 0.05;
+  double max_dist = 0, sum_dist = 0;
+  int n = 0;
+  for (int i = 0; i < 600; ++i) {
+    pyaw += 0.15 * dt;  // curving left
+    px += 1.0 * std::cos(pyaw) * dt;
+    py += 1.0 * std::sin(pyaw) * dt;
+    const double cx = rx + 0.2 * std::cos(yaw), cy = ry + 0.2 * std::sin(yaw);
+    const double dist = std::hypot(px - cx, py - cy);
+    const double bl = std::atan2(py - cy, px - cx) - yaw;
+    const double b = -std::atan2(std::sin(bl), std::cos(bl));
+    double x, y, w, h;
+    personBox(dist, b, 0.9, &x, &y, &w, &h);
+    const ServoResult r = servo.compute(x, y, w, h, W, H, fisheye());
+    ASSERT_TRUE(r.ok) << r.reason << " at step " << i << " dist " << dist << " bearing " << b;
+    EXPECT_LE(r.v, servo.params().max_v + 1e-12);
+    EXPECT_LE(std::abs(r.omega), servo.params().max_omega + 1e-12);
+    yaw += r.omega * dt;
+    rx += r.v * std::cos(yaw) * dt;
+    ry += r.v * std::sin(yaw) * dt;
+    if (i > 200) {  // steady state
+      max_dist = std::max(max_dist, dist);
+      sum_dist += dist;
+      ++n;
+      EXPECT_LT(std::abs(b), 0.3) << "step " << i;
+    }
+  }
+  EXPECT_LT(max_dist, 2.0);      // defaults: ~1.84 m at 1 m/s
+  EXPECT_GT(sum_dist / n, 1.3);  // it lags behind a walking person (proportional law), but not by much
 }
 
 int main(int argc, char** argv) {

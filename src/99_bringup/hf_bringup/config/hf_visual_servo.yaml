@@ -3,18 +3,18 @@
 base_frame: base_link
 tf_timeout: 0.05                       # s, camera mount lookup (base_link <- camera_info frame), once per camera
 max_target_age: 0.5                    # s; older tracking/target messages are ignored
-gain_v: 1.0                            # 1/s
-gain_omega: 1.5                        # 1/s
+gain_v: 1.5                            # 1/s (a person walking at 1 m/s is followed at ~1.85 m)
+gain_omega: 2.0                        # 1/s
 desired_height_fraction: 0.70          # fisheye: box 70 % of the image height ~ a 1.75 m person at 1.2 m
 desired_height_fraction_pinhole: 0.85  # rgbd (servo_only ablation): 85 % ~ 1.9 m (the whole person cannot fit at 1.2 m)
 desired_bearing: 0.0                   # rad (+ = right in the image)
 person_height: 1.75                    # m, range estimate in the interaction matrix only
-max_v: 1.2                             # m/s (robot.yaml max_v 1.6; the planner enforces the robot limits)
+max_v: 1.5                             # m/s (robot.yaml max_v 1.6; the planner enforces the robot limits)
 max_reverse: 0.25                      # m/s (robot.yaml min_v -0.3)
-max_omega: 1.5                         # rad/s (robot.yaml max_omega 2.0)
+max_omega: 1.8                         # rad/s (robot.yaml max_omega 2.0)
 deadband_bearing: 0.02                 # rad
 deadband_height: 0.03                  # |log(alpha / alpha*)|
-turn_slowdown_angle: 1.0               # rad: forward speed scaled by 1 - |bearing error| / this (0 = off)
+turn_slowdown_angle: 1.2               # rad: forward speed scaled by 1 - |bearing error| / this (0 = off)
 min_box_height_px: 4.0
 camera_xyz: [0.20, 0.0, 0.90]          # fallback camera body pose on base_link when tf has none (robot.yaml fisheye)
 camera_rpy: [0.0, 0.0, 0.0]

@@ -27,18 +27,18 @@ class vpGenericFeature;
 namespace hf_visual_servo {
 
 struct ServoParams {
-  double gain_v = 1.0;                      // 1/s, forward gain (v = gain_v * (law's v))
-  double gain_omega = 1.5;                  // 1/s, rotation gain
+  double gain_v = 1.5;                      // 1/s, forward gain (v = gain_v * (law's v))
+  double gain_omega = 2.0;                  // 1/s, rotation gain
   double desired_height_fraction = 0.70;    // box height / image height wanted (equidistant fisheye)
   double desired_height_fraction_pinhole = 0.85;  // same for a pinhole camera (rgbd, servo_only ablation)
   double desired_bearing = 0.0;             // rad, + = target to the right in the image
   double person_height = 1.75;              // m, only for the range estimate in the interaction matrix
-  double max_v = 1.2;                       // m/s forward
+  double max_v = 1.5;                       // m/s forward
   double max_reverse = 0.25;                // m/s backward (>= 0)
-  double max_omega = 1.5;                   // rad/s
+  double max_omega = 1.8;                   // rad/s
   double deadband_bearing = 0.02;           // rad: |beta - beta*| below it counts as centred
   double deadband_height = 0.03;            // |log(alpha/alpha*)| below it counts as at distance
-  double turn_slowdown_angle = 1.0;         // rad: forward v *= max(0, 1 - |beta err| / this) (0 = off)
+  double turn_slowdown_angle = 1.2;         // rad: forward v *= max(0, 1 - |beta err| / this) (0 = off)
   double min_box_height_px = 4.0;           // px: smaller boxes are rejected
   std::array<double, 3> camera_xyz{{0.20, 0.0, 0.90}};  // camera body pose on base_link (robot.yaml)
   std::array<double, 3> camera_rpy{{0.0, 0.0, 0.0}};    // rad; the optical frame is rotated from the body
