@@ -82,3 +82,17 @@ def test_clip_and_scale_box():
     assert G.clip_box((-5, -5, 20, 20), 10, 10) == (0, 0, 10, 10)
     assert G.clip_box((20, 20, 5, 5), 10, 10) is None
     assert G.scale_box((10, 10, 10, 10), 2.0) == (5, 5, 20, 20)
+
+
+def test_letterbox_border_and_mapping():
+    from hf_perception.detector import letterbox
+    img = np.zeros((480, 640, 3), np.uint8)
+    img[98:103, 198:203] = 255
+    out, scale, (px, py) = letterbox(img, 448, border=32)
+    assert out.shape[1] == 448 and out.shape[0] % 32 == 0 and out.shape[0] >= 480 * scale + 64
+    assert scale == pytest.approx((448 - 64) / 640)
+    assert px >= 32 and py >= 32
+    ys, xs = np.nonzero(out[..., 0] > 200)   # the border is grey 114
+    assert abs(xs.mean() - (200 * scale + px)) < 1.5 and abs(ys.mean() - (100 * scale + py)) < 1.5
+    out0, s0, (px0, py0) = letterbox(img, 448, border=0)
+    assert out0.shape == (352, 448, 3) and s0 == pytest.approx(0.7) and px0 == 0
