@@ -157,6 +157,20 @@ void safety(bool verbose) {
       std::printf("# passthrough %s: collisions=%d min_clearance=%.3f estops=%u\n", r.name.c_str(), r.collisions,
                   r.min_clearance, r.estops);
   }
+  // The same scenarios with a noisy lidar (2 cm std-dev per point, 20 % of the points dropped).
+  int noisy_collisions = 0, noisy_failures = 0;
+  double noisy_min_clear = 1e9;
+  for (auto sc : scs) {
+    sc.noise = 0.02;
+    sc.dropout = 0.2;
+    const sim::Result r = sim::run(sc, p);
+    noisy_collisions += r.collisions;
+    noisy_failures += r.success ? 0 : 1;
+    noisy_min_clear = std::min(noisy_min_clear, r.min_clearance);
+    if (verbose)
+      std::printf("# noisy %s: collisions=%d min_clearance=%.3f %s\n", r.name.c_str(), r.collisions, r.min_clearance,
+                  r.success ? "ok" : "FAILED");
+  }
   std::printf("safety_scenarios: %zu\n", scs.size());
   std::printf("safety_collisions: %d\n", collisions);
   std::printf("safety_min_clearance_m: %.3f\n", min_clear);
@@ -166,6 +180,9 @@ void safety(bool verbose) {
   std::printf("safety_estops: %d\n", estops);
   std::printf("safety_interventions: %u\n", interventions);
   std::printf("safety_scenario_failures: %d\n", failures);
+  std::printf("safety_noisy_lidar_collisions: %d\n", noisy_collisions);
+  std::printf("safety_noisy_lidar_min_clearance_m: %.3f\n", noisy_min_clear);
+  std::printf("safety_noisy_lidar_scenario_failures: %d\n", noisy_failures);
   std::printf("passthrough_collisions: %d\n", pt_collisions);
   std::printf("passthrough_min_clearance_m: %.3f\n", pt_min_clear);
 }

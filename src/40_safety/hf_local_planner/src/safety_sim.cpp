@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
+#include <random>
 
 namespace hf_local_planner {
 namespace sim {
@@ -185,12 +187,25 @@ Result run(const Scenario& sc, const PlannerParams& params, double control_perio
   const double lidar_period = 1.0 / lidar_rate;
   double next_scan = 0, t = 0;
   bool in_contact = false;
+  std::mt19937 rng(static_cast<unsigned>(std::hash<std::string>()(sc.name)));
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
   std::vector<double> cycle_ms;
   double sampled = 0;
   const int cycles = static_cast<int>(std::round(sc.duration / control_period));
   for (int c = 0; c < cycles; ++c, t = c * control_period) {
     if (t + 1e-9 >= next_scan) {  // a scan taken now, at the robot's current position
-      planner.set_obstacles(sample_points(sc, t, x, y, 10.0), t);
+      std::vector<Point2> pts = sample_points(sc, t, x, y, 10.0);
+      if (sc.noise > 0 || sc.dropout > 0) {
+        std::vector<Point2> noisy;
+        noisy.reserve(pts.size());
+        for (const auto& q : pts) {
+          if (sc.dropout > 0 && uni(rng) < sc.dropout) continue;
+          noisy.push_back({q.x + sc.noise * gauss(rng), q.y + sc.noise * gauss(rng)});
+        }
+        pts.swap(noisy);
+      }
+      planner.set_obstacles(pts, t);
       next_scan += lidar_period;
     }
     RobotState s;

@@ -40,6 +40,27 @@ TEST(PassthroughLoop, LimitsHold) {
   }
 }
 
+// Noisy lidar (2 cm std-dev per point, 20 % dropouts): still no collision; the clearance to the true
+// surfaces may fall below the margin by about the noise (the margin is kept to the measured points).
+TEST(NoisyLoop, NoCollisionWithNoisyPoints) {
+  const PlannerParams p = sim::loop_params();
+  int n = 0;
+  for (auto sc : sim::scenarios()) {
+    if (sc.name != "pillars_goal" && sc.name != "narrow_doorway_centred_goal" && sc.name != "person_velocity" &&
+        sc.name != "wall_velocity")
+      continue;
+    sc.noise = 0.02;
+    sc.dropout = 0.2;
+    const sim::Result r = sim::run(sc, p);
+    ++n;
+    EXPECT_EQ(r.collisions, 0) << sc.name;
+    EXPECT_GE(r.min_clearance, p.safety_margin - 3 * sc.noise) << sc.name;
+    EXPECT_LE(r.max_speed_ratio, 1.0 + 1e-9) << sc.name;
+    if (sc.expect == sim::Scenario::PASS) EXPECT_TRUE(r.passed) << sc.name;
+  }
+  EXPECT_EQ(n, 4);
+}
+
 // A wall straight ahead at 1 m/s with the margin raised to 0.4 m: the clearance follows the parameter.
 TEST(MarginLoop, ClearanceFollowsTheMargin) {
   PlannerParams p = sim::loop_params();

@@ -33,6 +33,8 @@ struct Scenario {
   double req_v = 1.0, req_omega = 0.0;  // VELOCITY
   double goal_x = 0, goal_y = 0;        // GOAL
   double duration = 10.0;               // s
+  double noise = 0.0;                   // m, std-dev of Gaussian noise on every lidar point (x and y)
+  double dropout = 0.0;                 // fraction of lidar points lost
   // Success criterion besides safety: pass beyond x (passing scenarios), end stopped before the
   // obstacle, or either (the planner may go around or stop).
   enum Expect { PASS, STOP, ANY };
