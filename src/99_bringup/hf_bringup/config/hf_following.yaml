@@ -14,7 +14,7 @@ rgbd_fov_margin_deg: 8.0
 rgbd_camera_x: 0.18
 min_dwell_time: 1.0
 follow_distance: 1.2
-goal_lead_time: 0.0               # s the goal leads the target by its velocity (0 = paper)
+goal_lead_time: 0.8               # s the goal leads the target by its velocity (0 = paper)
 velocity_filter: 0.3
 hold_goal_time: 2.0                # paper: keep the last goal 2 s on rgbd
 lost_grace_time: 0.3
@@ -26,3 +26,7 @@ servo_timeout: 0.3
 fisheye_focal_px: 262.0
 fisheye_camera_height: 0.90
 fisheye_camera_x: 0.20
+hold_goal_mode: target             # held goal = the target's last known position (paper), extrapolated
+hold_extrapolation: 1.0
+hold_goal_distance: 0.5
+lost_switch_immediately: false

@@ -43,7 +43,7 @@ SCHEMA = {
     'rgbd_camera_x': Param(0.18, float, 'RGBD camera x in base_link (robot.yaml), for its distance'),
     'min_dwell_time': Param(1.0, float, 's a camera stays active before another switch', non_negative),
     'follow_distance': Param(1.2, float, 'm: local goal placed this far short of the target', positive),
-    'goal_lead_time': Param(0.0, float, 's: the local goal leads the target by its estimated velocity times '
+    'goal_lead_time': Param(0.8, float, 's: the local goal leads the target by its estimated velocity times '
                             'this (0 = the paper: at the target position, follow_distance short)', non_negative),
     'velocity_filter': Param(0.3, float, 'EMA weight of a new target velocity sample (goal lead)',
                              lambda x: 0 < x <= 1),
@@ -61,7 +61,7 @@ SCHEMA = {
     'search_omega': Param(0.8, float, 'rad/s rotation while searching', positive),
     'search_camera': Param('fisheye', str, 'camera used while searching (the fisheye sees ~180 deg)',
                            one_of(*CAMERAS)),
-    'lost_switch_immediately': Param(True, bool, 'target lost on rgbd: switch to search_camera at once (the goal '
+    'lost_switch_immediately': Param(False, bool, 'target lost on rgbd: switch to search_camera at once (the goal '
                                      'is still held for hold_goal_time); False: only after the hold'),
     'give_up_time': Param(20.0, float, 's of searching after which the robot stops (GAVE_UP)', positive),
     'target_timeout': Param(0.5, float, 's after which tracking/target is stale: stop', positive),

@@ -64,9 +64,9 @@ class RunMonitor:
         self.people = m
 
     def _on_collision(self, m):
-        self.new_collisions += 1
-        self.collisions.append((rospy.get_time(), m.other, m.kind))
-        self.say('COLLISION with %s (%s)' % (m.other, m.kind))
+        v = self.robot.twist.twist.linear.x if self.robot is not None else 0.0
+        self.rec.add_collision(rospy.get_time(), m.other, m.kind, v)
+        self.say('CONTACT with %s (%s), robot speed %.2f m/s' % (m.other, m.kind, v))
 
     def _on_robot(self, m):
         self.robot = m
@@ -102,8 +102,7 @@ class RunMonitor:
         if self.world is not None:
             from hf_sim.geometry import clearance
             od = float(clearance(self.world, [rp[:2]])[0]) - self.footprint_radius
-        n, self.new_collisions = self.new_collisions, 0
-        self.rec.add(now, rp[:2], rp[2], speed, txy, ints, tracking, sxy, od, n)
+        self.rec.add(now, rp[:2], rp[2], speed, txy, ints, tracking, sxy, od, 0)
         t = self.target
         f = self.follow
         self.trace.append(dict(t=now, robot=rp, target=txy, interferers=ints,
@@ -140,12 +139,14 @@ class RunMonitor:
                             camera='fisheye')
         self.say('registering the target (%.0f s 360-degree turn)' % self.registration_time)
 
+        last = [-1.0]
+
         def fb(f):
             self.reg_feedback = f
-            if self.progress:
-                sys.stdout.write('\r[registration] %3.0f %%  bins %s  %s      ' % (
-                    100 * f.progress, list(f.samples_per_bin), f.message[:40]))
-                sys.stdout.flush()
+            if self.progress and f.progress - last[0] >= 0.1:
+                last[0] = f.progress
+                print('[registration] %3.0f %%  bins %s  %s' % (100 * f.progress, list(f.samples_per_bin),
+                                                               f.message[:60]), flush=True)
         client.send_goal(goal, feedback_cb=fb)
         end = time.time() + timeout_wall
         while not client.wait_for_result(rospy.Duration(0.5)):
@@ -153,8 +154,6 @@ class RunMonitor:
                 client.cancel_goal()
                 raise RunError('registration did not finish within %.0f s (wall)' % timeout_wall)
         res = client.get_result()
-        if self.progress:
-            print(flush=True)
         if res is None or not res.success:
             raise RunError('registration failed: %s' % (res.message if res else 'no result'))
         self.reg_result = res
@@ -170,5 +169,5 @@ class RunMonitor:
             raise RunError('no ground truth recorded during the walking phase '
                            '(sim/ground_truth/robot or sim/ground_truth/people silent)')
         m = M.trial_metrics(self.rec)
-        m['collision_log'] = self.collisions
+        m['collision_log'] = self.rec.collision_log
         return m

@@ -17,7 +17,9 @@ Definitions (constants below):
 * avg_obstacle_dist / min_obstacle_dist: mean / minimum distance from the robot footprint to the nearest
   static obstacle over the walking phase (the simulator's ground truth; the paper measured it with the
   lidar).
-* collisions: new contacts of the robot with obstacles or people.
+* collisions: new contacts of the robot with a static obstacle, or with a person while the robot moves
+  (|v| > MOVING_SPEED); a person walking into the stopped robot is counted apart
+  (person_contacts_robot_stopped, per trial in trials.jsonl), not as a robot collision.
 """
 import math
 
@@ -28,6 +30,7 @@ FOLLOW_FOV_DEG = 180.0     # deg, fisheye field of view
 LOST_TIME = 5.0            # s
 WRONG_MATCH_DISTANCE = 1.0  # m
 WRONG_TIME = 2.0           # s
+MOVING_SPEED = 0.05        # m/s: a contact with a person counts as a robot collision above this speed
 
 METRIC_KEYS = ('trials', 'avg_speed', 'avg_follow_dist', 'avg_obstacle_dist', 'min_obstacle_dist',
                'collisions', 'lost', 'wrong_person')
@@ -51,6 +54,7 @@ class TrialRecorder:
     def __init__(self):
         self.rows = []
         self.collisions = 0
+        self.person_contacts_stopped = 0
         self.collision_log = []
 
     def add(self, t, robot_xy, robot_yaw, robot_speed, target_xy, interferers_xy, stack_tracking,
@@ -63,8 +67,16 @@ class TrialRecorder:
                               sy=float(stack_target_map_xy[1]) if stack_target_map_xy is not None else math.nan,
                               od=float(obstacle_dist), extra=extra or {}))
         if new_collisions:
-            self.collisions += int(new_collisions)
-            self.collision_log.append(float(t))
+            self.add_collision(t, '?', 'obstacle', robot_speed)
+
+    def add_collision(self, t, other, kind, robot_speed):
+        """One new contact (any phase)."""
+        moving = abs(float(robot_speed)) > MOVING_SPEED
+        if kind != 'person' or moving:
+            self.collisions += 1
+        else:
+            self.person_contacts_stopped += 1
+        self.collision_log.append((float(t), str(other), str(kind), round(float(robot_speed), 3)))
 
 
 def step_flags(rows):
@@ -107,6 +119,7 @@ def trial_metrics(rec: TrialRecorder):
         'avg_obstacle_dist': float(od.mean()) if od.size else math.nan,
         'min_obstacle_dist': float(od.min()) if od.size else math.nan,
         'collisions': int(rec.collisions),
+        'person_contacts_robot_stopped': int(rec.person_contacts_stopped),
         'lost': bool(lost_run > LOST_TIME or not followed[-1]),
         'wrong_person': bool(wrong_run > WRONG_TIME),
         'followed_fraction': float(followed.mean()),

@@ -293,9 +293,9 @@ def _run(spec, comp):
         if _get(status, 'intervened', default=False):
             interventions += 1
         new_coll = _get(gt, 'collisions', default=[]) or []
-        for c in new_coll:       # counted in every phase
-            rec.collisions += 1
-            rec.collision_log.append((now, _get(c, 'other', default='?'), _get(c, 'kind', default='?')))
+        rt = _get(gt, 'robot_twist', default=(0.0, 0.0))
+        for c in new_coll:       # every phase; a person walking into the stopped robot is counted apart
+            rec.add_collision(now, _get(c, 'other', default='?'), _get(c, 'kind', default='?'), rt[0])
         if phase == 'walking':
             rp = _pose3(_get(gt, 'robot_pose', 'robot'))
             people = _get(gt, 'people', default=[])
