@@ -143,7 +143,7 @@ class Crowd:
         self.world = world
         self.planner = planner
         self.rng = rng
-        p = {'tau': 0.45, 'A_people': 4.0, 'B_people': 0.35, 'A_robot': 1.5, 'B_robot': 0.35,
+        p = {'tau': 0.45, 'A_people': 4.0, 'B_people': 0.35, 'A_robot': 3.0, 'B_robot': 0.4,
              'A_wall': 3.0, 'B_wall': 0.15, 'max_yaw_rate': 4.0, 'replan_period': 2.0,
              'lookahead': 0.9}
         p.update(params or {})
@@ -185,8 +185,23 @@ class Crowd:
         speed = min(speed, max(0.3, dist / 0.8 * speed))
         return (d / max(n, 1e-6)) * speed, False
 
-    def _separate(self):
-        """Hard constraint: bodies never overlap (resolves what the social force did not)."""
+    def _separate(self, robot_xy=None):
+        """Hard constraint: bodies never overlap (resolves what the social force did not); people do not
+        walk into the robot either (a contact is then always the robot's doing)."""
+        if robot_xy is not None:
+            r = np.asarray(robot_xy, float)
+            for per in self.people:
+                d = per.pos - r
+                dist = _norm(d)
+                need = per.radius + ROBOT_RADIUS + 0.03
+                if dist < need:
+                    u = d / dist if dist > 1e-9 else np.array([math.cos(per.yaw), math.sin(per.yaw)])
+                    new = r + u * need
+                    if self.planner.clearance_at(new) >= per.radius * 0.8:
+                        per.pos = new
+                        inward = float(np.dot(per.vel, u))
+                        if inward < 0:
+                            per.vel = per.vel - inward * u
         for k in range(len(self.people)):
             for m in range(k + 1, len(self.people)):
                 a, b = self.people[k], self.people[m]
@@ -296,4 +311,4 @@ class Crowd:
                 per.done_tags.append(per.actions[0].tag + ':stuck')
                 per.actions.pop(0)
                 per.stuck_time = 0.0
-        self._separate()
+        self._separate(robot_xy)

@@ -191,8 +191,14 @@ class PersonSensor:
         if nP:
             pts = np.concatenate([body_points(p.pos, p.yaw, p.height, _ALL) for p in people])
             M = len(pts)
-            P0 = np.repeat(np.array([T[:3, 3] for T in T_cams]), M, axis=0)
-            P1 = np.tile(pts, (len(cam_names), 1))
+            origins = np.array([T[:3, 3] for T in T_cams])
+            # the cameras sit within a few cm of each other: one occlusion test from their mean position
+            # serves all of them (halves the cost); otherwise one test per camera
+            shared = len(origins) > 1 and np.ptp(origins, axis=0).max() < 0.25
+            if shared:
+                origins = origins.mean(0, keepdims=True)
+            P0 = np.repeat(origins, M, axis=0)
+            P1 = np.tile(pts, (len(origins), 1))
             # occlusion by static obstacles, then by the other people (a person never occludes itself)
             blocked_all = geometry.segments_blocked(world, P0, P1)
             if nP > 1:
@@ -207,7 +213,7 @@ class PersonSensor:
                 dz = P1[:, 2:3] - z0
                 zlow = np.minimum(z0 + dz * ti, z0 + dz * to)
                 occ = valid & (zlow < circ_h[None])
-                owner = np.tile(np.repeat(np.arange(nP), per_person), len(cam_names))
+                owner = np.tile(np.repeat(np.arange(nP), per_person), len(origins))
                 occ[np.arange(len(P1)), owner] = False
                 blocked_all |= occ.any(1)
         for ci, name in enumerate(cam_names):
@@ -217,7 +223,7 @@ class PersonSensor:
             R_cm = T_map_cam[:3, :3].T
             persons = []
             if nP:
-                blocked = blocked_all[ci * M:(ci + 1) * M]
+                blocked = blocked_all[:M] if shared else blocked_all[ci * M:(ci + 1) * M]
                 pc = (pts - origin[None]) @ R_cm.T
                 uv, ok = cam.project(pc)
                 inimg = ok & cam.in_image(uv)
