@@ -5,7 +5,7 @@
 #       --trials N --seed S --world NAME --mode sensor|rendered --jobs J --out DIR
 # Writes DIR/results.json, DIR/table.md (beside the paper's numbers), DIR/trials.jsonl and plots.
 # Defaults: both conditions, all 7 variants, the paper's 75 / 15 trials, every world, sensor mode,
-# one job per CPU core, DIR=evaluation_output. See docs/evaluation.md.
+# one job per CPU core, DIR=eval_output. See docs/evaluation.md.
 set -euo pipefail
 HF_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 case "${1:-}" in -h|--help) sed -n '2,8p' "$0"; exit 0 ;; esac

@@ -34,7 +34,7 @@ def parse_args(argv=None):
     ap.add_argument('--world', default='', help='world name(s), comma list; default: every world of hf_sim')
     ap.add_argument('--mode', default='sensor', choices=('sensor', 'rendered'))
     ap.add_argument('--jobs', type=int, default=max(1, (os.cpu_count() or 2)))
-    ap.add_argument('--out', default='evaluation_output')
+    ap.add_argument('--out', default='eval_output')
     ap.add_argument('--max-time', type=float, default=240.0, help='sim-time cap per trial (s)')
     ap.add_argument('--no-plots', action='store_true')
     args = ap.parse_args(argv)
