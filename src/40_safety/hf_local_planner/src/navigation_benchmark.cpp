@@ -78,7 +78,12 @@ Series series(const std::vector<Point2>& pts, bool goal, int cycles, int obstacl
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < cycles; ++i) {
     const double t = 0.05 * i;
-    if (i % obstacle_every == 0) planner.set_obstacles(pts, t);
+    if (i % obstacle_every == 0) {  // a new scan: not bit-identical to the last one (the planner would keep its grids)
+      std::vector<Point2> scan = pts;
+      const double d = 1e-4 * ((i / obstacle_every) % 7);
+      for (auto& q : scan) q.x += d;
+      planner.set_obstacles(scan, t);
+    }
     RobotState s;
     s.x = 0.25 * u(rng) - 1.0;
     s.y = 0.1 * u(rng);

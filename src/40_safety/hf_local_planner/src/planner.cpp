@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <queue>
 
 namespace hf_local_planner {
@@ -48,30 +49,39 @@ Planner::Planner(const PlannerParams& params) : p_(params) {
 }
 
 void Planner::set_obstacles(const std::vector<Point2>& pts, double stamp) {
-  obstacles_.clear();
-  obstacles_.reserve(pts.size());
+  incoming_.clear();
+  incoming_.reserve(pts.size());
   dropped_points_ = 0;
   for (const auto& q : pts) {
-    if (std::isfinite(q.x) && std::isfinite(q.y)) obstacles_.push_back(q);
+    if (std::isfinite(q.x) && std::isfinite(q.y)) incoming_.push_back(q);
     else ++dropped_points_;
+  }
+  commit_obstacles(stamp);
+}
+
+void Planner::commit_obstacles(double stamp) {
+  // The same points again (a caller passing the latest scan every cycle): keep the grids.
+  const bool same = have_obstacles_ && incoming_.size() == obstacles_.size() &&
+                    (incoming_.empty() ||
+                     std::memcmp(incoming_.data(), obstacles_.data(), incoming_.size() * sizeof(Point2)) == 0);
+  if (!same) {
+    obstacles_.swap(incoming_);
+    ++obstacles_version_;
   }
   obstacles_stamp_ = stamp;
   have_obstacles_ = std::isfinite(stamp);
-  ++obstacles_version_;
 }
 
 void Planner::set_obstacles(const double* xy, size_t n, size_t stride, double stamp) {
-  obstacles_.clear();
-  obstacles_.reserve(n);
+  incoming_.clear();
+  incoming_.reserve(n);
   dropped_points_ = 0;
   for (size_t i = 0; i < n; ++i) {
     const double x = xy[i * stride], y = xy[i * stride + 1];
-    if (std::isfinite(x) && std::isfinite(y)) obstacles_.push_back({x, y});
+    if (std::isfinite(x) && std::isfinite(y)) incoming_.push_back({x, y});
     else ++dropped_points_;
   }
-  obstacles_stamp_ = stamp;
-  have_obstacles_ = std::isfinite(stamp);
-  ++obstacles_version_;
+  commit_obstacles(stamp);
 }
 
 void Planner::clear_obstacles() {

@@ -253,6 +253,21 @@ TEST(Admissibility, InterventionsCounted) {
   EXPECT_EQ(pl.interventions(), 5u);
 }
 
+TEST(Obstacles, RepeatedAndNewScans) {
+  Planner pl;
+  const RobotState s = state(0, 0, 0, 1.0, 0, 0.0);
+  pl.set_obstacles(wall_x(0.8, -2, 2), 0.0);
+  const PlanOutput a = pl.plan(s, Request::velocity(1.0, 0.0, 0.0), 0.0);
+  pl.set_obstacles(wall_x(0.8, -2, 2), 0.05);  // the same scan again, newer stamp
+  const PlanOutput b = pl.plan(state(0, 0, 0, 1.0, 0, 0.05), Request::velocity(1.0, 0.0, 0.05), 0.05);
+  EXPECT_DOUBLE_EQ(a.v, b.v);
+  EXPECT_FALSE(b.status.emergency_stop);  // the stamp was refreshed
+  pl.set_obstacles({}, 0.1);                // a new scan: free space
+  const PlanOutput c = pl.plan(state(0, 0, 0, 1.0, 0, 0.1), Request::velocity(1.0, 0.0, 0.1), 0.1);
+  EXPECT_NEAR(c.v, 1.0, 1e-9);
+  EXPECT_LT(a.v, 1.0);
+}
+
 // ---------------------------------------------------------------- goal mode
 TEST(Goal, DrivesTowardAndStopsAtGoal) {
   Planner pl;

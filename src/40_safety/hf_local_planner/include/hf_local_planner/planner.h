@@ -140,8 +140,10 @@ class Planner {
   void brake(const RobotState& s, double desired_omega, bool allow_rotate, double* v, double* omega) const;
   bool estop_check(const RobotState& s, double v_out, std::string* why) const;
 
+  void commit_obstacles(double stamp);
+
   PlannerParams p_;
-  std::vector<Point2> obstacles_;
+  std::vector<Point2> obstacles_, incoming_;
   double obstacles_stamp_ = kNever;
   bool have_obstacles_ = false;
   size_t dropped_points_ = 0;
