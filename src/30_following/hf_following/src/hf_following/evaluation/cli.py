@@ -162,6 +162,18 @@ def main(argv=None):
             raise SystemExit('evaluate: world %r: %s' % (args.world, err))
     os.makedirs(args.out, exist_ok=True)
     specs = make_specs(args, worlds)
+    # preflight: every real core must import and build (clear message instead of 630 failed trials)
+    from hf_following.evaluation.runner import make_components
+    try:
+        for v in sorted({s.variant for s in specs}):
+            comp = make_components(next(s for s in specs if s.variant == v))
+            if hasattr(comp.sim, 'close'):
+                comp.sim.close()
+    except ImportError as err:
+        raise SystemExit('evaluate: a core module cannot be imported (%s); build the workspace '
+                         '(launch_scripts/setup.sh) and source launch_scripts/env.bash' % err)
+    except Exception as err:
+        raise SystemExit('evaluate: cannot build the cores: %s: %s' % (type(err).__name__, err))
     print('evaluate: %d trials (%s x %s, worlds %s, mode %s) on %d job(s) -> %s' % (
         len(specs), ','.join(args.variants), ','.join(args.condition), ','.join(worlds), args.mode,
         args.jobs, args.out), flush=True)
@@ -191,6 +203,14 @@ def main(argv=None):
                 if not r['ok']:
                     print('\nevaluate: trial %s/%s #%d failed: %s' % (r['variant'], r['condition'], r['trial'],
                                                                      r['error']), file=sys.stderr, flush=True)
+                    if r['error'].startswith('ImportError'):
+                        raise SystemExit('evaluate: aborting: a core stopped importing mid-run (%s)' % r['error'])
+        except BaseException:
+            if pool is not None:
+                pool.terminate()
+                pool.join()
+                pool = None
+            raise
         finally:
             if bar:
                 bar.close()
