@@ -76,8 +76,9 @@ class PoseDetector:
         dets = []
         for i in idx:
             k = out[5:, i].reshape(17, 3).astype(np.float32).copy()
-            if scores[i] < self.confident_score and int((k[:, 2] >= 0.3).sum()) < self.low_score_min_keypoints:
-                continue
+            if scores[i] < self.confident_score and (int((k[:, 2] >= 0.3).sum()) < self.low_score_min_keypoints
+                                                     or boxes[i][2] < 0.2 * boxes[i][3]):
+                continue   # low score without pose support, or a sliver (w < 0.2 h)
             k[:, 0] = (k[:, 0] - px) / scale
             k[:, 1] = (k[:, 1] - py) / scale
             x, y, bw_, bh_ = boxes[i]
