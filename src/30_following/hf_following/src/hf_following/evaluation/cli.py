@@ -29,7 +29,8 @@ def parse_args(argv=None):
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--condition', default='markers,courses', help='markers, courses or both (comma list)')
     ap.add_argument('--variants', default=','.join(VARIANTS), help='comma list of ' + ', '.join(VARIANTS))
-    ap.add_argument('--trials', type=int, default=0, help='trials per condition (default: the paper\'s 75 / 15)')
+    ap.add_argument('--trials', default='0', help="trials per condition: N, or one N per --condition "
+                    "(e.g. 30,15); 0 = the paper's 75 / 15")
     ap.add_argument('--seed', type=int, default=0)
     ap.add_argument('--world', default='', help='world name(s), comma list; default: every world of hf_sim')
     ap.add_argument('--mode', default='sensor', choices=('sensor', 'rendered'))
@@ -37,6 +38,8 @@ def parse_args(argv=None):
     ap.add_argument('--out', default='eval_output')
     ap.add_argument('--max-time', type=float, default=240.0, help='sim-time cap per trial (s)')
     ap.add_argument('--no-plots', action='store_true')
+    ap.add_argument('--aggregate-only', action='store_true',
+                    help='do not run: rebuild results.json, table.md and plots from DIR/trials.jsonl')
     args = ap.parse_args(argv)
     args.condition = _csv(args.condition)
     args.variants = _csv(args.variants)
@@ -46,8 +49,15 @@ def parse_args(argv=None):
     bad = [v for v in args.variants if v not in VARIANTS]
     if bad:
         ap.error('unknown variant(s) %s; known: %s' % (', '.join(bad), ', '.join(VARIANTS)))
-    if args.trials < 0 or args.jobs < 1:
-        ap.error('--trials must be >= 0 and --jobs >= 1')
+    try:
+        n = [int(x) for x in _csv(args.trials)]
+    except ValueError:
+        ap.error('--trials must be N or N,M (integers)')
+    if len(n) == 1:
+        n = n * len(args.condition)
+    if len(n) != len(args.condition) or min(n) < 0 or args.jobs < 1:
+        ap.error('--trials needs one value or one per condition, all >= 0; --jobs >= 1')
+    args.trials = dict(zip(args.condition, n))
     return args
 
 
@@ -66,11 +76,14 @@ def default_worlds():
 def make_specs(args, worlds):
     specs = []
     for cond in args.condition:
-        n = args.trials or PAPER_TRIALS[cond]
+        n = args.trials[cond] or PAPER_TRIALS[cond]
         for i in range(n):
             for v in args.variants:
                 specs.append(TrialSpec(variant=v, condition=cond, trial=i, seed=args.seed * 1000 + i,
                                        world=worlds[i % len(worlds)], mode=args.mode, max_time=args.max_time))
+    # interleave: trial index first, so a run stopped early still has balanced variants and conditions
+    specs.sort(key=lambda s: (s.trial / float(args.trials[s.condition] or PAPER_TRIALS[s.condition]),
+                              s.condition, s.variant))
     return specs
 
 
@@ -161,6 +174,9 @@ def main(argv=None):
         except Exception as err:
             raise SystemExit('evaluate: world %r: %s' % (args.world, err))
     os.makedirs(args.out, exist_ok=True)
+    if args.aggregate_only:
+        return write_outputs(args, [json.loads(l) for l in open(os.path.join(args.out, 'trials.jsonl'))
+                                    if l.strip()], None, argv)
     specs = make_specs(args, worlds)
     # preflight: every real core must import and build (clear message instead of 630 failed trials)
     from hf_following.evaluation.runner import make_components
@@ -217,7 +233,10 @@ def main(argv=None):
             if pool is not None:
                 pool.close()
                 pool.join()
-    wall = time.time() - t0
+    return write_outputs(args, trials, time.time() - t0, argv)
+
+
+def write_outputs(args, trials, wall, argv):
     failed = [t for t in trials if not t['ok']]
     results = {}
     for v in args.variants:
@@ -229,15 +248,15 @@ def main(argv=None):
         json.dump(results, f, indent=2, sort_keys=True)
     md = ['# Evaluation: simulation vs. paper', '',
           'Command: `launch_scripts/evaluate.sh %s`' % ' '.join(argv if argv is not None else sys.argv[1:]),
-          'Wall time: %.0f s on %d job(s); %d trials, %d failed.' % (wall, args.jobs, len(trials), len(failed)),
+          ('Wall time: %.0f s on %d job(s); ' % (wall, args.jobs) if wall is not None else
+           'Aggregated from trials.jsonl; ') + '%d trials, %d failed.' % (len(trials), len(failed)),
           table_markdown(results, args.variants, args.condition)]
     with open(os.path.join(args.out, 'table.md'), 'w') as f:
         f.write('\n'.join(md))
     if not args.no_plots and results:
         plots(results, trials, args.variants, args.condition, args.out)
     print('\n'.join(md))
-    print('evaluate: wrote %s/results.json, table.md%s (%.0f s)' % (
-        args.out, '' if args.no_plots else ', plots', wall))
+    print('evaluate: wrote %s/results.json, table.md%s' % (args.out, '' if args.no_plots else ', plots'))
     if failed:
         print('evaluate: %d trial(s) failed; first error: %s' % (len(failed), failed[0]['error']),
               file=sys.stderr)
