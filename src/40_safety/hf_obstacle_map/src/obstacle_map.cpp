@@ -69,21 +69,21 @@ void MapParams::validate() const {
 ObstacleMap::ObstacleMap(const MapParams& params) : params_(params) {
   params_.validate();
   tree_ = makeTree(params_);
-  ring_n_ = 2 * static_cast<int>(std::ceil(params_.max_ray_range / params_.resolution)) + 5;
+  ring_n_ = 2 * static_cast<int>(std::ceil(params_.max_ray_range / params_.resolution)) + 7;
   ring_nz_ = static_cast<int>(std::ceil((params_.max_obstacle_z - params_.min_obstacle_z) / params_.resolution)) + 4;
-  clamped_.assign(static_cast<std::size_t>(ring_n_) * ring_n_ * ring_nz_, kNoTag);
+  ring_.assign(static_cast<std::size_t>(ring_n_) * ring_n_ * ring_nz_, RingCell{});
 }
 
-uint32_t& ObstacleMap::clampedTag(const octomap::OcTreeKey& k, octomap::key_type kz0) {
+ObstacleMap::RingCell& ObstacleMap::ringCell(const octomap::OcTreeKey& k, octomap::key_type kz0) {
   const int iz = std::min(ring_nz_ - 1, static_cast<int>(k[2]) - static_cast<int>(kz0));
   const std::size_t ix = k[0] % ring_n_, iy = k[1] % ring_n_;
-  return clamped_[(static_cast<std::size_t>(iz) * ring_n_ + iy) * ring_n_ + ix];
+  return ring_[(static_cast<std::size_t>(iz) * ring_n_ + iy) * ring_n_ + ix];
 }
 
 void ObstacleMap::clear() {
   tree_ = makeTree(params_);
   updates_ = 0;
-  std::fill(clamped_.begin(), clamped_.end(), kNoTag);
+  std::fill(ring_.begin(), ring_.end(), RingCell{});
 }
 
 UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, const Eigen::Vector3f& sensor_origin,
@@ -96,13 +96,19 @@ UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, c
   const octomap::key_type kz0 = tree_->coordToKey(params_.min_obstacle_z - params_.resolution);
   const octomap::key_type kz1 = tree_->coordToKey(params_.max_obstacle_z + params_.resolution);
   octomap::KeySet occupied_cells, endpoints;
-  // Free cells are deduplicated in a dense byte grid around the sensor (a few hundred kB, reused between
-  // scans) instead of OctoMap's unordered KeySet: rays overlap heavily near the sensor and the hash set was
-  // the second largest cost of an update.
-  const octomap::OcTreeKey ko = tree_->coordToKey(origin);
-  const int R = static_cast<int>(std::ceil(params_.max_ray_range / params_.resolution)) + 2;
-  const int nx = 2 * R + 1, nz = static_cast<int>(kz1) - static_cast<int>(kz0) + 1;
-  seen_.assign(static_cast<std::size_t>(nx) * nx * nz, 0);
+  // Free cells: one world-aligned ring buffer of cells around the sensor (x, y modulo ring_n_, z in the band)
+  // does both jobs in the single access each ray step makes: dedup within the scan (`seen` == this scan's
+  // stamp) and the "already clamped free" cache across scans (a free update of such a cell is a no-op in
+  // OctoMap, which only returns early after a tree search). The cell's full key is kept as a tag, so a slot
+  // reused for another cell starts over (unknown = update it). Only cells that may change end up in
+  // free_keys_. Rays span at most 2 R + 3 cells around the sensor < ring_n_, so within one scan two cells
+  // never share a slot. Occupied wins over free (as OctoMap's insertPointCloud) via the occupied KeySet.
+  if (++scan_stamp_ == 0) {  // 16-bit wrap: forget every stamp
+    for (auto& c : ring_) c.seen = 0;
+    scan_stamp_ = 1;
+  }
+  const uint16_t stamp = scan_stamp_;
+  std::size_t n_cached = 0;
   free_keys_.clear();
   octomap::KeyRay ray;
   // One ray per distinct endpoint voxel (OctoMap's discretised update), from the sensor to the voxel centre.
@@ -126,14 +132,17 @@ UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, c
       if (!tree_->computeRayKeys(origin, end, ray)) continue;
       for (const auto& rk : ray) {
         if (rk[2] < kz0 || rk[2] > kz1) continue;
-        const int ix = static_cast<int>(rk[0]) - static_cast<int>(ko[0]) + R;
-        const int iy = static_cast<int>(rk[1]) - static_cast<int>(ko[1]) + R;
-        if (ix < 0 || iy < 0 || ix >= nx || iy >= nx) continue;
-        uint8_t& cell = seen_[(static_cast<std::size_t>(rk[2] - kz0) * nx + iy) * nx + ix];
-        if (!cell) {
-          cell = 1;
-          free_keys_.push_back(rk);
+        RingCell& c = ringCell(rk, kz0);
+        const uint32_t tag = (static_cast<uint32_t>(rk[0]) << 16) | rk[1];
+        if (c.tag != tag) {
+          c.tag = tag;
+          c.seen = 0;
+          c.clamped = 0;
         }
+        if (c.seen == stamp) continue;
+        c.seen = stamp;
+        if (c.clamped) ++n_cached;
+        else free_keys_.push_back(rk);
       }
     }
     return n;
@@ -141,40 +150,22 @@ UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, c
   st.obstacle_points = castAll(obstacles, true);
   // Ground / ceiling hits: free space along the ray, endpoint not marked (it is not an obstacle).
   if (clearing) st.clearing_points = castAll(*clearing, false);
-  // Occupied wins over free (same rule as OctoMap's insertPointCloud): occupied cells are marked 2 in the
-  // dedup grid, so the free loop needs no hash lookup.
-  auto gridIndex = [&](const octomap::OcTreeKey& k) {
-    const int ix = static_cast<int>(k[0]) - static_cast<int>(ko[0]) + R;
-    const int iy = static_cast<int>(k[1]) - static_cast<int>(ko[1]) + R;
-    if (k[2] < kz0 || k[2] > kz1 || ix < 0 || iy < 0 || ix >= nx || iy >= nx) return std::size_t(-1);
-    return (static_cast<std::size_t>(k[2] - kz0) * nx + iy) * nx + ix;
-  };
-  for (const auto& k : occupied_cells) {
-    const std::size_t i = gridIndex(k);
-    if (i != std::size_t(-1)) seen_[i] = 2;
-  }
-  // Most free cells are already clamped at clamp_min, where a free update changes nothing (OctoMap itself
-  // returns early after a search). A ring-buffer cache of "clamped free" cells, written only here and
-  // invalidated by every occupied update, skips those searches exactly. Updates are not lazy: OctoMap keeps
-  // the inner nodes (and pruning) up to date along each updated path, cheaper than a full
-  // updateInnerOccupancy() pass over the tree every scan now that few cells are updated.
+  // Updates are not lazy: OctoMap keeps the inner nodes (and pruning) up to date along each updated path,
+  // cheaper than a full updateInnerOccupancy() pass over the tree every scan now that few cells are updated.
   const float clamp_min_log = tree_->getClampingThresMinLog();
-  std::size_t n_free = 0, n_cached = 0;
+  std::size_t n_free = 0;
   for (const auto& k : free_keys_) {
-    if (seen_[gridIndex(k)] == 2) continue;  // free keys are always inside the grid
-    uint32_t& tag = clampedTag(k, kz0);
-    const uint32_t t = (static_cast<uint32_t>(k[0]) << 16) | k[1];
-    if (tag == t) {
-      ++n_cached;
-      continue;
-    }
+    if (occupied_cells.count(k)) continue;
     const octomap::OcTreeNode* n = tree_->updateNode(k, false, false);
-    tag = (n != nullptr && n->getLogOdds() <= clamp_min_log) ? t : kNoTag;
+    ringCell(k, kz0).clamped = (n != nullptr && n->getLogOdds() <= clamp_min_log) ? 1 : 0;
     ++n_free;
   }
   for (const auto& k : occupied_cells) {
     tree_->updateNode(k, true, false);
-    if (k[2] >= kz0 && k[2] <= kz1) clampedTag(k, kz0) = kNoTag;
+    if (k[2] >= kz0 && k[2] <= kz1) {
+      RingCell& c = ringCell(k, kz0);
+      if (c.tag == ((static_cast<uint32_t>(k[0]) << 16) | k[1])) c.clamped = 0;
+    }
   }
   st.free_cells = n_free;
   st.free_cells_cached = n_cached;
@@ -209,7 +200,7 @@ std::size_t ObstacleMap::pruneOutside(const Eigen::Vector2f& center, double radi
     if (inside(it)) rolling->setLeafAtDepth(it.getKey(), it.getDepth(), it->getLogOdds());
   rolling->updateInnerOccupancy();
   tree_ = std::move(fresh);
-  std::fill(clamped_.begin(), clamped_.end(), kNoTag);  // dropped cells are unknown again
+  for (auto& c : ring_) c.clamped = 0;  // dropped cells are unknown again
   return outside;
 }
 

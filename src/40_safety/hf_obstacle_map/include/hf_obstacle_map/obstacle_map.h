@@ -69,12 +69,16 @@ class ObstacleMap {
   std::unique_ptr<octomap::OcTree> tree_;
   Eigen::Vector2f center_ = Eigen::Vector2f::Zero();
   unsigned updates_ = 0;
-  static constexpr uint32_t kNoTag = 0xFFFFFFFFu;
-  uint32_t& clampedTag(const octomap::OcTreeKey& k, octomap::key_type kz0);
+  struct RingCell {
+    uint32_t tag = 0xFFFFFFFFu;  // key x << 16 | key y of the cell in this slot
+    uint16_t seen = 0;           // scan stamp of the last ray through it (dedup)
+    uint8_t clamped = 0;         // 1: its log-odds is at clamp_min (a free update is a no-op)
+  };
+  RingCell& ringCell(const octomap::OcTreeKey& k, octomap::key_type kz0);
   int ring_n_ = 0, ring_nz_ = 0;
-  std::vector<uint32_t> clamped_;             // ring buffer (x, y mod ring_n_): tag of a clamped-free cell
-  std::vector<uint8_t> seen_;                 // scratch: free-cell dedup grid
-  std::vector<octomap::OcTreeKey> free_keys_;  // scratch: free cells of one update
+  uint16_t scan_stamp_ = 0;
+  std::vector<RingCell> ring_;                 // world-aligned ring buffer (x, y mod ring_n_, z in the band)
+  std::vector<octomap::OcTreeKey> free_keys_;  // scratch: free cells of one update that may change
 };
 
 }  // namespace hf_obstacle_map
