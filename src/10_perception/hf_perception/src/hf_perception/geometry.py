@@ -4,7 +4,7 @@ Boxes are (x, y, w, h) tuples in pixels, top-left origin (as hf_common.types). K
 of x, y, confidence in COCO order (hf_common.types.KP).
 """
 import math
-from typing import List, Optional, Sequence, Tuple
+from typing import List, Optional, Sequence
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment

@@ -7,11 +7,8 @@ following/active_camera (latched String). Publishes perception/<cam>/persons, pe
 Images are never queued: queue_size 1 with a large buff_size, so a slow frame makes the node skip to the
 newest one.
 """
-import math
-import threading
 import time
 
-import numpy as np
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from sensor_msgs.msg import CameraInfo, Image
@@ -67,7 +64,6 @@ class PerceptionNode:
         self.last_debug = -1e9
         self.warnings = {}
         self.stats = {'frames': 0, 'published': 0, 'emb_frames': 0, 'latency': 0.0, 'dropped_bad': 0}
-        self.lock = threading.Lock()
         self.t_stats = time.time()
         self.pub = rospy.Publisher('perception/%s/persons' % cam, PersonArray, queue_size=2)
         self.pub_debug = rospy.Publisher('perception/%s/debug_image' % cam, Image, queue_size=1)
@@ -217,7 +213,8 @@ class PerceptionNode:
         if self.pipe is None:
             st.level, st.message = DiagnosticStatus.ERROR, self.error
         elif self.warnings:
-            st.level, st.message = DiagnosticStatus.WARN, '; '.join(sorted(set(self.warnings.values())))
+            warnings = dict(self.warnings)   # atomic copy: callbacks run in other threads
+            st.level, st.message = DiagnosticStatus.WARN, '; '.join(sorted(set(warnings.values())))
         else:
             st.level, st.message = DiagnosticStatus.OK, 'ok'
         st.values = [KeyValue('input_fps', '%.1f' % (s['frames'] / dt)),

@@ -9,7 +9,6 @@ fisheye: ground plane, needs `cam_to_base`); viewpoint. With compute_embeddings:
 pose face boxes, IoU matching (one-to-one, > face_match_iou), dlib face embeddings of the matched faces and
 hf_torso_v1 torso embeddings.
 """
-import math
 import time
 from typing import Dict, Optional
 
