@@ -150,22 +150,28 @@ UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, c
   st.obstacle_points = castAll(obstacles, true);
   // Ground / ceiling hits: free space along the ray, endpoint not marked (it is not an obstacle).
   if (clearing) st.clearing_points = castAll(*clearing, false);
-  // Updates are not lazy: OctoMap keeps the inner nodes (and pruning) up to date along each updated path,
-  // cheaper than a full updateInnerOccupancy() pass over the tree every scan now that few cells are updated.
+  // Few updates (the steady state: most cells cached): non-lazy, OctoMap keeps the inner nodes and pruning up
+  // to date along each updated path, cheaper than a full updateInnerOccupancy() pass. Many updates (a fresh
+  // map, a big move): lazy updates, then one inner-node pass and one prune pass over the tree.
+  const bool lazy = free_keys_.size() + occupied_cells.size() > kLazyAbove;
   const float clamp_min_log = tree_->getClampingThresMinLog();
   std::size_t n_free = 0;
   for (const auto& k : free_keys_) {
     if (occupied_cells.count(k)) continue;
-    const octomap::OcTreeNode* n = tree_->updateNode(k, false, false);
+    const octomap::OcTreeNode* n = tree_->updateNode(k, false, lazy);
     ringCell(k, kz0).clamped = (n != nullptr && n->getLogOdds() <= clamp_min_log) ? 1 : 0;
     ++n_free;
   }
   for (const auto& k : occupied_cells) {
-    tree_->updateNode(k, true, false);
+    tree_->updateNode(k, true, lazy);
     if (k[2] >= kz0 && k[2] <= kz1) {
       RingCell& c = ringCell(k, kz0);
       if (c.tag == ((static_cast<uint32_t>(k[0]) << 16) | k[1])) c.clamped = 0;
     }
+  }
+  if (lazy) {
+    tree_->updateInnerOccupancy();
+    tree_->prune();
   }
   st.free_cells = n_free;
   st.free_cells_cached = n_cached;

@@ -74,6 +74,7 @@ class ObstacleMap {
     uint16_t seen = 0;           // scan stamp of the last ray through it (dedup)
     uint8_t clamped = 0;         // 1: its log-odds is at clamp_min (a free update is a no-op)
   };
+  static constexpr std::size_t kLazyAbove = 30000;  // updates per scan above which lazy evaluation pays
   RingCell& ringCell(const octomap::OcTreeKey& k, octomap::key_type kz0);
   int ring_n_ = 0, ring_nz_ = 0;
   uint16_t scan_stamp_ = 0;
