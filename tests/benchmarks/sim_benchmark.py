@@ -174,6 +174,10 @@ def recall(out_dir):
                         bgr = np.ascontiguousarray(rgb[:, :, ::-1])
                         dets = det.detect(bgr)
                         hit = any(iou(d.bbox, tb) >= 0.5 for d in dets)
+                        fp = sum(1 for d in dets if iou(d.bbox, tb) < 0.3)
+                        stats.setdefault(('fp', cam_name), [0, 0])
+                        stats[('fp', cam_name)][0] += fp
+                        stats[('fp', cam_name)][1] += 1
                         key = (cam_name, float(dist))
                         stats.setdefault(key, [0, 0])
                         stats[key][0] += hit
@@ -210,7 +214,8 @@ def scene_pngs(out_dir):
     det = PoseDetector()
     sim = Simulation(load_world('office_a'), seed=2, mode='rendered', scenario={'condition': 'markers'})
     saved = []
-    want = (24.0, 30.0)
+    want = [24.0, 30.0]
+    done = set()
     while sim.t < max(want) + 0.2:
         tg = sim.people[0]
         rx, ry, ryaw = sim.robot.pose
@@ -221,7 +226,8 @@ def scene_pngs(out_dir):
         obs = sim.step(float(np.clip(d - 1.4, 0, 1.2)) * max(0.0, math.cos(err)) if go else 0.0,
                        float(np.clip(2 * err, -1.5, 1.5)) if go else 0.0)
         for w in want:
-            if obs.images and abs(obs.t - w) < 0.07 and len(obs.images) == 2:
+            if w not in done and obs.images and abs(obs.t - w) < 0.07 and len(obs.images) == 2:
+                done.add(w)
                 for cam, im in obs.images.items():
                     bgr = np.ascontiguousarray(im['rgb'][:, :, ::-1])
                     for dd in det.detect(bgr):
@@ -268,8 +274,9 @@ def main(argv=None):
         return 0
     pngs = scene_pngs(a.out)
     stats, view_stats, saved = recall(a.out)
-    print('\ndetector (hf_perception YOLO11n-pose ONNX, input 416, score > 0.35) recall on rendered people, '
-          'IoU >= 0.5 with the projected silhouette box')
+    d = PoseDetector()
+    print('\ndetector (hf_perception YOLO11n-pose ONNX, input %d, score > %.2f) recall on rendered people, '
+          'IoU >= 0.5 with the projected silhouette box' % (d.input_size, d.score_threshold))
     print('| camera | ' + ' | '.join('%.1f m' % d for d in np.arange(1.0, 6.01, 0.5)) + ' | all |')
     print('|---' * 13 + '|')
     for cam in ('fisheye', 'rgbd'):
@@ -277,6 +284,9 @@ def main(argv=None):
         hits, n = sum(r[0] for r in row), sum(r[1] for r in row)
         print('| %s | ' % cam + ' | '.join('%.2f' % (r[0] / r[1]) if r[1] else '-' for r in row)
               + ' | %.2f (%d/%d) |' % (hits / max(n, 1), hits, n))
+    for cam in ('fisheye', 'rgbd'):
+        f, n = stats.get(('fp', cam), [0, 0])
+        print('%s: %d false detections (IoU < 0.3 with the only person) in %d images' % (cam, f, n))
     print('by view: ' + ', '.join('%s %s %.2f (%d)' % (c, v, h / max(n, 1), n) for (c, v), (h, n) in sorted(view_stats.items())))
     print('\nPNGs (green: detector boxes, red: projected truth box):')
     for p in pngs + saved:

@@ -186,22 +186,7 @@ class Crowd:
         return (d / max(n, 1e-6)) * speed, False
 
     def _separate(self, robot_xy=None):
-        """Hard constraint: bodies never overlap (resolves what the social force did not); people do not
-        walk into the robot either (a contact is then always the robot's doing)."""
-        if robot_xy is not None:
-            r = np.asarray(robot_xy, float)
-            for per in self.people:
-                d = per.pos - r
-                dist = _norm(d)
-                need = per.radius + ROBOT_RADIUS + 0.03
-                if dist < need:
-                    u = d / dist if dist > 1e-9 else np.array([math.cos(per.yaw), math.sin(per.yaw)])
-                    new = r + u * need
-                    if self.planner.clearance_at(new) >= per.radius * 0.8:
-                        per.pos = new
-                        inward = float(np.dot(per.vel, u))
-                        if inward < 0:
-                            per.vel = per.vel - inward * u
+        """Hard constraint: bodies never overlap (resolves what the social force did not)."""
         for k in range(len(self.people)):
             for m in range(k + 1, len(self.people)):
                 a, b = self.people[k], self.people[m]
@@ -287,6 +272,18 @@ class Crowd:
                 if self.planner.clearance_at(new) < per.radius * 0.8:
                     new = per.pos
                     per.vel = np.zeros(2)
+            # people do not walk into the robot (a contact is always the robot's doing): no step that
+            # brings a person closer than touching distance + 3 cm
+            dr = new - np.asarray(robot_xy, float)
+            need = per.radius + ROBOT_RADIUS + 0.03
+            if _norm(dr) < need and _norm(dr) < _norm(per.pos - np.asarray(robot_xy, float)):
+                u = dr / (_norm(dr) + 1e-9)
+                step_v = new - per.pos
+                tang = step_v - float(np.dot(step_v, u)) * u
+                new = per.pos + tang
+                inward = float(np.dot(per.vel, u))
+                if inward < 0:
+                    per.vel = per.vel - inward * u
             if _norm(desired[k]) > 0 and _norm(new - per.pos) < 0.05 * dt:
                 per.stuck_time += dt
             else:

@@ -128,23 +128,23 @@ class SimNode:
         rospy.loginfo('hf_sim: world %s, seed %d, mode %s, %s%s, lockstep %s', world.name, p['seed'], p['mode'],
                       p['condition'], (' ' + self.sim.scenario.course_name) if self.sim.scenario.course_name else '',
                       p['lockstep'])
-        self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=10)
-        self.odom_pub = rospy.Publisher('odom', Odometry, queue_size=10)
-        self.gt_robot_pub = rospy.Publisher('sim/ground_truth/robot', Odometry, queue_size=10)
-        self.gt_people_pub = rospy.Publisher('sim/ground_truth/people', SimPeople, queue_size=10)
+        self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=50)
+        self.odom_pub = rospy.Publisher('odom', Odometry, queue_size=50)
+        self.gt_robot_pub = rospy.Publisher('sim/ground_truth/robot', Odometry, queue_size=50)
+        self.gt_people_pub = rospy.Publisher('sim/ground_truth/people', SimPeople, queue_size=50)
         self.gt_coll_pub = rospy.Publisher('sim/ground_truth/collisions', Collision, queue_size=20)
         self.phase_pub = rospy.Publisher('sim/ground_truth/phase', String, queue_size=1, latch=True)
-        self.diag_pub = rospy.Publisher('diagnostics', DiagnosticArray, queue_size=2)
-        self.info_pubs = {'fisheye': rospy.Publisher('fisheye/camera_info', CameraInfo, queue_size=2),
-                          'rgbd': rospy.Publisher('rgbd/rgb/camera_info', CameraInfo, queue_size=2)}
-        self.lidar_pub = rospy.Publisher('lidar/points', PointCloud2, queue_size=2)
+        self.diag_pub = rospy.Publisher('diagnostics', DiagnosticArray, queue_size=20)
+        self.info_pubs = {'fisheye': rospy.Publisher('fisheye/camera_info', CameraInfo, queue_size=20),
+                          'rgbd': rospy.Publisher('rgbd/rgb/camera_info', CameraInfo, queue_size=20)}
+        self.lidar_pub = rospy.Publisher('lidar/points', PointCloud2, queue_size=20)
         if p['mode'] == 'sensor':
             self.persons_pubs = {c: rospy.Publisher('perception/%s/persons' % c, PersonArray, queue_size=5)
                                  for c in ('fisheye', 'rgbd')}
         else:
-            self.image_pubs = {'fisheye': rospy.Publisher('fisheye/image_raw', Image, queue_size=2),
-                               'rgbd': rospy.Publisher('rgbd/rgb/image_raw', Image, queue_size=2)}
-            self.depth_pub = rospy.Publisher('rgbd/depth/image_raw', Image, queue_size=2)
+            self.image_pubs = {'fisheye': rospy.Publisher('fisheye/image_raw', Image, queue_size=20),
+                               'rgbd': rospy.Publisher('rgbd/rgb/image_raw', Image, queue_size=20)}
+            self.depth_pub = rospy.Publisher('rgbd/depth/image_raw', Image, queue_size=20)
             self.perc_stamp = {'fisheye': -1.0, 'rgbd': -1.0}
             for c in ('fisheye', 'rgbd'):
                 rospy.Subscriber('perception/%s/persons' % c, PersonArray, self._on_persons, c, queue_size=5)
@@ -155,7 +155,7 @@ class SimNode:
         self.cmd_time = 0.0
         self.rejected = 0
         rospy.Subscriber('cmd_vel', Twist, self._on_cmd, queue_size=5)
-        rospy.Subscriber('tracking/need_embeddings', Bool, self._on_need, queue_size=2)
+        rospy.Subscriber('tracking/need_embeddings', Bool, self._on_need, queue_size=20)
         self.last_phase = None
         self.timeouts = 0
         self.steps = 0
