@@ -188,3 +188,75 @@ def occupancy_grid(world, resolution=0.1, inflate=0.0):
     clr = np.concatenate([clearance(world, pts[i:i + 20000]) for i in range(0, len(pts), 20000)])
     clr = clr.reshape(ny, nx)
     return clr, (x0, y0, resolution)
+
+
+def raycast_fan(world, origin, start_angle, n, max_range, circles=None):
+    """Ranges of n rays from origin at angles start_angle + k 2 pi / n (a full fan, like a spinning lidar),
+    inf when nothing is hit within max_range. Same result as `raycast` but each obstacle is only tested
+    against the rays inside its angular extent (~10x fewer ray/obstacle pairs in an office)."""
+    o = np.asarray(origin, float)[:2]
+    da = 2 * math.pi / n
+    ang = start_angle + np.arange(n) * da
+    dirs = np.stack([np.cos(ang), np.sin(ang)], 1)
+    best = np.full(n, np.inf)
+    a = subset(world, o - max_range, o + max_range)
+
+    def pairs(center_ang, half):
+        # ray index ranges [k0, k0 + cnt) (mod n) covering [center - half, center + half]
+        rel = np.mod(center_ang - start_angle, 2 * math.pi)
+        k0 = np.floor((rel - half) / da).astype(int)
+        k1 = np.ceil((rel + half) / da).astype(int)
+        cnt = np.minimum(k1 - k0 + 1, n)
+        owner = np.repeat(np.arange(len(cnt)), cnt)
+        start = np.repeat(np.cumsum(cnt) - cnt, cnt)
+        ray = np.mod(k0[owner] + (np.arange(len(owner)) - start), n)
+        return owner, ray
+
+    if len(a['box_c']):
+        c, s = a['box_cos'], a['box_sin']
+        h = a['box_h']
+        rel_c = a['box_c'] - o[None]
+        dist_c = np.hypot(rel_c[:, 0], rel_c[:, 1])
+        rad = np.hypot(h[:, 0], h[:, 1])
+        inside = dist_c <= rad + 1e-9
+        half = np.where(inside, math.pi, np.arcsin(np.clip(rad / np.maximum(dist_c, 1e-9), 0, 1)))
+        owner, ray = pairs(np.arctan2(rel_c[:, 1], rel_c[:, 0]), half)
+        d = dirs[ray]
+        cc, ss = c[owner], s[owner]
+        ox = -(cc * rel_c[owner, 0] + ss * rel_c[owner, 1])
+        oy = -(-ss * rel_c[owner, 0] + cc * rel_c[owner, 1])
+        dx = cc * d[:, 0] + ss * d[:, 1]
+        dy = -ss * d[:, 0] + cc * d[:, 1]
+        hx, hy = h[owner, 0], h[owner, 1]
+        with np.errstate(divide='ignore', invalid='ignore'):
+            ix = 1.0 / np.where(np.abs(dx) < 1e-12, 1e-12, dx)
+            iy = 1.0 / np.where(np.abs(dy) < 1e-12, 1e-12, dy)
+            t1, t2 = (-hx - ox) * ix, (hx - ox) * ix
+            t3, t4 = (-hy - oy) * iy, (hy - oy) * iy
+        tmin = np.maximum(np.minimum(t1, t2), np.minimum(t3, t4))
+        tmax = np.minimum(np.maximum(t1, t2), np.maximum(t3, t4))
+        hit = (tmax >= tmin) & (tmax >= 0)
+        np.minimum.at(best, ray[hit], np.maximum(tmin[hit], 0.0))
+    cyl_c, cyl_r = a['cyl_c'], a['cyl_r']
+    if circles is not None and len(circles[0]):
+        cyl_c = np.concatenate([cyl_c, np.asarray(circles[0], float).reshape(-1, 2)])
+        cyl_r = np.concatenate([cyl_r, np.asarray(circles[1], float)])
+    if len(cyl_c):
+        rel_c = cyl_c - o[None]
+        dist_c = np.hypot(rel_c[:, 0], rel_c[:, 1])
+        inside = dist_c <= cyl_r
+        half = np.where(inside, math.pi, np.arcsin(np.clip(cyl_r / np.maximum(dist_c, 1e-9), 0, 1)))
+        owner, ray = pairs(np.arctan2(rel_c[:, 1], rel_c[:, 0]), half)
+        d = dirs[ray]
+        rx, ry = -rel_c[owner, 0], -rel_c[owner, 1]
+        bb = 2 * (rx * d[:, 0] + ry * d[:, 1])
+        cc2 = rx * rx + ry * ry - cyl_r[owner] ** 2
+        disc = bb * bb - 4 * cc2
+        ok = disc >= 0
+        sq = np.sqrt(np.where(ok, disc, 0))
+        t0 = (-bb - sq) / 2
+        t1 = (-bb + sq) / 2
+        hit = ok & (t1 >= 0)
+        np.minimum.at(best, ray[hit], np.maximum(t0[hit], 0.0))
+    best[best > max_range] = np.inf
+    return best, dirs

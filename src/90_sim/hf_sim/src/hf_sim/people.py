@@ -113,6 +113,8 @@ class Action:
     started: Optional[float] = None
     route: List[np.ndarray] = field(default_factory=list)
     last_plan: float = -1e9
+    los: bool = False
+    los_time: Optional[float] = None
 
 
 @dataclass
@@ -166,7 +168,11 @@ class Crowd:
         dist = float(_norm(to_goal))
         if dist < act.tolerance:
             return np.zeros(2), True
-        if self.planner.segment_free(person.pos, goal, PERSON_RADIUS + 0.12):
+        # line of sight to the goal, re-checked every 0.25 s (people walk <= 0.4 m in that time)
+        if act.los_time is None or now - act.los_time >= 0.25 or act.goal_fn is not None and now - act.los_time >= 0.1:
+            act.los = self.planner.segment_free(person.pos, goal, PERSON_RADIUS + 0.12)
+            act.los_time = now
+        if act.los:
             act.route = []
             target = goal
         else:

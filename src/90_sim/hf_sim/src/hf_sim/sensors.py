@@ -190,6 +190,7 @@ class PersonSensor:
         blocked_all = None
         if nP:
             pts = np.concatenate([body_points(p.pos, p.yaw, p.height, _ALL) for p in people])
+            kpx = np.concatenate([body_points(p.pos, p.yaw, p.height, _KPX) for p in people])
             M = len(pts)
             origins = np.array([T[:3, 3] for T in T_cams])
             # the cameras sit within a few cm of each other: one occlusion test from their mean position
@@ -227,9 +228,15 @@ class PersonSensor:
                 pc = (pts - origin[None]) @ R_cm.T
                 uv, ok = cam.project(pc)
                 inimg = ok & cam.in_image(uv)
+                kp_c = (kpx - origin[None]) @ R_cm.T
+                kp_uv, kp_ok = cam.project(kp_c)
+                kp_in = kp_ok & cam.in_image(kp_uv)
+                nk = len(_KPX)
                 for k, per in enumerate(people):
                     sl = slice(k * per_person, (k + 1) * per_person)
-                    p = self._person(cam, per, uv[sl], inimg[sl], blocked[sl], origin, R_cm, embeddings)
+                    ks = slice(k * nk, (k + 1) * nk)
+                    p = self._person(cam, per, uv[sl], inimg[sl], blocked[sl], origin, embeddings,
+                                     (kp_c[ks], kp_uv[ks], kp_ok[ks], kp_in[ks]))
                     if p is not None:
                         persons.append((per, p))
             frame = PersonFrame(stamp=stamp, camera=name, frame_id=cam.frame, image_width=cam.width,
@@ -239,7 +246,7 @@ class PersonSensor:
             frames[name] = frame
         return frames
 
-    def _person(self, cam, per, uv, inimg, blocked, origin, R_cm, embeddings):
+    def _person(self, cam, per, uv, inimg, blocked, origin, embeddings, kp):
         det, rng = self.det, self.rng
         nv = len(_VIS)
         vis = inimg[:nv] & ~blocked[:nv]
@@ -274,10 +281,8 @@ class PersonSensor:
         vp = math.atan2(math.sin(per.yaw - to_cam), math.cos(per.yaw - to_cam))
         vp_deg = math.degrees(vp)
         # keypoints (+ head centre, head top/bottom and torso centre in one projection)
-        kp_world = body_points(per.pos, per.yaw, per.height, _KPX)
-        kp_c = (kp_world - origin[None]) @ R_cm.T
-        kp_uv, kp_ok = cam.project(kp_c)
-        kp_in = kp_ok[:17] & cam.in_image(kp_uv[:17])
+        kp_c, kp_uv, kp_ok, kp_in = kp
+        kp_in = kp_in[:17]
         # keypoint occlusion approximated by the visibility sample at the nearest height
         conf = np.where(kp_in & vis[_KP_NEAR], 0.9, 0.0)
         avp = abs(vp_deg)

@@ -259,9 +259,8 @@ class Simulation:
         T_map_lidar = Tmb @ self.T_base_lidar
         o = T_map_lidar[:2, 3]
         n = self.p['lidar_rays']
-        a = np.linspace(-math.pi, math.pi, n, endpoint=False) + self.robot.yaw
-        d = np.stack([np.cos(a), np.sin(a)], 1)
-        rng = geometry.raycast(self.world, o, d, self.p['obstacle_range'], self._people_circles())
+        rng, d = geometry.raycast_fan(self.world, o, self.robot.yaw - math.pi, n, self.p['obstacle_range'],
+                                      self._people_circles())
         hit = np.isfinite(rng)
         pts_map = o[None] + d[hit] * rng[hit, None]
         # map -> odom (differs from identity only with wheel slip)
