@@ -5,10 +5,10 @@
 #   metrics.json (results.json metric names), paths.png (robot/target/interferer over the map),
 #   timeline.png (state / camera / similarity), run.bag (the run), status.json, launch.log
 # Usage: launch_scripts/demo.sh [--out DIR] [--world NAME] [--seed N] [--mode rendered|sensor]
-#                               [--condition courses|markers] [--timeout S] [--record-images]
+#                               [--condition courses|markers] [--timeout S] [--registration S] [--record-images] [--setup]
 set -euo pipefail
 HF_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-OUT=demo_output WORLD=office_a SEED=1 MODE=rendered CONDITION=courses TIMEOUT=900 RECORD_IMAGES=false
+OUT=demo_output WORLD=office_a SEED=3 MODE=rendered CONDITION=courses TIMEOUT=900 RECORD_IMAGES=false REG=20 FORCE_SETUP=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) OUT="$2"; shift 2 ;;
@@ -17,7 +17,9 @@ while [ $# -gt 0 ]; do
     --mode) MODE="$2"; shift 2 ;;
     --condition) CONDITION="$2"; shift 2 ;;
     --timeout) TIMEOUT="$2"; shift 2 ;;
+    --registration) REG="$2"; shift 2 ;;
     --record-images) RECORD_IMAGES=true; shift ;;
+    --setup) FORCE_SETUP=1; shift ;;
     -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
     *) echo "demo.sh: unknown option '$1' (try --help)" >&2; exit 2 ;;
   esac
@@ -26,12 +28,27 @@ die() { echo "demo.sh: ERROR: $*" >&2; exit 1; }
 case "$MODE" in rendered|sensor) ;; *) die "--mode must be rendered or sensor, not '$MODE'" ;; esac
 case "$CONDITION" in courses|markers) ;; *) die "--condition must be courses or markers" ;; esac
 
-echo "[demo] 1/3 set-up (idempotent: seconds when already done)"
-"$HF_ROOT/launch_scripts/setup.sh" || die "launch_scripts/setup.sh failed (see above)"
+PKGS="hf_sim hf_perception hf_tracking hf_following hf_visual_servo hf_obstacle_map hf_local_planner hf_bringup"
+need_setup() {
+  [ "$FORCE_SETUP" = 1 ] && return 0
+  [ -f "$HF_ROOT/devel/setup.bash" ] && [ -x "$HF_ROOT/.venv/bin/python3" ] || return 0
+  ( export PATH=/usr/bin:$PATH; set +u; source "$HF_ROOT/launch_scripts/env.bash" >/dev/null 2>&1; set -u
+    for pkg in $PKGS; do rospack find "$pkg" >/dev/null 2>&1 || exit 1; done
+    python3 -c "import hf_sim.simulation, hf_tracking.target_tracker, hf_perception.pipeline, hf_following.controller
+from hf_visual_servo import servo_core
+from hf_local_planner import planner_core" >/dev/null 2>&1 ) || return 0
+  return 1
+}
+if need_setup; then
+  echo "[demo] 1/3 set-up: launch_scripts/setup.sh (first run: several minutes; idempotent)"
+  "$HF_ROOT/launch_scripts/setup.sh" || die "launch_scripts/setup.sh failed (see above)"
+else
+  echo "[demo] 1/3 set-up: workspace built and importable (--setup forces launch_scripts/setup.sh)"
+fi
 export PATH=/usr/bin:$PATH
 set +u; source "$HF_ROOT/launch_scripts/env.bash"; set -u
 
-for pkg in hf_sim hf_perception hf_tracking hf_following hf_visual_servo hf_obstacle_map hf_local_planner hf_bringup; do
+for pkg in $PKGS; do
   rospack find "$pkg" >/dev/null 2>&1 || die "ROS package $pkg not found: is the workspace built (launch_scripts/setup.sh)?"
 done
 [ -f "$(rospack find hf_bringup)/launch/sim.launch" ] || die "hf_bringup/launch/sim.launch missing (hf_sim's launch file)"
@@ -51,9 +68,15 @@ START=$(date +%s)
 set +e
 timeout --signal=INT --kill-after=30 "$TIMEOUT" \
   roslaunch -p "$PORT" --no-summary hf_following demo.launch out:="$OUT" world:="$WORLD" seed:="$SEED" \
-  mode:="$MODE" condition:="$CONDITION" timeout:="$TIMEOUT" record_images:="$RECORD_IMAGES" 2>&1 \
-  | tee "$OUT/launch.log" | grep --line-buffered -E '^\[(run|demo|registration)|ERROR|FATAL|FAILED|Traceback|COLLISION|^\[registration\]' || true
-RC=${PIPESTATUS[0]}
+  mode:="$MODE" condition:="$CONDITION" timeout:="$TIMEOUT" record_images:="$RECORD_IMAGES" \
+  registration_time:="$REG" > "$OUT/launch.log" 2>&1 &
+LPID=$!
+# visible progress: the demo's own lines and every error, while the log keeps everything
+tail -n +1 -F --pid=$LPID "$OUT/launch.log" 2>/dev/null \
+  | grep --line-buffered -E '^\[(run|demo|registration)|ERROR|FATAL|FAILED|Traceback|RLException|CONTACT' &
+wait $LPID
+RC=$?
+sleep 1
 set -e
 WALL=$(( $(date +%s) - START ))
 echo

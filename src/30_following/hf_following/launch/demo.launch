@@ -8,6 +8,7 @@
   <arg name="mode" default="rendered"/>
   <arg name="condition" default="courses"/>
   <arg name="timeout" default="600"/>
+  <arg name="registration_time" default="20.0" doc="s of the 360-degree turn (the paper: ~20 s)"/>
   <arg name="record_images" default="false" doc="also record the camera images (large)"/>
   <arg name="topics" value="/clock /tf /tf_static /odom /cmd_vel /lidar/points /perception/fisheye/persons /perception/rgbd/persons
       /perception/fisheye/debug_image /perception/rgbd/debug_image /tracking/target /tracking/fisheye/tracks
@@ -18,6 +19,8 @@
       /tracking/register/goal /tracking/register/feedback /tracking/register/result"/>
   <arg name="image_topics" value="/fisheye/image_raw /fisheye/camera_info /rgbd/rgb/image_raw /rgbd/rgb/camera_info /rgbd/depth/image_raw"/>
 
+  <arg name="record_topics" value="$(eval arg('topics') + ' ' + (arg('image_topics') if arg('record_images') else ''))"/>
+
   <include file="$(find hf_bringup)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="seed" value="$(arg seed)"/>
@@ -27,7 +30,9 @@
     <arg name="rviz" value="false"/>
   </include>
 
+  <param name="hf_sim/registration_duration" value="$(arg registration_time)"/>
   <node pkg="hf_following" type="demo_run" name="demo_run" output="screen" required="true">
+    <param name="registration_time" value="$(arg registration_time)"/>
     <param name="out" value="$(arg out)"/>
     <param name="world" value="$(arg world)"/>
     <param name="timeout" value="$(arg timeout)"/>
@@ -35,5 +40,5 @@
   </node>
 
   <node pkg="rosbag" type="record" name="record" output="log"
-        args="-O $(arg out)/run.bag --lz4 $(arg topics) $(eval arg('image_topics') if arg('record_images') else '')"/>
+        args="-O $(arg out)/run.bag --lz4 $(arg record_topics)"/>
 </launch>

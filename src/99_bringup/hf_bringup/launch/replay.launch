@@ -20,12 +20,14 @@
   <arg name="common_topics" value="/lidar/points /odom /tf /tf_static /sim/ground_truth/people /sim/ground_truth/robot /sim/ground_truth/phase /sim/ground_truth/collisions"/>
   <param name="use_sim_time" value="true"/>
 
+  <arg name="_check_for" value="$(eval ('sensor' if arg('sensor_mode') else 'stack') if arg('stack') else 'visualise')"/>
+  <arg name="_play_topics" value="$(eval arg('common_topics') + ' ' + (arg('persons_topics') if arg('sensor_mode') else arg('sensor_topics')))"/>
   <node if="$(arg check_topics)" pkg="hf_following" type="check_bag" name="check_bag" output="screen"
-        required="true" args="$(arg bag) --for $(eval ('sensor' if arg('sensor_mode') else 'stack') if arg('stack') else 'visualise')"/>
+        required="true" args="$(arg bag) --for $(arg _check_for)"/>
 
   <group if="$(arg stack)">
     <node pkg="rosbag" type="play" name="rosbag_play" output="screen" required="true"
-          args="--clock --rate $(arg rate) --start $(arg start) $(arg bag) --topics $(arg common_topics) $(eval arg('persons_topics') if arg('sensor_mode') else arg('sensor_topics'))"/>
+          args="--clock --rate $(arg rate) --start $(arg start) $(arg bag) --topics $(arg _play_topics)"/>
     <include file="$(find hf_bringup)/launch/stack.launch">
       <arg name="sensor_mode" value="$(arg sensor_mode)"/>
       <arg name="variant" value="$(arg variant)"/>

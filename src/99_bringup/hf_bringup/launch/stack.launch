@@ -6,8 +6,9 @@
   <arg name="sensor_mode" default="false" doc="true: hf_sim publishes perception/*/persons, no perception nodes"/>
   <arg name="variant" default="ours" doc="paper variant (docs/evaluation.md): ours, wo_reid, wo_motion, wo_torso,
        wo_face, wo_visualservo, wo_pathplanning; sets the tracker switches and the action mode"/>
-  <arg name="action_mode" default="$(eval {'wo_visualservo': 'planner_only', 'wo_pathplanning': 'servo_only'}.get(arg('variant'), 'both'))"
-       doc="both | servo_only (w/o path planning) | planner_only (w/o visual servo)"/>
+  <arg name="action_mode" default="both" doc="both | servo_only (w/o path planning) | planner_only (w/o visual servo);
+       the variants wo_visualservo / wo_pathplanning imply planner_only / servo_only"/>
+  <arg name="_action_mode" value="$(eval {'wo_visualservo': 'planner_only', 'wo_pathplanning': 'servo_only'}.get(arg('variant'), arg('action_mode')))"/>
   <arg name="bank_file" default="~/.ros/hf_tracking/bank.npz" doc="feature bank loaded at start when it exists"/>
   <arg name="model_dir" default="$(optenv HF_MODEL_DIR)"/>
   <arg name="fisheye_ns" default="fisheye"/>
@@ -15,7 +16,7 @@
   <arg name="lidar_topic" default="lidar/points"/>
   <arg name="cmd_vel_topic" default="cmd_vel"/>
   <arg name="odom_topic" default="odom"/>
-  <arg name="planner_mode" default="$(eval 'passthrough' if arg('action_mode') == 'servo_only' else 'safer')"/>
+  <arg name="planner_mode" default="$(eval 'passthrough' if arg('_action_mode') == 'servo_only' else 'safer')"/>
 
   <group unless="$(arg sensor_mode)">
     <include file="$(find hf_bringup)/launch/include/hf_perception.launch">
@@ -34,10 +35,13 @@
   </include>
 
   <include file="$(find hf_bringup)/launch/include/hf_following.launch">
-    <arg name="action_mode" value="$(arg action_mode)"/>
+    <arg name="action_mode" value="$(arg _action_mode)"/>
   </include>
 
-  <include file="$(find hf_bringup)/launch/include/hf_visual_servo.launch"/>
+  <include file="$(find hf_bringup)/launch/include/hf_visual_servo.launch">
+    <arg name="fisheye_info_topic" value="$(arg fisheye_ns)/camera_info"/>
+    <arg name="rgbd_info_topic" value="$(arg rgbd_ns)/rgb/camera_info"/>
+  </include>
 
   <include file="$(find hf_bringup)/launch/include/hf_obstacle_map.launch">
     <arg name="lidar_topic" value="$(arg lidar_topic)"/>

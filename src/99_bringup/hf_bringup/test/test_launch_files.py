@@ -12,7 +12,7 @@ BRINGUP = rospkg.RosPack().get_path('hf_bringup')
 
 def nodes_of(name, args=()):
     path = os.path.join(BRINGUP, 'launch', name)
-    cfg = roslaunch.config.load_config_default([path], None, args=list(args), verbose=False)
+    cfg = roslaunch.config.load_config_default([(path, list(args))] if args else [path], None, verbose=False)
     return {(n.package, n.type, n.name) for n in cfg.nodes}, cfg
 
 
@@ -34,10 +34,11 @@ def test_stack_with_perception_and_ablation_params():
 
 
 def test_follow_launch_static_tfs_and_remaps():
-    nodes, cfg = nodes_of('follow.launch', ['fisheye_image:=/cam/image', 'bank_file:=/tmp/b.npz'])
+    nodes, cfg = nodes_of('follow.launch', ['fisheye_ns:=/cam', 'bank_file:=/tmp/b.npz'])
     assert 'sensor_static_tfs' in types(nodes)
-    remaps = [r for n in cfg.nodes for r in n.remap_args]
-    assert ('fisheye/image_raw', '/cam/image') in remaps
+    remaps = {(n.name, tuple(r)) for n in cfg.nodes for r in n.remap_args}
+    assert ('perception_fisheye', ('fisheye/image_raw', '/cam/image_raw')) in remaps
+    assert ('visual_servo', ('fisheye/camera_info', '/cam/camera_info')) in remaps
 
 
 @pytest.mark.parametrize('stack', ['true', 'false'])

@@ -32,7 +32,7 @@ def main():
     mon = RunMonitor(world, reg_time)
     status = {'ok': False}
     try:
-        mon.register()
+        mon.register(timeout_wall=timeout)
         m = mon.run(timeout)
         report.write_metrics(os.path.join(out, 'metrics.json'), m, variant, condition)
         report.plot_paths(os.path.join(out, 'paths.png'), mon.trace, world,

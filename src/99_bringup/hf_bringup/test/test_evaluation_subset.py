@@ -1,0 +1,45 @@
+"""CI subset of the paper's evaluation with the REAL cores (hf_sim sensor mode, hf_tracking,
+hf_following, hf_visual_servo, hf_local_planner) in process: a few seeded trials of Ours and of one
+ablation, so regressions show. The full table: launch_scripts/evaluate.sh (docs/evaluation.md)."""
+import math
+
+import pytest
+
+from hf_following.evaluation.metrics import aggregate
+from hf_following.evaluation.runner import TrialSpec, run_trial
+
+SEEDS = (11, 12)
+
+
+def _trials(variant, condition, world='office_a'):
+    out = []
+    for i, s in enumerate(SEEDS):
+        r = run_trial(TrialSpec(variant, condition, i, s, world))
+        assert r['ok'], r.get('traceback', r.get('error'))
+        out.append(r)
+    return out
+
+
+@pytest.fixture(scope='module')
+def ours():
+    return _trials('ours', 'courses') + _trials('ours', 'markers', 'office_b')
+
+
+def test_ours_follows_safely(ours):
+    agg = aggregate(ours)
+    assert agg['collisions'] == 0, [t['collision_log'] for t in ours]
+    assert agg['wrong_person'] == 0
+    assert agg['lost'] <= 1
+    assert agg['avg_speed'] > 0.5
+    assert 0.8 < agg['avg_follow_dist'] < 2.5
+    assert agg['min_obstacle_dist'] > 0.0
+
+
+def test_ablation_runs_and_differs(ours):
+    ab = _trials('wo_pathplanning', 'courses')
+    agg = aggregate(ab)
+    assert agg['trials'] == len(SEEDS)
+    for k in ('avg_speed', 'avg_follow_dist', 'avg_obstacle_dist'):
+        assert math.isfinite(agg[k])
+    # the planner passthrough must change the driving: not the same trajectory as Ours
+    assert any(abs(a['avg_obstacle_dist'] - b['avg_obstacle_dist']) > 1e-6 for a, b in zip(ab, ours[:len(SEEDS)]))
