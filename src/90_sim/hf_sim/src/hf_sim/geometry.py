@@ -20,6 +20,16 @@ def subset(world, lo, hi):
     return out
 
 
+def _mask_box(world, c, r):
+    bl, bh = world.arrays()['box_aabb']
+    return (bl[:, 0] <= c[0] + r) & (bh[:, 0] >= c[0] - r) & (bl[:, 1] <= c[1] + r) & (bh[:, 1] >= c[1] - r)
+
+
+def _mask_cyl(world, c, r):
+    cl, ch = world.arrays()['cyl_aabb']
+    return (cl[:, 0] <= c[0] + r) & (ch[:, 0] >= c[0] - r) & (cl[:, 1] <= c[1] + r) & (ch[:, 1] >= c[1] - r)
+
+
 def _arr(world, a):
     return world.arrays() if a is None else a
 
@@ -54,13 +64,19 @@ def clearance(world, pts, circles=None):
     return best
 
 
-def nearest_obstacle(world, p):
-    """(name, signed distance) of the static obstacle nearest to point p."""
-    a = world.arrays()
+def nearest_obstacle(world, p, within=None):
+    """(name, signed distance) of the static obstacle nearest to point p; with `within` only obstacles
+    whose bounding box is within that distance are considered ((None, inf) when there is none)."""
     p = np.asarray(p, float).reshape(1, 2)
+    if within is not None:
+        a = subset(world, p[0] - within, p[0] + within)
+        a['box_names'] = [n for n, m in zip(world.arrays()['box_names'], _mask_box(world, p[0], within)) if m]
+        a['cyl_names'] = [n for n, m in zip(world.arrays()['cyl_names'], _mask_cyl(world, p[0], within)) if m]
+    else:
+        a = world.arrays()
     names, dists = [], []
     if len(a['box_c']):
-        lx, ly, h = _box_local(world, p)
+        lx, ly, h = _box_local(world, p, a)
         qx = np.abs(lx) - h[None, :, 0]
         qy = np.abs(ly) - h[None, :, 1]
         d = np.hypot(np.maximum(qx, 0), np.maximum(qy, 0)) + np.minimum(np.maximum(qx, qy), 0)

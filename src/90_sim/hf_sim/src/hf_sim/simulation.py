@@ -239,9 +239,8 @@ class Simulation:
     def _contacts_at(self, xy, pc, pr, margin=0.0):
         out = []
         r = self.robot_radius + margin
-        clr = geometry.clearance(self.world, np.array([xy]))[0] if self._near_static else np.inf
+        name, clr = geometry.nearest_obstacle(self.world, xy, within=r + 0.05) if self._near_static else (None, np.inf)
         if clr < r:
-            name = self._nearest_obstacle_within(xy, r)
             out.append({'other': name, 'kind': 'obstacle', 'position': tuple(xy)})
         if len(pc) and self._near_people:
             d = np.hypot(pc[:, 0] - xy[0], pc[:, 1] - xy[1]) - pr - r
@@ -250,9 +249,6 @@ class Simulation:
                 u = (p.pos - np.asarray(xy)) / (np.linalg.norm(p.pos - np.asarray(xy)) + 1e-9)
                 out.append({'other': p.name, 'kind': 'person', 'position': tuple(np.asarray(xy) + u * r)})
         return out
-
-    def _nearest_obstacle_within(self, xy, r):
-        return geometry.nearest_obstacle(self.world, xy)[0]
 
     def _scan(self, Tmb):
         """What hf_obstacle_map would publish: lidar hits (obstacles + people) on the floor, in odom."""
