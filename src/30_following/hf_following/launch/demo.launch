@@ -9,15 +9,15 @@
   <arg name="condition" default="courses"/>
   <arg name="timeout" default="600"/>
   <arg name="registration_time" default="20.0" doc="s of the 360-degree turn (the paper: ~20 s)"/>
-  <arg name="record_images" default="false" doc="also record the camera images (large)"/>
+  <arg name="record_images" default="false" doc="also record the camera and debug images (large: ~200 MB per minute)"/>
   <arg name="topics" value="/clock /tf /tf_static /odom /cmd_vel /lidar/points /perception/fisheye/persons /perception/rgbd/persons
-      /perception/fisheye/debug_image /perception/rgbd/debug_image /tracking/target /tracking/fisheye/tracks
+      /tracking/target /tracking/fisheye/tracks
       /tracking/rgbd/tracks /tracking/need_embeddings /following/active_camera /following/cmd_request
       /following/local_goal /following/state /following/markers /following/robot_path /visual_servo/cmd_request
       /obstacles/points /local_planner/status /local_planner/interventions /sim/ground_truth/people
       /sim/ground_truth/robot /sim/ground_truth/collisions /sim/ground_truth/phase /diagnostics
       /tracking/register/goal /tracking/register/feedback /tracking/register/result"/>
-  <arg name="image_topics" value="/fisheye/image_raw /fisheye/camera_info /rgbd/rgb/image_raw /rgbd/rgb/camera_info /rgbd/depth/image_raw"/>
+  <arg name="image_topics" value="/perception/fisheye/debug_image /perception/rgbd/debug_image /fisheye/image_raw /fisheye/camera_info /rgbd/rgb/image_raw /rgbd/rgb/camera_info /rgbd/depth/image_raw"/>
 
   <arg name="record_topics" value="$(eval arg('topics') + ' ' + (arg('image_topics') if arg('record_images') else ''))"/>
 
