@@ -208,15 +208,14 @@ def recall(out_dir):
 
 
 def scene_pngs(out_dir):
-    """A frame of a running trial (both people, the office) with the detector's boxes."""
+    """Frames of a running trial (both people in view when possible) with the detector's boxes."""
     import cv2
     from hf_perception.detector import PoseDetector
     det = PoseDetector()
-    sim = Simulation(load_world('office_a'), seed=2, mode='rendered', scenario={'condition': 'markers'})
+    sim = Simulation(load_world('office_a'), seed=3, mode='rendered', scenario={'condition': 'markers'})
     saved = []
-    want = [24.0, 30.0]
-    done = set()
-    while sim.t < max(want) + 0.2:
+    shots = []
+    while sim.t < 90.0 and len(shots) < 2:
         tg = sim.people[0]
         rx, ry, ryaw = sim.robot.pose
         err = math.atan2(tg.pos[1] - ry, tg.pos[0] - rx) - ryaw
@@ -225,25 +224,28 @@ def scene_pngs(out_dir):
         go = sim.phase == 'walking'
         obs = sim.step(float(np.clip(d - 1.4, 0, 1.2)) * max(0.0, math.cos(err)) if go else 0.0,
                        float(np.clip(2 * err, -1.5, 1.5)) if go else 0.0)
-        for w in want:
-            if w not in done and obs.images and abs(obs.t - w) < 0.07 and len(obs.images) == 2:
-                done.add(w)
-                for cam, im in obs.images.items():
-                    bgr = np.ascontiguousarray(im['rgb'][:, :, ::-1])
-                    for dd in det.detect(bgr):
-                        x, y, ww, hh = [int(round(v)) for v in dd.bbox]
-                        cv2.rectangle(bgr, (x, y), (x + ww, y + hh), (0, 255, 0), 2)
-                        cv2.putText(bgr, 'person %.2f' % dd.score, (x, max(12, y - 4)), cv2.FONT_HERSHEY_SIMPLEX,
-                                    0.5, (0, 255, 0), 1)
-                    path = os.path.join(out_dir, 'trial_office_a_t%02.0f_%s.png' % (w, cam))
-                    cv2.imwrite(path, bgr)
-                    saved.append(path)
-                    if cam == 'rgbd':
-                        dep = im['depth']
-                        d8 = (np.nan_to_num(dep, nan=0.0) / 10.0 * 255).astype(np.uint8)
-                        path = os.path.join(out_dir, 'trial_office_a_t%02.0f_depth.png' % w)
-                        cv2.imwrite(path, cv2.applyColorMap(d8, cv2.COLORMAP_VIRIDIS))
-                        saved.append(path)
+        if not go or len(obs.images) != 2 or (shots and obs.t - shots[-1] < 4.0):
+            continue
+        # both people in the fisheye's view (ground-truth visibility of the sensor model)
+        vis = sim.sensor.observe(sim.world, ['fisheye', 'rgbd'], obs.t, sim.T_map_base(), sim.people, None, False)
+        if set(vis['fisheye'].truth) != {'target', 'interferer'}:
+            continue
+        shots.append(obs.t)
+        for cam, im in obs.images.items():
+            bgr = np.ascontiguousarray(im['rgb'][:, :, ::-1])
+            for dd in det.detect(bgr):
+                x, y, ww, hh = [int(round(v)) for v in dd.bbox]
+                cv2.rectangle(bgr, (x, y), (x + ww, y + hh), (0, 255, 0), 2)
+                cv2.putText(bgr, 'person %.2f' % dd.score, (x, max(12, y - 4)), cv2.FONT_HERSHEY_SIMPLEX,
+                            0.5, (0, 255, 0), 1)
+            path = os.path.join(out_dir, 'trial_office_a_t%04.1f_%s.png' % (obs.t, cam))
+            cv2.imwrite(path, bgr)
+            saved.append(path)
+            if cam == 'rgbd':
+                d8 = (np.nan_to_num(im['depth'], nan=0.0) / 10.0 * 255).astype(np.uint8)
+                path = os.path.join(out_dir, 'trial_office_a_t%04.1f_depth.png' % obs.t)
+                cv2.imwrite(path, cv2.applyColorMap(d8, cv2.COLORMAP_VIRIDIS))
+                saved.append(path)
     sim.close()
     return saved
 
