@@ -15,6 +15,5 @@
   <depend>diagnostic_msgs</depend>
   <depend>geometry_msgs</depend>
   <exec_depend>tf2_ros</exec_depend>
-  <exec_depend>hf_bringup</exec_depend>
   <test_depend>rostest</test_depend>
 </package>
