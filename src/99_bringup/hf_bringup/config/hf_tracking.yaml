@@ -13,7 +13,7 @@ core:
   thresholds:                    # cosine threshold to the bank mean, per embedding model name
     sim_face_v1: 0.8             # hf_sim synthetic embeddings (designed around the paper's 0.8)
     sim_torso_v1: 0.8
-    dlib_resnet_v1: 0.91         # tests/benchmarks/calibrate_face.py: bank-mean cos separable in 0.88..0.94
+    dlib_resnet_v1: 0.90         # = hf_perception pairwise threshold; calibrate_face.py: bank-mean genuine >= 0.94, impostor <= 0.88
     hf_torso_v1: 0.70            # tests/benchmarks/calibrate_torso.py (PETS09): false accept 0.6 %, reject 48 %
   reid_margin: 0.05              # best must beat the second best candidate by this
   reid_confirmations: 3          # consecutive embedding frames the same candidate must win

@@ -32,6 +32,20 @@ def person_json(p):
             'viewpoint_deg': None if not math.isfinite(p.viewpoint_deg) else round(float(p.viewpoint_deg), 1)}
 
 
+def _bank_mean_thresholds(pipe):
+    """What hf_tracking accepts at when comparing to the *mean* of a bank (src/99_bringup/hf_bringup/config/
+    hf_tracking.yaml, core/thresholds); `thresholds` above are for one embedding against another."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', '..', '99_bringup',
+                        'hf_bringup', 'config', 'hf_tracking.yaml')
+    try:
+        import yaml
+        with open(path) as f:
+            table = yaml.safe_load(f)['core']['thresholds']
+        return {'face': float(table[pipe.face_model]), 'torso': float(table[pipe.torso_model])}
+    except (OSError, KeyError, TypeError, ValueError):
+        return None
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(prog='perceive_images.sh', description='Run hf_perception on image files.')
     ap.add_argument('--out', required=True, help='output JSON file ("-" = stdout)')
@@ -56,7 +70,8 @@ def main(argv=None):
         print('perceive_images: ERROR: %s' % err, file=sys.stderr)
         return 2
     result = {'thresholds': dict(pipe.thresholds), 'face_model': pipe.face_model,
-              'torso_model': pipe.torso_model, 'images': []}
+              'torso_model': pipe.torso_model, 'reid_bank_mean_thresholds': _bank_mean_thresholds(pipe),
+              'images': []}
     bad = 0
     for path in args.images:
         entry = {'path': path, 'width': 0, 'height': 0, 'persons': []}

@@ -35,7 +35,7 @@ NAN = float('nan')
 DEFAULT_THRESHOLDS = {
     'sim_face_v1': 0.8,      # hf_sim synthetic embeddings, designed around the paper's 0.8
     'sim_torso_v1': 0.8,
-    'dlib_resnet_v1': 0.91,  # dlib ResNet face: tests/benchmarks/calibrate_face.py (separable in 0.88..0.94)
+    'dlib_resnet_v1': 0.90,  # dlib ResNet face (= hf_perception's pairwise threshold; calibrate_face.py: 0.88..0.94 separates)
     'hf_torso_v1': 0.70,     # hf_perception torso: tests/benchmarks/calibrate_torso.py (FA 0.6 %, FR 48 %)
 }
 
