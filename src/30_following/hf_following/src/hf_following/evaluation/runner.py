@@ -289,6 +289,15 @@ def _run(spec, comp):
         if phase == 'registration':
             request = ('velocity', (0.0, 0.0))
         obstacles = np.asarray(_get(obs, 'obstacle_points', default=np.zeros((0, 2))), float).reshape(-1, 2)
+        excl = float(spec.overrides.get('exclude_target_radius', 0.0))
+        if excl > 0 and info is not None and info.state == T.TRACKING and odom is not None and len(obstacles):
+            # experiment: the followed person is not an obstacle for the planner (points within excl of the
+            # tracked target's position dropped), so goals short of the target are reachable
+            txy = ctrl._target_xy(info)
+            if txy is not None:
+                c_, s_ = math.cos(odom[2]), math.sin(odom[2])
+                to = (odom[0] + c_ * txy[0] - s_ * txy[1], odom[1] + s_ * txy[0] + c_ * txy[1])
+                obstacles = obstacles[np.hypot(obstacles[:, 0] - to[0], obstacles[:, 1] - to[1]) > excl]
         v_cmd, w_cmd, status = comp.planner(odom, odom_v, request, obstacles, now)
         if _get(status, 'intervened', default=False):
             interventions += 1
