@@ -183,3 +183,20 @@ def test_broken_component_is_reported_not_raised():
     c.tracker = None
     r = run_trial(TrialSpec('ours', 'markers', 0, 0, 'fake'), c)
     assert not r['ok'] and 'AttributeError' in r['error']
+
+
+def test_check_bag_names_missing_topics():
+    from hf_following.check_bag import missing_topics
+    assert missing_topics(['/tracking/target', '/following/state'], 'visualise') == []
+    miss = missing_topics(['/odom', '/lidar/points', '/fisheye/image_raw'], 'stack')
+    assert 'rgbd/depth/image_raw' in miss and 'odom' not in miss
+
+
+def test_report_files(tmp_path):
+    from hf_following.evaluation import report
+    r = run_trial(TrialSpec('ours', 'courses', 0, 0, 'fake', record_trace=True), comps())
+    out = report.write_metrics(str(tmp_path / 'metrics.json'), r)
+    assert set(out['ours']['courses']) == set(M.METRIC_KEYS)
+    report.plot_paths(str(tmp_path / 'p.png'), r['trace'])
+    report.plot_timeline(str(tmp_path / 't.png'), r['trace'])
+    assert (tmp_path / 'p.png').stat().st_size > 1000 and (tmp_path / 't.png').stat().st_size > 1000
