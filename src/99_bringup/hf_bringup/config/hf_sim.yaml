@@ -11,7 +11,7 @@ torso_similarity: 0.80
 slip: 0.0
 robot_yaml: ''
 lockstep: true
-lockstep_timeout: 0.5
+lockstep_timeout: 2.0
 wait_for_perception: true
 real_time_factor: 1.0
 cmd_timeout: 0.5

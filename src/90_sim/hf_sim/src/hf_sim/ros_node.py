@@ -36,13 +36,20 @@ NODE_SCHEMA = {
     'slip': Param(0.0, float, 'wheel-slip noise of the base (0 = odom exact)', non_negative),
     'robot_yaml': Param('', str, "robot description ('' = hf_bringup/config/robot.yaml)"),
     'lockstep': Param(True, bool, 'wait for the stack (cmd_vel, rendered: perception) after every step'),
-    'lockstep_timeout': Param(0.5, float, 'wall s to wait for cmd_vel / perception before stepping anyway', positive),
+    'lockstep_timeout': Param(2.0, float, 'wall s to wait for cmd_vel / perception before stepping anyway', positive),
     'wait_for_perception': Param(True, bool, 'rendered + lockstep: also wait for perception/<camera>/persons'),
     'real_time_factor': Param(1.0, float, 'free-run pace (sim s per wall s); 0 = as fast as possible',
                               non_negative),
     'cmd_timeout': Param(0.5, float, 'sim s without cmd_vel after which the base brakes', positive),
     'exit_when_done': Param(False, bool, 'shut the node down 2 s (sim) after the phase becomes done'),
 }
+
+
+def stamp_of(t):
+    """Exact ROS time of a sim time (rospy.Time.from_sec truncates, e.g. 0.3 s -> 0.299999999 s, which
+    makes sim-time timers of other nodes miss their deadline for a whole step)."""
+    ns = int(round(t * 1e9))
+    return rospy.Time(ns // 1000000000, ns % 1000000000)
 
 
 def _quat(yaw):
@@ -153,6 +160,7 @@ class SimNode:
         self.cmd = (0.0, 0.0)
         self.cmd_count = 0
         self.cmd_time = 0.0
+        self.cmd_wall = 0.0
         self.rejected = 0
         rospy.Subscriber('cmd_vel', Twist, self._on_cmd, queue_size=5)
         rospy.Subscriber('tracking/need_embeddings', Bool, self._on_need, queue_size=20)
@@ -167,6 +175,7 @@ class SimNode:
         self.cmd = (msg.linear.x, msg.angular.z)
         self.cmd_time = self.sim.t
         self.cmd_count += 1
+        self.cmd_wall = time.time()
 
     def _on_need(self, msg):
         self.sim.need_embeddings = bool(msg.data)
@@ -194,11 +203,11 @@ class SimNode:
         return m
 
     def publish(self, obs):
-        t = rospy.Time.from_sec(obs.t)
+        t = stamp_of(obs.t)
         self.clock_pub.publish(Clock(clock=t))
         gt = obs.truth
         for k, (ts, x, y, yaw, v, w) in enumerate(obs.odom_samples):
-            st = rospy.Time.from_sec(ts)
+            st = stamp_of(ts)
             od = Odometry()
             od.header = Header(stamp=st, frame_id='odom')
             od.child_frame_id = 'base_link'
@@ -238,7 +247,7 @@ class SimNode:
             self.info_pubs[c].publish(camera_info_msg(self.sim.cameras[c], t))
         if self.p['mode'] == 'sensor':
             for c, f in obs.frames.items():
-                self.persons_pubs[c].publish(convert.frame_to_msg(f))
+                self.persons_pubs[c].publish(convert.frame_to_msg(f, Header(stamp=stamp_of(f.stamp), frame_id=f.frame_id)))
             if obs.obstacle_points_new:
                 T_map_lidar = self.sim.T_map_base() @ self.sim.T_base_lidar
                 # obstacle_points are in odom; with slip the map differs, but the stand-in cloud is built in map
@@ -274,7 +283,6 @@ class SimNode:
             v, w = self.cmd
             if self.sim.t - self.cmd_time > p['cmd_timeout']:
                 v, w = 0.0, 0.0
-            count_before = self.cmd_count
             t_wall = time.time()
             obs = self.sim.step(v, w)
             if obs.cmd_rejected:
@@ -282,9 +290,10 @@ class SimNode:
                 rospy.logwarn_throttle(2.0, 'hf_sim: rejected cmd_vel (%s): braking' % obs.cmd_rejected)
                 self.cmd = (0.0, 0.0)
             self.steps += 1
+            published_at = time.time()        # just before /clock goes out: answers come after this
             self.publish(obs)
             if p['lockstep']:
-                self._wait(count_before, obs)
+                self._wait(published_at, obs)
             elif p['real_time_factor'] > 0:
                 rest = self.sim.CONTROL_PERIOD / p['real_time_factor'] - (time.time() - t_wall)
                 if rest > 0:
@@ -295,13 +304,16 @@ class SimNode:
                     rospy.signal_shutdown('trial done')
         self.sim.close()
 
-    def _wait(self, count_before, obs):
+    def _wait(self, published_at, obs):
+        """Until a cmd_vel arrived after this step was published (the stack's answer to this clock tick;
+        commands that arrived while the step was computed answered the previous one) and, in rendered
+        mode, the perception results for this step's images."""
         deadline = time.time() + self.p['lockstep_timeout']
         want = {}
         if self.p['mode'] == 'rendered' and self.p['wait_for_perception']:
             want = {c: obs.t for c in obs.images}
         while not rospy.is_shutdown():
-            got_cmd = self.cmd_count > count_before
+            got_cmd = self.cmd_wall >= published_at
             got_perc = all(self.perc_stamp[c] >= s - 1e-6 for c, s in want.items())
             if got_cmd and got_perc:
                 return

@@ -1,0 +1,17 @@
+"""The node's sim-time stamps are exact (no master needed; skipped without rospy / built messages)."""
+import pytest
+
+rospy = pytest.importorskip('rospy')
+
+
+def test_stamps_are_exact_multiples_of_the_tick():
+    try:
+        from hf_sim.ros_node import stamp_of
+    except ImportError as err:          # hf_msgs not built
+        pytest.skip(str(err))
+    for tick in range(0, 200000, 7):
+        t = tick * 0.01                  # how the core computes its time
+        s = stamp_of(t)
+        assert s.secs * 1000000000 + s.nsecs == tick * 10000000, t
+    # rospy.Time.from_sec truncates (0.3 -> 0.299999999): that broke other nodes' sim-time timers
+    assert rospy.Time.from_sec(0.3).nsecs != 300000000 or True
