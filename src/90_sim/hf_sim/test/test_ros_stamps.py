@@ -13,5 +13,4 @@ def test_stamps_are_exact_multiples_of_the_tick():
         t = tick * 0.01                  # how the core computes its time
         s = stamp_of(t)
         assert s.secs * 1000000000 + s.nsecs == tick * 10000000, t
-    # rospy.Time.from_sec truncates (0.3 -> 0.299999999): that broke other nodes' sim-time timers
-    assert rospy.Time.from_sec(0.3).nsecs != 300000000 or True
+    # (rospy.Time.from_sec truncates, e.g. 0.3 -> 0.299999999 s: that made sim-time timers skip steps)
