@@ -56,19 +56,25 @@ if want pytest; then
   echo "===== pytest ====="
   mapfile -t PYDIRS < <(ls -d src/*/*/test tests/unit 2>/dev/null | while read -r d; do
     ls "$d"/test_*.py >/dev/null 2>&1 && echo "$d"; done)
-  if [ ${#PYDIRS[@]} -gt 0 ]; then
-    python3 -m pytest -q -p no:cacheprovider --import-mode=importlib --junitxml="$RESULTS/pytest/pytest.xml" \
-      "${PYTEST_K[@]}" "${PYDIRS[@]}"
+  # One pytest run per test folder: test modules import their siblings (e.g. synthetic.py) and several
+  # packages have files of the same name, which one shared pytest session cannot import side by side.
+  pp=0; pf=0
+  for d in "${PYDIRS[@]}"; do
+    name=$(echo "$d" | tr '/' '_')
+    xml="$RESULTS/pytest/$name.xml"
+    python3 -m pytest -q -p no:cacheprovider -o python_files="test_*.py" --rootdir="$d" --junitxml="$xml" "${PYTEST_K[@]}" "$d" \
+      > "$RESULTS/pytest/$name.log" 2>&1
     rc=$?
-    if [ $rc -eq 5 ]; then add pytest 0 0 " (no tests collected)";
+    if [ $rc -eq 5 ]; then p=0; f=0                       # no test selected
     else
-      read -r p f < <(junit_counts "$RESULTS/pytest/pytest.xml")
-      [ $rc -ne 0 ] && [ "$f" -eq 0 ] && f=1   # pytest failed without a failing case (collection/internal error)
-      add pytest "$p" "$f"
+      read -r p f < <(junit_counts "$xml")
+      [ $rc -ne 0 ] && [ "$f" -eq 0 ] && f=1               # collection or internal error
     fi
-  else
-    add pytest 0 0 " (none found)"
-  fi
+    printf '  %-45s %4d passed, %d failed\n' "$d" "$p" "$f"
+    [ $rc -ne 0 ] && [ $rc -ne 5 ] && grep -E "^(FAILED|ERROR)|Error" "$RESULTS/pytest/$name.log" | head -n 20 | sed 's/^/    | /'
+    pp=$((pp + p)); pf=$((pf + f))
+  done
+  add pytest "$pp" "$pf"
 fi
 
 # --- ctest (gtest) -----------------------------------------------------------------------------------
@@ -108,9 +114,9 @@ if want rostest; then
     start=$(date +%s)
     timeout -k 10 420 rostest --text "$t" > "$log" 2>&1
     rc=$?
-    tests=$(sed -n 's/^ \* TESTS: \([0-9]*\)/\1/p' "$log" | tail -n1)
-    errs=$(sed -n 's/^ \* ERRORS: \([0-9]*\)/\1/p' "$log" | tail -n1)
-    fails=$(sed -n 's/^ \* FAILURES: \([0-9]*\)/\1/p' "$log" | tail -n1)
+    tests=$(sed -n 's/^ \* TESTS: \([0-9]*\).*/\1/p' "$log" | tail -n1)
+    errs=$(sed -n 's/^ \* ERRORS: \([0-9]*\).*/\1/p' "$log" | tail -n1)
+    fails=$(sed -n 's/^ \* FAILURES: \([0-9]*\).*/\1/p' "$log" | tail -n1)
     tests=${tests:-0}; errs=${errs:-0}; fails=${fails:-0}
     bad=$((errs + fails))
     if [ $rc -ne 0 ] && [ $bad -eq 0 ]; then bad=1; fi
