@@ -112,7 +112,7 @@ if want rostest; then
     name=$(basename "$(dirname "$(dirname "$t")")")_$(basename "$t" .test)
     log="$RESULTS/rostest/$name.log"
     start=$(date +%s)
-    timeout -k 10 420 rostest --text "$t" > "$log" 2>&1
+    timeout -k 10 420 rostest "$t" > "$log" 2>&1
     rc=$?
     tests=$(sed -n 's/^ \* TESTS: \([0-9]*\).*/\1/p' "$log" | tail -n1)
     errs=$(sed -n 's/^ \* ERRORS: \([0-9]*\).*/\1/p' "$log" | tail -n1)
