@@ -37,6 +37,8 @@ def parse_args(argv=None):
     ap.add_argument('--jobs', type=int, default=max(1, (os.cpu_count() or 2)))
     ap.add_argument('--out', default='eval_output')
     ap.add_argument('--max-time', type=float, default=240.0, help='sim-time cap per trial (s)')
+    ap.add_argument('--override', default='{}', help='JSON overrides for experiments, e.g. '
+                    '\'{"controller": {"goal_lead_time": 0}, "exclude_target_radius": 0.6}\'')
     ap.add_argument('--no-plots', action='store_true')
     ap.add_argument('--aggregate-only', action='store_true',
                     help='do not run: rebuild results.json, table.md and plots from DIR/trials.jsonl')
@@ -58,6 +60,11 @@ def parse_args(argv=None):
     if len(n) != len(args.condition) or min(n) < 0 or args.jobs < 1:
         ap.error('--trials needs one value or one per condition, all >= 0; --jobs >= 1')
     args.trials = dict(zip(args.condition, n))
+    try:
+        args.override = json.loads(args.override)
+        assert isinstance(args.override, dict)
+    except (ValueError, AssertionError):
+        ap.error('--override must be a JSON object')
     return args
 
 
@@ -80,7 +87,8 @@ def make_specs(args, worlds):
         for i in range(n):
             for v in args.variants:
                 specs.append(TrialSpec(variant=v, condition=cond, trial=i, seed=args.seed * 1000 + i,
-                                       world=worlds[i % len(worlds)], mode=args.mode, max_time=args.max_time))
+                                       world=worlds[i % len(worlds)], mode=args.mode, max_time=args.max_time,
+                                       overrides=args.override))
     # interleave: trial index first, so a run stopped early still has balanced variants and conditions
     specs.sort(key=lambda s: (s.trial / float(args.trials[s.condition] or PAPER_TRIALS[s.condition]),
                               s.condition, s.variant))
