@@ -115,6 +115,13 @@ const std::vector<Entry>& entries() {
     t.push_back(dbl("w_ttc", &PlannerParams::w_ttc, "score weight: time to contact along the rollout", nonneg, N));
     t.push_back(dbl("w_smoothness", &PlannerParams::w_smoothness, "score weight: small change from the current velocity", nonneg, N));
     t.push_back(dbl("clearance_cap", &PlannerParams::clearance_cap, "m, clearance above the margin beyond which scores saturate", pos, P));
+    t.push_back(dbl("recovery_eps", &PlannerParams::recovery_eps,
+                    "m, already inside the margin: admissible if the clearance never drops below min(margin, now - this) "
+                    "and the rollout ends no closer than now", nonneg, N));
+    t.push_back(dbl("recovery_min_clearance", &PlannerParams::recovery_min_clearance,
+                    "m, already inside the margin: hard clearance floor of every moving trajectory (and its stop)", nonneg, N));
+    t.push_back(dbl("w_recovery", &PlannerParams::w_recovery,
+                    "score weight (inside the margin only): clearance gained at the rollout's end", nonneg, N));
     t.push_back(dbl("stop_distance", &PlannerParams::stop_distance,
                     "m, e-stop: an obstacle this close to the footprint in the direction of motion zeroes the command", nonneg, N));
     t.push_back(boolean("estop_braking", &PlannerParams::estop_braking,

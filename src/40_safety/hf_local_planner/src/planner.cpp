@@ -11,6 +11,7 @@ namespace hf_local_planner {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kModelSlack = 0.01;  // m, base ramp vs the rollout model
+constexpr double kRecoveryEndTol = 0.002;  // m, recovery: rollout end vs now (ripple of 5 cm sampled surfaces)
 
 double clamp(double x, double lo, double hi) { return std::min(std::max(x, lo), hi); }
 
@@ -192,8 +193,13 @@ Planner::Evaluation Planner::evaluate(const RobotState& s, double v, double omeg
   const double Rc = R + kModelSlack;  // checked radius (slack for the base's ramp vs the model)
   const double T1 = p_.control_period;
   const double D0 = grid_.segment_distance(s.x, s.y, s.x, s.y, Rc + 0.5);
-  // Never plan to get closer than the margin; when already inside it, never closer than now.
-  const double th = std::min(Rc, D0 - 1e-6);
+  // Never plan to get closer than the margin. Already inside it (recovery): never closer than
+  // min(margin, now - recovery_eps) and never below the hard floor recovery_min_clearance; below the
+  // floor itself, never closer than now. The eps lets the robot move along an obstacle (the distance
+  // to sampled surface points ripples) instead of standing still inside the margin.
+  const double floor_d = p_.footprint_radius + p_.recovery_min_clearance + kModelSlack;
+  const double th = std::min(Rc, std::max(D0 - p_.recovery_eps, std::min(D0 - 1e-6, floor_d)));
+  e.recovering = D0 < Rc;
   e.stop_arc = 0;
   e.contact_arc = kInf;
   e.min_clearance = kInf;
@@ -286,6 +292,13 @@ Planner::Evaluation Planner::evaluate(const RobotState& s, double v, double omeg
   e.end_yaw = wrap_angle(th_yaw);
   if (!std::isfinite(e.min_clearance)) e.min_clearance = std::max(d_prev, std::min(D0, Rc + 0.5)) - R;  // not moving
   e.admissible = e.contact_arc >= e.stop_arc;
+  if (e.recovering && arc > 0) {
+    // Recovery: the dip of recovery_eps is for moving along an obstacle, not toward it: the rollout
+    // must end no closer than now (prevents creeping into the obstacle cycle by cycle).
+    const double d_end = grid_.segment_distance(x, y, x, y, Rc + 0.5);
+    e.clearance_gain = d_end - D0;
+    if (e.clearance_gain < -kRecoveryEndTol) e.admissible = false;
+  }
   return e;
 }
 
@@ -607,6 +620,7 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
     score += p_.w_clearance * clamp(e.min_clearance, 0.0, p_.clearance_cap) / p_.clearance_cap;
     score += p_.w_ttc * e.time_to_contact / p_.horizon;
     if (goal) score += p_.w_progress * (d_goal0 - e.min_goal_dist) / prog_scale;
+    if (e.recovering) score += p_.w_recovery * clamp(e.clearance_gain, 0.0, p_.clearance_cap) / p_.clearance_cap;
     if (record_) {
       rollouts_.back().admissible = true;
       rollouts_.back().score = score;

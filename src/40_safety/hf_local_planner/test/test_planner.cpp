@@ -226,7 +226,9 @@ TEST(Admissibility, RotatesInPlaceWhenStoppedAndBlocked) {
   const double R = pl.params().inflated_radius();
   pl.set_obstacles(wall_x(R - 0.05, -2, 2), 0.0);  // already inside the margin, standing
   const PlanOutput o = pl.plan(state(0, 0, 0, 0, 0, 0.0), Request::velocity(0.5, 1.0, 0.0), 0.0);
-  EXPECT_NEAR(o.v, 0.0, 1e-9);
+  // never toward the wall; backing away (recovery: the clearance grows) is allowed
+  EXPECT_LE(o.v, 1e-9);
+  EXPECT_GE(o.v, -0.3 * 0.05 * 4 - 1e-9);
   EXPECT_GT(o.omega, 0.1);  // turning toward the request within the window (<= 0.15)
   EXPECT_LE(o.omega, 3.0 * 0.05 + 1e-9);
 }

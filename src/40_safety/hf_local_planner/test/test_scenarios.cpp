@@ -4,6 +4,8 @@
 // scenario's own outcome (pass through / stop in front).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "hf_local_planner/safety_sim.h"
 
 using namespace hf_local_planner;
@@ -76,4 +78,63 @@ TEST(MarginLoop, ClearanceFollowsTheMargin) {
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
+}
+
+// Recovery inside the margin: a robot that starts 0.1 m from a wall (margin 0.25 m) must not stand
+// still. With a goal along the wall it moves, never closer than 0.1 m - recovery_eps (and never below
+// recovery_min_clearance), and regains the margin; commanded straight into the wall it stays put.
+namespace {
+sim::Scenario wall_start(const std::string& name) {
+  sim::Scenario s;
+  s.name = name;
+  s.walls = {{-2.0, 0.4, 8.0, 0.4}};  // footprint 0.3 at y = 0: clearance 0.1 m
+  s.start_v = 0.0;
+  s.duration = 8.0;
+  return s;
+}
+}  // namespace
+
+TEST(Recovery, GoalAlongWallMovesAndRegainsClearance) {
+  sim::Scenario s = wall_start("recovery_goal_along_wall");
+  s.kind = Request::GOAL;
+  s.goal_x = 5.0;
+  s.goal_y = 0.0;
+  const PlannerParams p = sim::loop_params();
+  const sim::Result r = sim::run(s, p);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GE(r.min_clearance, 0.1 - p.recovery_eps - 1e-3);
+  EXPECT_GE(r.min_clearance, p.recovery_min_clearance);
+  EXPECT_GT(r.final_x, 3.5) << "stalled next to the wall: ended at " << r.final_x << "," << r.final_y;
+  const double c_end = sim::obstacle_distance(s, s.duration, r.final_x, r.final_y) - p.footprint_radius;
+  EXPECT_GE(c_end, p.safety_margin - 0.01) << "margin not regained";
+  EXPECT_LE(r.max_speed_ratio, 1.0 + 1e-9);
+  EXPECT_LE(r.max_accel_ratio, 1.0 + 1e-9);
+}
+
+TEST(Recovery, CommandedIntoWallStaysStopped) {
+  sim::Scenario s = wall_start("recovery_into_wall");
+  s.start_yaw = M_PI / 2;  // facing the wall
+  s.kind = Request::VELOCITY;
+  s.req_v = 1.0;
+  s.req_omega = 0.0;
+  const PlannerParams p = sim::loop_params();
+  const sim::Result r = sim::run(s, p);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GE(r.min_clearance, 0.1 - 0.003);  // never closer than at the start (end-of-rollout rule)
+  EXPECT_LE(r.final_y, 0.003) << "crept toward the wall";
+  EXPECT_NEAR(r.final_x, 0.0, 0.05);
+  EXPECT_TRUE(r.stopped) << "moving at " << r.final_v;
+}
+
+// The old rule (recovery_eps = 0: never closer than now) stalls here (x stays ~0.005 m): shows the
+// test above measures the fix.
+TEST(Recovery, WithoutEpsTheRobotStalls) {
+  sim::Scenario s = wall_start("recovery_no_eps");
+  s.kind = Request::GOAL;
+  s.goal_x = 5.0;
+  PlannerParams p = sim::loop_params();
+  p.recovery_eps = 0.0;
+  const sim::Result r = sim::run(s, p);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_LT(r.final_x, 0.5) << "the old rule no longer stalls here: this test no longer shows the fix";
 }

@@ -22,6 +22,9 @@ w_clearance: 0.6
 w_ttc: 0.6
 w_smoothness: 0.1
 clearance_cap: 1.0            # m
+recovery_eps: 0.02            # m, inside the margin: allowed dip below the current clearance
+recovery_min_clearance: 0.05  # m, inside the margin: hard clearance floor
+w_recovery: 1.0               # score: clearance regained (inside the margin only)
 obstacle_timeout: 0.5         # s
 odom_timeout: 0.25            # s
 request_timeout: 0.5          # s

@@ -48,6 +48,9 @@ struct PlannerParams {
   double w_ttc = 0.6;              // weight: time to contact along the rollout
   double w_smoothness = 0.1;       // weight: change from the current velocity
   double clearance_cap = 1.0;      // m, clearance beyond this scores the same
+  double recovery_eps = 0.02;      // m, inside the margin: a trajectory may dip this much below the current clearance
+  double recovery_min_clearance = 0.05;  // m, inside the margin: hard floor of the clearance (never closer)
+  double w_recovery = 1.0;         // weight (inside the margin): clearance gained at the rollout's end
   double stop_distance = 0.10;     // m, e-stop: obstacle this close to the footprint ahead
   bool estop_braking = true;       // e-stop distance += braking distance at the current speed + one period
   double estop_half_angle = 1.5708;  // rad, half-angle of the e-stop sector around the motion direction

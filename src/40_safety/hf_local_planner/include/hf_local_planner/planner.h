@@ -116,6 +116,8 @@ class Planner {
     double min_clearance = 0;    // m, min (distance - inflated radius) along the rollout
     double time_to_contact = 0;  // s (horizon when none)
     double end_x = 0, end_y = 0, end_yaw = 0, min_goal_dist = 0;
+    bool recovering = false;     // started inside the margin (recovery rule applied)
+    double clearance_gain = 0;   // m, recovering: exact clearance at the rollout's end minus now
   };
   // Evaluate command (v, omega) from state s against the current grid (call prepare_grid first).
   Evaluation evaluate(const RobotState& s, double v, double omega, const Request* goal,
