@@ -160,3 +160,37 @@ def test_rollouts_recorded_on_request():
     r = p.rollouts()
     assert len(r) >= 500 and r[0][4].shape[1] == 2
     assert 0 <= p.chosen_rollout < len(r)
+
+
+def _follow_walking_person(px0, robot_v0, v_person=1.2, duration=6.0):
+    """Goal 1.2 m short of a person (r = 0.25 m, lidar points on its surface) walking away along x;
+    unicycle base at the acceleration limits. Returns (stall cycles, min clearance, final x)."""
+    p = planner_core.Planner({'goal_max_v': 1.2})
+    x = y = yaw = 0.0
+    v, w, dt = robot_v0, 0.0, 0.05
+    ang = np.linspace(0.0, 2.0 * np.pi, 32, endpoint=False)
+    stall, min_clear = 0, math.inf
+    for k in range(int(duration / dt)):
+        t = k * dt
+        px = px0 + v_person * t
+        pts = np.stack([px + 0.25 * np.cos(ang), 0.25 * np.sin(ang)], axis=1)
+        gx = px - 1.2
+        cv, cw, st = p.plan(pose=(x, y, yaw), velocity=(v, w), request=('goal', gx, 0.0), obstacles=pts, now=t)
+        assert not st['emergency_stop'], st['reason']
+        if cv < 0.05 and gx - x > 0.3:
+            stall += 1
+        v = min(max(cv, v - 2.0 * dt), v + 1.2 * dt)
+        w = cw
+        x += v * math.cos(yaw) * dt
+        y += v * math.sin(yaw) * dt
+        yaw += w * dt
+        min_clear = min(min_clear, math.hypot(px - x, y) - 0.25 - 0.3)
+    return stall, min_clear, x
+
+
+@pytest.mark.parametrize('px0,robot_v0', [(1.5, 0.0), (2.0, 0.0), (1.2, 1.2), (1.4, 1.2)])
+def test_goal_behind_walking_person_does_not_stall(px0, robot_v0):
+    stall, min_clear, x = _follow_walking_person(px0, robot_v0)
+    assert stall == 0
+    assert min_clear >= 0.25 - 1e-3   # the person keeps the full margin (no soft treatment)
+    assert x > 4.0                    # kept following (the person walked 7.2 m)
