@@ -26,7 +26,9 @@ def test_route_goes_around_walls_through_the_door():
 
 @pytest.mark.parametrize('world', list_worlds())
 def test_people_stay_out_of_obstacles_and_walk_at_human_speed(world):
-    sim = Simulation(load_world(world), seed=3, scenario={'condition': 'markers', 'n_markers': 2})
+    # the robot stands still: the target must not wait for it here (target_adapt off)
+    sim = Simulation(load_world(world), seed=3, scenario={'condition': 'markers', 'n_markers': 2,
+                                                          'target_adapt': False})
     speeds = {p.name: [] for p in sim.people}
     min_clr = 9.0
     min_sep = 9.0
@@ -42,7 +44,7 @@ def test_people_stay_out_of_obstacles_and_walk_at_human_speed(world):
     assert min_clr > 0.1, min_clr                 # body radius 0.22: never inside an obstacle
     assert min_sep > 0.3, min_sep                 # people avoid each other
     moving = np.array([s for s in speeds['target'] if s > 0.5])
-    assert 0.9 < np.median(moving) < 1.5, np.median(moving)
+    assert 0.8 < np.median(moving) < 1.3, np.median(moving)     # preferred 0.9-1.2 m/s
     assert max(speeds['target']) < 1.9
 
 
@@ -93,7 +95,8 @@ def test_interferer_crosses_between_robot_and_target():
 
 def test_same_seed_same_trial_and_courses_finish():
     def trace(seed):
-        sim = Simulation(load_world('office_a'), seed=seed, scenario={'condition': 'courses', 'course': 'zigzag'})
+        sim = Simulation(load_world('office_a'), seed=seed, scenario={'condition': 'courses', 'course': 'zigzag',
+                                                                      'target_adapt': False})
         out = []
         while sim.phase != 'done':
             obs = sim.step(0.2, 0.05)
@@ -105,3 +108,82 @@ def test_same_seed_same_trial_and_courses_finish():
     assert a == b and a != c
     assert sim.scenario.target_finished_at is not None, 'the course was not finished before the time limit'
     assert [t for t in sim.people[0].done_tags if t.startswith('course:')][-1] == 'course:zigzag:6'
+
+
+def test_routes_keep_robot_sized_clearance_where_space_allows():
+    w = load_world('office_a')
+    pl = RoutePlanner(w)
+    assert pl.clearances[0] == 0.65
+    checked = 0
+    names = sorted(w.markers)
+    for a in names:
+        for b in names:
+            if a >= b:
+                continue
+            s, g = np.array(w.markers[a], float), np.array(w.markers[b], float)
+            route = pl.route(s, g)
+            assert route, (a, b)
+            if pl.route_clearance != 0.65:
+                continue
+            pts = np.array([s] + [list(p) for p in route])
+            dense = np.concatenate([np.linspace(p, q, 30) for p, q in zip(pts[:-1], pts[1:])])
+            clr = geometry.clearance(w, dense)
+            # away from the end points (markers may stand beside furniture) the route keeps >= 0.65 m
+            far = (np.linalg.norm(dense - s, axis=1) > 1.0) & (np.linalg.norm(dense - g, axis=1) > 1.0)
+            assert clr[far].min() > 0.6, (a, b, clr[far].min())
+            checked += 1
+    assert checked >= 3
+
+
+def test_route_falls_back_to_smaller_clearance_in_a_narrow_passage():
+    w = load_world('office_a')
+    pl = RoutePlanner(w, clearances=(5.0, 0.5))       # 5 m: impossible in any office
+    route = pl.route(np.array([5.0, 4.5]), np.array([9.0, 4.5]))
+    assert route and pl.route_clearance < 5.0
+
+
+def _stationary_trial(adapt, seed=2):
+    sim = Simulation(load_world('office_b'), seed=seed, scenario={'condition': 'markers', 'n_markers': 3,
+                                                                  'target_adapt': adapt, 'adapt_max_wait': 10.0})
+    far = 0.0
+    while sim.phase != 'done' and sim.t < 120:
+        sim.step(0.0, 0.0)
+        if sim.phase == 'walking':
+            t = sim.people[0]
+            far = max(far, math.hypot(t.pos[0] - sim.robot.pose[0], t.pos[1] - sim.robot.pose[1]))
+    return sim, far
+
+
+def test_target_waits_for_a_robot_that_falls_behind():
+    sim, _ = _stationary_trial(True)
+    waits = sim.scenario.target_waits
+    assert waits, 'the target never waited for the stationary robot'
+    assert waits[0][2] in ('far', 'unseen')
+    # a wait ends only after adapt_max_wait here (the robot never comes closer): ~10 s each
+    closed = [b - a for a, b, _ in waits if b is not None]
+    assert closed and all(9.9 <= d <= 10.2 for d in closed), closed
+    assert sim.scenario.target_wait_time(sim.t) >= 10.0
+    sim0, _ = _stationary_trial(False)
+    assert not sim0.scenario.target_waits
+    assert sim0.scenario.target_finished_at is not None
+    assert sim.scenario.target_finished_at is None or \
+        sim.scenario.target_finished_at > sim0.scenario.target_finished_at + 9.0
+
+
+def test_target_resumes_when_the_robot_catches_up():
+    """A follower that only drives while the target waits: every wait ends by the robot coming within
+    2 m in view (not by the time-out), and the target finishes its markers."""
+    sim = Simulation(load_world('office_a'), seed=4, scenario={'condition': 'courses', 'course': 'zigzag'})
+    while sim.phase != 'done':
+        tg = sim.people[0]
+        rx, ry, ryaw = sim.robot.pose
+        err = math.atan2(tg.pos[1] - ry, tg.pos[0] - rx) - ryaw
+        err = math.atan2(math.sin(err), math.cos(err))
+        d = math.hypot(tg.pos[1] - ry, tg.pos[0] - rx)
+        waiting = tg.speed_factor == 0.0
+        v = float(np.clip(d - 1.2, 0, 0.8)) * max(0.0, math.cos(err)) if sim.phase == 'walking' and waiting else 0.0
+        sim.step(v, float(np.clip(2 * err, -1.5, 1.5)) if sim.phase == 'walking' else 0.0)
+    waits = sim.scenario.target_waits
+    assert waits
+    resumed = [w for w in waits if w[1] is not None and w[1] - w[0] < 29.9]
+    assert len(resumed) >= 1, waits

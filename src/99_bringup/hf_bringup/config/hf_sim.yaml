@@ -7,6 +7,7 @@ course: ''
 n_markers: 5
 time_limit: 240.0
 registration_duration: 20.0
+target_adapt: true
 torso_similarity: 0.80
 slip: 0.0
 robot_yaml: ''

@@ -26,17 +26,35 @@ def wrap(a):
 
 
 class RoutePlanner:
-    """Minimum-cost routes on a 0.1 m grid; cost grows near obstacles so people keep a natural distance."""
+    """Minimum-cost routes on a 0.1 m grid; cost grows near obstacles so people keep a natural distance.
 
-    def __init__(self, world, resolution=0.1, body_radius=PERSON_RADIUS, comfort=0.45):
+    Routes keep a clearance of at least `clearances[0]` (default 0.65 m: the robot, r = 0.30 m plus its
+    0.25 m safety margin, can follow a person along it) from obstacles: the grid is inflated by that
+    radius; where no route exists at that clearance (a narrow door, a marker beside a desk) the next,
+    smaller inflation of `clearances` is tried, down to the body radius + 5 cm."""
+
+    def __init__(self, world, resolution=0.1, body_radius=PERSON_RADIUS, comfort=0.45,
+                 clearances=(0.65, 0.5, 0.4)):
         self.world = world
         clr, (x0, y0, res) = geometry.occupancy_grid(world, resolution)
         self.clr = clr
         self.x0, self.y0, self.res = x0, y0, res
-        self.free = clr > body_radius + 0.05
+        self.min_clearance = body_radius + 0.05
+        self.free = clr > self.min_clearance
+        if any(c <= 0 for c in clearances):
+            raise ValueError('RoutePlanner: clearances must be > 0, got %r' % (clearances,))
+        levels = sorted({max(float(c), self.min_clearance) for c in clearances}, reverse=True)
+        if levels[-1] > self.min_clearance:
+            levels.append(self.min_clearance)
+        self.clearances = tuple(levels)
         cost = 1.0 + 4.0 * np.exp(-np.maximum(clr - body_radius, 0) / comfort)
-        cost[~self.free] = np.inf
-        self.cost = cost
+        self._costs = {}
+        for c in self.clearances:
+            k = cost.copy()
+            k[~(clr > c)] = np.inf
+            self._costs[c] = k
+        self.cost = self._costs[self.min_clearance]
+        self.route_clearance = None          # clearance level of the last route (for tests / logs)
         gy, gx = np.gradient(clr, res)
         self.grad = np.stack([gx, gy], -1)
 
@@ -48,11 +66,14 @@ class RoutePlanner:
     def point(self, ij):
         return np.array([self.x0 + (ij[1] + 0.5) * self.res, self.y0 + (ij[0] + 0.5) * self.res])
 
-    def nearest_free(self, p):
+    def nearest_free(self, p, clearance=None):
+        free = self.free if clearance is None else self.clr > clearance
         i, j = self.cell(p)
-        if self.free[i, j]:
+        if free[i, j]:
             return i, j
-        fi, fj = np.nonzero(self.free)
+        fi, fj = np.nonzero(free)
+        if not len(fi):
+            return None
         k = int(np.argmin((fi - i) ** 2 + (fj - j) ** 2))
         return int(fi[k]), int(fj[k])
 
@@ -70,24 +91,68 @@ class RoutePlanner:
         jj = np.clip(((pts[:, 0] - self.x0) / self.res).astype(int), 0, self.clr.shape[1] - 1)
         return bool((self.clr[ii, jj] > margin).all())
 
+    def segment_clear(self, a, b, clearance=None):
+        """Line of sight a -> b keeping `clearance` (default: the planner's first level) from obstacles,
+        except near an end point that itself lies closer to an obstacle: there the required clearance
+        is that point's clearance plus the distance from it (a person may leave or reach a spot beside a
+        desk, but not walk along the desk). Never below the body radius + 5 cm."""
+        c = self.clearances[0] if clearance is None else float(clearance)
+        a = np.asarray(a, float)
+        b = np.asarray(b, float)
+        L = float(_norm(b - a))
+        n = max(2, int(L / (self.res * 0.8)))
+        ts = np.linspace(0, 1, n)
+        pts = a[None] + ts[:, None] * (b - a)[None]
+        ii = np.clip(((pts[:, 1] - self.y0) / self.res).astype(int), 0, self.clr.shape[0] - 1)
+        jj = np.clip(((pts[:, 0] - self.x0) / self.res).astype(int), 0, self.clr.shape[1] - 1)
+        clr = self.clr[ii, jj]
+        need = np.minimum(c, np.minimum(clr[0] + ts * L, clr[-1] + (1 - ts) * L))
+        need = np.maximum(need, self.min_clearance)
+        return bool((clr > need - 1e-9).all())
+
     def route(self, start, goal):
-        """List of waypoints (2,) from start to goal, shortened by line-of-sight; [] if unreachable."""
-        s = self.nearest_free(start)
-        g = self.nearest_free(goal)
-        mcp = MCP_Geometric(self.cost)
+        """List of waypoints (2,) from start to goal, shortened by line-of-sight; [] if unreachable.
+
+        Tries the clearance levels in order (largest first); `route_clearance` tells which one gave it."""
+        self.route_clearance = None
+        for c in self.clearances:
+            r = self._route_at(start, goal, c)
+            if r:
+                self.route_clearance = c
+                return r
+        return []
+
+    def _route_at(self, start, goal, clearance):
+        s = self.nearest_free(start, clearance)
+        g = self.nearest_free(goal, clearance)
+        if s is None or g is None:
+            return []
+        # the inflated grid may only be reachable far from the real start / goal (another room): reject
+        if _norm(self.point(s) - np.asarray(start)) > clearance + 0.6 or \
+                _norm(self.point(g) - np.asarray(goal)) > clearance + 0.6:
+            return []
+        mcp = MCP_Geometric(self._costs[clearance])
         costs, _ = mcp.find_costs([s], [g])
         if not np.isfinite(costs[g]):
             return []
         cells = mcp.traceback(g)
         pts = [self.point(c) for c in cells]
+        # legs between the real end points and the inflated grid: straight, and must not cross a wall
+        if not self.segment_free(start, pts[0], self.min_clearance * 0.8) or \
+                not self.segment_free(pts[-1], goal, self.min_clearance * 0.8):
+            return []
+        pts = [np.asarray(start, float)] + pts
         if self.free[self.cell(goal)]:
-            pts[-1] = np.asarray(goal, float)
-        # line-of-sight shortcutting, keeping the cost-aware shape
-        out = [np.asarray(start, float)]
+            if self.clr[self.cell(goal)] > clearance:
+                pts[-1] = np.asarray(goal, float)
+            else:
+                pts.append(np.asarray(goal, float))      # last short leg to a spot beside furniture
+        # line-of-sight shortcutting at the same clearance, keeping the cost-aware shape
+        out = [pts[0]]
         i = 0
         while i < len(pts) - 1:
             j = min(len(pts) - 1, i + 40)
-            while j > i + 1 and not self.segment_free(out[-1], pts[j], PERSON_RADIUS + 0.25):
+            while j > i + 1 and not self.segment_clear(out[-1], pts[j], clearance):
                 j -= 1
             out.append(pts[j])
             i = j
@@ -115,6 +180,7 @@ class Action:
     last_plan: float = -1e9
     los: bool = False
     los_time: Optional[float] = None
+    route_clearance: Optional[float] = None
 
 
 @dataclass
@@ -132,6 +198,7 @@ class Person:
     actions: List[Action] = field(default_factory=list)
     done_tags: List[str] = field(default_factory=list)
     stuck_time: float = 0.0
+    speed_factor: float = 1.0   # scales the walking speed (the target slows down / waits for the robot)
 
     @property
     def speed(self):
@@ -147,7 +214,7 @@ class Crowd:
         self.rng = rng
         p = {'tau': 0.45, 'A_people': 4.0, 'B_people': 0.35, 'A_robot': 3.0, 'B_robot': 0.4,
              'A_wall': 3.0, 'B_wall': 0.15, 'max_yaw_rate': 4.0, 'replan_period': 2.0,
-             'lookahead': 0.9}
+             'lookahead': 0.35}
         p.update(params or {})
         self.p = p
         self.people: List[Person] = []
@@ -170,7 +237,7 @@ class Crowd:
             return np.zeros(2), True
         # line of sight to the goal, re-checked every 0.25 s (people walk <= 0.4 m in that time)
         if act.los_time is None or now - act.los_time >= 0.25 or act.goal_fn is not None and now - act.los_time >= 0.1:
-            act.los = self.planner.segment_free(person.pos, goal, PERSON_RADIUS + 0.12)
+            act.los = self.planner.segment_clear(person.pos, goal)
             act.los_time = now
         if act.los:
             act.route = []
@@ -178,10 +245,11 @@ class Crowd:
         else:
             if not act.route or now - act.last_plan > self.p['replan_period'] * (3 if act.goal_fn is None else 1):
                 act.route = self.planner.route(person.pos, goal) or [goal]
+                act.route_clearance = self.planner.route_clearance
                 act.last_plan = now
             while len(act.route) > 1 and (_norm(act.route[0] - person.pos) < self.p['lookahead']
-                                          or self.planner.segment_free(person.pos, act.route[1],
-                                                                       PERSON_RADIUS + 0.12)):
+                                          or self.planner.segment_clear(person.pos, act.route[1],
+                                                                        act.route_clearance)):
                 act.route.pop(0)
             target = act.route[0]
         d = target - person.pos
@@ -189,6 +257,7 @@ class Crowd:
         speed = act.speed if act.speed is not None else person.pref_speed
         # slow down near the final goal
         speed = min(speed, max(0.3, dist / 0.8 * speed))
+        speed *= person.speed_factor
         return (d / max(n, 1e-6)) * speed, False
 
     def _separate(self, robot_xy=None):
@@ -220,6 +289,10 @@ class Crowd:
                     act.started = now
                 elapsed = now - act.started
                 if act.kind == 'goto':
+                    if per.speed_factor <= 0.0:
+                        # waiting (for the robot): stand, the goal's timeout does not run meanwhile
+                        act.started += dt
+                        break
                     des, reached = self._desired(per, act, sim, now)
                     if reached or (act.duration > 0 and elapsed > act.duration):
                         per.done_tags.append(act.tag)

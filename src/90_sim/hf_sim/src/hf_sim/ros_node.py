@@ -31,6 +31,8 @@ NODE_SCHEMA = {
     'n_markers': Param(5, int, 'markers the target visits (condition markers)', lambda x: x >= 1),
     'time_limit': Param(240.0, float, 's of sim time after which the phase is done', positive),
     'registration_duration': Param(20.0, float, 's of the target\'s 360-degree turn', positive),
+    'target_adapt': Param(True, bool, 'the target slows down / waits when the robot falls > 3 m behind or loses '
+                          'sight of it (scenario target_adapt)'),
     'torso_similarity': Param(0.80, float, 'cosine between interferer and target clothing (sensor mode)',
                               lambda x: -1 <= x <= 1),
     'slip': Param(0.0, float, 'wheel-slip noise of the base (0 = odom exact)', non_negative),
@@ -124,7 +126,8 @@ class SimNode:
             rospy.logfatal(str(err))
             raise rospy.ROSInitException(str(err))
         scenario = {'condition': p['condition'], 'course': p['course'], 'n_markers': p['n_markers'],
-                    'time_limit': p['time_limit'], 'registration_duration': p['registration_duration']}
+                    'time_limit': p['time_limit'], 'registration_duration': p['registration_duration'],
+                    'target_adapt': p['target_adapt']}
         try:
             self.sim = Simulation(world, seed=p['seed'], mode=p['mode'], scenario=scenario,
                                   robot_yaml=p['robot_yaml'] or None,

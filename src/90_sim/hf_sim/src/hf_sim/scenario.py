@@ -19,8 +19,18 @@ SCENARIO_SCHEMA = {
     'registration_tail': Param(1.0, float, 's standing still after the turn', non_negative),
     'time_limit': Param(240.0, float, 's of sim time after which the trial is done', positive),
     'done_hold': Param(3.0, float, 's the trial continues after the target finished', non_negative),
-    'target_speed_min': Param(1.0, float, 'm/s, slowest preferred walking speed of the target', positive),
-    'target_speed_max': Param(1.4, float, 'm/s, fastest preferred walking speed of the target', positive),
+    'target_speed_min': Param(0.9, float, 'm/s, slowest preferred walking speed of the target', positive),
+    'target_speed_max': Param(1.2, float, 'm/s, fastest preferred walking speed of the target', positive),
+    'target_adapt': Param(True, bool, 'the target adapts to the robot like a study participant: slows down '
+                          'when the robot falls behind, waits when it is far behind or out of sight'),
+    'adapt_slow_distance': Param(2.0, float, 'm, robot-target distance above which the target slows down', positive),
+    'adapt_wait_distance': Param(3.0, float, 'm, distance above which the target stops and waits', positive),
+    'adapt_resume_distance': Param(2.0, float, 'm, a waiting target walks on when the robot is closer and sees it',
+                                   positive),
+    'adapt_min_factor': Param(0.5, float, 'speed factor just before the wait distance (linear from 1 at the '
+                              'slow distance)', lambda x: 0 < x <= 1),
+    'adapt_sight_timeout': Param(1.5, float, 's the robot may not see the target before it waits', non_negative),
+    'adapt_max_wait': Param(30.0, float, 's after which a waiting target walks on anyway', positive),
     'interferer_speed_min': Param(1.0, float, 'm/s', positive),
     'interferer_speed_max': Param(1.4, float, 'm/s', positive),
     'n_interferers': Param(1, int, 'number of interferers', lambda x: 0 <= x <= 4),
@@ -39,6 +49,9 @@ def scenario_config(values=None):
         raise ValueError('scenario: pause_max < pause_min')
     if cfg['target_speed_max'] < cfg['target_speed_min'] or cfg['interferer_speed_max'] < cfg['interferer_speed_min']:
         raise ValueError('scenario: speed max < min')
+    if not cfg['adapt_resume_distance'] <= cfg['adapt_wait_distance'] or \
+            not cfg['adapt_slow_distance'] <= cfg['adapt_wait_distance']:
+        raise ValueError('scenario: adapt_resume_distance and adapt_slow_distance must be <= adapt_wait_distance')
     return cfg
 
 
@@ -54,6 +67,12 @@ class Scenario:
         self.markers_visited = []
         self.behaviours = []     # interferer behaviour log: (time, name, kind)
         self.last_kind = {}
+        # target adaptation (participant waits for the robot): log of waits [start, end, reason]
+        self.target_waits = []
+        self._waiting_since = None
+        self._unseen_since = None
+        self._last_sight_check = -1e9
+        self._seen = True
 
     # --------------------------------------------------------------------------- set-up
     def robot_start(self):
@@ -145,6 +164,71 @@ class Scenario:
         return acts
 
     # --------------------------------------------------------------------------- runtime
+    def robot_sees(self, robot_pose, person):
+        """Ground truth: the person is within +-90 deg of the robot's heading (the fisheye's view) and
+        the line from the camera height to its torso/head is not blocked by an obstacle."""
+        from hf_sim import geometry
+        rx, ry, ryaw = robot_pose
+        bearing = math.atan2(person.pos[1] - ry, person.pos[0] - rx) - ryaw
+        if abs(wrap(bearing)) > math.pi / 2:
+            return False
+        ends = np.array([[person.pos[0], person.pos[1], z] for z in (1.0, 1.5)])
+        return not geometry.segments_blocked(self.world, (rx, ry, 1.0), ends).all()
+
+    def adapt_target(self, sim, now, dt):
+        """Set the target's speed factor: 1 within adapt_slow_distance of the robot, falling linearly to
+        adapt_min_factor at adapt_wait_distance; 0 (waiting) when the robot is farther than
+        adapt_wait_distance or has not seen the target for adapt_sight_timeout, until the robot is within
+        adapt_resume_distance and sees it (or adapt_max_wait has passed). Only while the target walks
+        to a marker / along its course."""
+        cfg = self.cfg
+        target = sim.people[0]
+        act = target.actions[0] if target.actions else None
+        walking = act is not None and act.kind == 'goto' and now >= self.reg_end
+        if not cfg['target_adapt'] or not walking:
+            target.speed_factor = 1.0
+            if self._waiting_since is not None:
+                self._end_wait(now)
+            self._unseen_since = None
+            return
+        pose = sim.robot.pose
+        d = float(np.hypot(target.pos[0] - pose[0], target.pos[1] - pose[1]))
+        if now - self._last_sight_check >= 0.2 - 1e-9:
+            self._seen = self.robot_sees(pose, target)
+            self._last_sight_check = now
+        if self._seen:
+            self._unseen_since = None
+        elif self._unseen_since is None:
+            self._unseen_since = now
+        unseen = self._unseen_since is not None and now - self._unseen_since >= cfg['adapt_sight_timeout']
+        if self._waiting_since is not None:
+            if (d <= cfg['adapt_resume_distance'] and self._seen) or now - self._waiting_since >= cfg['adapt_max_wait']:
+                self._end_wait(now)
+            else:
+                target.speed_factor = 0.0
+                return
+        elif d > cfg['adapt_wait_distance'] or unseen:
+            self._waiting_since = now
+            self.target_waits.append([now, None, 'far' if d > cfg['adapt_wait_distance'] else 'unseen'])
+            target.speed_factor = 0.0
+            return
+        lo, hi = cfg['adapt_slow_distance'], cfg['adapt_wait_distance']
+        f = 1.0 if d <= lo or hi <= lo else 1.0 - (1.0 - cfg['adapt_min_factor']) * min(1.0, (d - lo) / (hi - lo))
+        target.speed_factor = float(f)
+
+    def _end_wait(self, now):
+        self.target_waits[-1][1] = now
+        self._waiting_since = None
+        self._unseen_since = None
+
+    def target_wait_time(self, now=None):
+        """Total s the target waited for the robot (an open wait counts until `now`)."""
+        tot = 0.0
+        for a, b, _ in self.target_waits:
+            end = b if b is not None else (now if now is not None else a)
+            tot += end - a
+        return tot
+
     def update(self, sim, now):
         """Refill the interferers' queues with a new behaviour when they are idle."""
         target = sim.people[0]

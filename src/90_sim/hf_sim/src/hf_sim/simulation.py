@@ -170,7 +170,9 @@ class Simulation:
         new_contacts = []
         odom_samples = []
         truth_samples = []
-        # people move once per control period (their dynamics are slow)
+        # people move once per control period (their dynamics are slow); the target first adapts its
+        # pace to the robot (scenario target_adapt)
+        self.scenario.adapt_target(self, self.t, CONTROL_PERIOD)
         self.crowd.step(self, self.t, CONTROL_PERIOD, self.robot.pose[:2])
         self.scenario.update(self, self.t + CONTROL_PERIOD)
         pc, pr = self._people_circles()
