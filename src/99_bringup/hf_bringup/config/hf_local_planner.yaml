@@ -32,7 +32,7 @@ goal_tolerance: 0.10          # m
 yaw_tolerance: 0.10           # rad
 goal_k_v: 1.0
 goal_k_omega: 2.0
-goal_max_v: 1.2               # m/s
+goal_max_v: 1.5               # m/s (robot max_v 1.6; raised from 1.2 so the robot keeps up with a 0.9-1.4 m/s walker)
 goal_decel: 1.0               # m/s^2
 grid_resolution: 0.05         # m
 nav_resolution: 0.10          # m
