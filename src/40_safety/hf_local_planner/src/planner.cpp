@@ -600,6 +600,18 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
   const double prog_scale = std::max(L.max_v, 1e-3) * p_.horizon;
   double best_score = -kInf, best_v = 0, best_w = 0, best_dev = kInf;
   bool nominal_ok = false;
+  // Recovery inside the margin: a direction of motion that the independent e-stop would veto (an
+  // obstacle point within stop_distance ahead) is not admissible, otherwise the e-stop zeroes the
+  // chosen command (omega too) every cycle and the robot never turns away.
+  bool block_fwd = false, block_rev = false;
+  if (p_.emergency_stop) {
+    const double Rc = p_.inflated_radius() + kModelSlack;
+    if (grid_.segment_distance(s.x, s.y, s.x, s.y, Rc + 0.5) < Rc) {
+      std::string unused;
+      block_fwd = W.v_hi > 1e-6 && estop_check(s, W.v_hi, &unused);
+      block_rev = W.v_lo < -1e-6 && estop_check(s, W.v_lo, &unused);
+    }
+  }
 
   auto consider = [&](double v, double w, bool is_nominal) {
     std::vector<Point2>* pts = nullptr;
@@ -607,7 +619,8 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
       rollouts_.push_back({v, w, false, -kInf, {}});
       pts = &rollouts_.back().points;
     }
-    const Evaluation e = evaluate(s, v, w, goal, pts);
+    Evaluation e = evaluate(s, v, w, goal, pts);
+    if ((v > 1e-6 && block_fwd) || (v < -1e-6 && block_rev)) e.admissible = false;
     ++st.sampled;
     if (is_nominal) nominal_ok = e.admissible;
     if (!e.admissible) return;

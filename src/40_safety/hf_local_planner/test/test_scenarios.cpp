@@ -111,6 +111,22 @@ TEST(Recovery, GoalAlongWallMovesAndRegainsClearance) {
   EXPECT_LE(r.max_accel_ratio, 1.0 + 1e-9);
 }
 
+// Facing 0.5 rad toward the wall at 0.1 m: the e-stop would veto every forward command (wall points
+// within stop_distance ahead), so the planner must turn in place first instead of choosing forward
+// commands that the e-stop zeroes (omega included) forever.
+TEST(Recovery, FacingTheWallTurnsAwayThenMoves) {
+  sim::Scenario s = wall_start("recovery_facing_wall");
+  s.start_yaw = 0.5;
+  s.kind = Request::GOAL;
+  s.goal_x = 5.0;
+  s.goal_y = 0.0;
+  const PlannerParams p = sim::loop_params();
+  const sim::Result r = sim::run(s, p);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GE(r.min_clearance, 0.1 - p.recovery_eps - 1e-3);
+  EXPECT_GT(r.final_x, 1.0) << "stuck facing the wall: ended at " << r.final_x << "," << r.final_y;
+}
+
 TEST(Recovery, CommandedIntoWallStaysStopped) {
   sim::Scenario s = wall_start("recovery_into_wall");
   s.start_yaw = M_PI / 2;  // facing the wall
