@@ -40,6 +40,9 @@ NODE_SCHEMA = {
     'lockstep': Param(True, bool, 'wait for the stack (cmd_vel, rendered: perception) after every step'),
     'lockstep_timeout': Param(2.0, float, 'wall s to wait for cmd_vel / perception before stepping anyway', positive),
     'wait_for_perception': Param(True, bool, 'rendered + lockstep: also wait for perception/<camera>/persons'),
+    'wait_for_stack': Param(True, bool, 'lockstep: also wait for obstacles/points and tracking/<camera>/tracks '
+                            'answering this step\'s lidar cloud / detections (once those topics have spoken), so the '
+                            'stack never sees stale data because of CPU load'),
     'real_time_factor': Param(1.0, float, 'free-run pace (sim s per wall s); 0 = as fast as possible',
                               non_negative),
     'cmd_timeout': Param(0.5, float, 'sim s without cmd_vel after which the base brakes', positive),
@@ -167,6 +170,15 @@ class SimNode:
         self.rejected = 0
         rospy.Subscriber('cmd_vel', Twist, self._on_cmd, queue_size=5)
         rospy.Subscriber('tracking/need_embeddings', Bool, self._on_need, queue_size=20)
+        # Answers of the stack to this step's data (lockstep + wait_for_stack). A topic is waited for only after
+        # its first message, so the simulator alone never waits.
+        self.answer_stamp = {}
+        if p['lockstep'] and p['wait_for_stack']:
+            rospy.Subscriber('obstacles/points', PointCloud2, self._on_answer, 'obstacles', queue_size=5,
+                             buff_size=2 ** 22)
+            for c in ('fisheye', 'rgbd'):
+                rospy.Subscriber('tracking/%s/tracks' % c, PersonArray, self._on_answer, 'tracks/' + c, queue_size=5)
+        self.asked = {}
         self.last_phase = None
         self.timeouts = 0
         self.steps = 0
@@ -182,6 +194,9 @@ class SimNode:
 
     def _on_need(self, msg):
         self.sim.need_embeddings = bool(msg.data)
+
+    def _on_answer(self, msg, key):
+        self.answer_stamp[key] = max(self.answer_stamp.get(key, -1.0), msg.header.stamp.to_sec())
 
     def _on_persons(self, msg, cam):
         self.perc_stamp[cam] = max(self.perc_stamp[cam], msg.header.stamp.to_sec())
@@ -251,7 +266,9 @@ class SimNode:
         if self.p['mode'] == 'sensor':
             for c, f in obs.frames.items():
                 self.persons_pubs[c].publish(convert.frame_to_msg(f, Header(stamp=stamp_of(f.stamp), frame_id=f.frame_id)))
+                self.asked['tracks/' + c] = stamp_of(f.stamp).to_sec()
             if obs.obstacle_points_new:
+                self.asked['obstacles'] = t.to_sec()
                 T_map_lidar = self.sim.T_map_base() @ self.sim.T_base_lidar
                 # obstacle_points are in odom; with slip the map differs, but the stand-in cloud is built in map
                 T_om = self.sim.T_odom_base() @ np.linalg.inv(self.sim.T_map_base())
@@ -265,6 +282,7 @@ class SimNode:
                     self.depth_pub.publish(image_msg(img['depth'], '32FC1', self.sim.cameras[c].frame, t))
             if obs.lidar_points is not None:
                 self.lidar_pub.publish(cloud_msg(obs.lidar_points, self.sim.robot_cfg['sensors']['lidar']['frame'], t))
+                self.asked['obstacles'] = t.to_sec()
         if self.steps % 20 == 0:
             self._diag(t)
 
@@ -318,10 +336,14 @@ class SimNode:
         while not rospy.is_shutdown():
             got_cmd = self.cmd_wall >= published_at
             got_perc = all(self.perc_stamp[c] >= s - 1e-6 for c, s in want.items())
-            if got_cmd and got_perc:
+            got_answers = all(self.answer_stamp[k] >= s - 1e-6 for k, s in self.asked.items()
+                              if k in self.answer_stamp)
+            if got_cmd and got_perc and got_answers:
+                self.asked.clear()
                 return
             if time.time() > deadline:
                 self.timeouts += 1
+                self.asked.clear()
                 return
             time.sleep(0.001)
 
