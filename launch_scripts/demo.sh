@@ -5,10 +5,10 @@
 #   metrics.json (results.json metric names), paths.png (robot/target/interferer over the map),
 #   timeline.png (state / camera / similarity), run.bag (the run), status.json, launch.log
 # Usage: launch_scripts/demo.sh [--out DIR] [--world NAME] [--seed N] [--mode rendered|sensor]
-#                               [--condition courses|markers] [--timeout S] [--registration S] [--record-images] [--setup]
+#                               [--condition courses|markers] [--timeout S] [--registration S] [--record-images] [--no-setup]
 set -euo pipefail
 HF_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-OUT=demo_output WORLD=office_a SEED=3 MODE=rendered CONDITION=courses TIMEOUT=900 RECORD_IMAGES=false REG=20 FORCE_SETUP=0
+OUT=demo_output WORLD=office_a SEED=3 MODE=rendered CONDITION=courses TIMEOUT=900 RECORD_IMAGES=false REG=20 SKIP_SETUP=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) OUT="$2"; shift 2 ;;
@@ -19,7 +19,8 @@ while [ $# -gt 0 ]; do
     --timeout) TIMEOUT="$2"; shift 2 ;;
     --registration) REG="$2"; shift 2 ;;
     --record-images) RECORD_IMAGES=true; shift ;;
-    --setup) FORCE_SETUP=1; shift ;;
+    --setup) shift ;;                     # kept for compatibility: set-up always runs
+    --no-setup) SKIP_SETUP=1; shift ;;
     -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
     *) echo "demo.sh: unknown option '$1' (try --help)" >&2; exit 2 ;;
   esac
@@ -28,23 +29,15 @@ die() { echo "demo.sh: ERROR: $*" >&2; exit 1; }
 case "$MODE" in rendered|sensor) ;; *) die "--mode must be rendered or sensor, not '$MODE'" ;; esac
 case "$CONDITION" in courses|markers) ;; *) die "--condition must be courses or markers" ;; esac
 
-PKGS="hf_sim hf_perception hf_tracking hf_following hf_visual_servo hf_obstacle_map hf_local_planner hf_bringup"
-need_setup() {
-  [ "$FORCE_SETUP" = 1 ] && return 0
-  [ -f "$HF_ROOT/devel/setup.bash" ] && [ -x "$HF_ROOT/.venv/bin/python3" ] || return 0
-  ( export PATH=/usr/bin:$PATH; set +u; source "$HF_ROOT/launch_scripts/env.bash" >/dev/null 2>&1; set -u
-    for pkg in $PKGS; do rospack find "$pkg" >/dev/null 2>&1 || exit 1; done
-    python3 -c "import hf_sim.simulation, hf_tracking.target_tracker, hf_perception.pipeline, hf_following.controller
-from hf_visual_servo import servo_core
-from hf_local_planner import planner_core" >/dev/null 2>&1 ) || return 0
-  return 1
-}
-if need_setup; then
-  echo "[demo] 1/3 set-up: launch_scripts/setup.sh (first run: several minutes; idempotent)"
-  "$HF_ROOT/launch_scripts/setup.sh" || die "launch_scripts/setup.sh failed (see above)"
+# Always run the (idempotent, ~10 s when nothing changed) set-up: a stale build after a pull would run old
+# binaries against new parameter files. --no-setup skips it.
+if [ "$SKIP_SETUP" = 1 ]; then
+  echo "[demo] 1/3 set-up: skipped (--no-setup)"
 else
-  echo "[demo] 1/3 set-up: workspace built and importable (--setup forces launch_scripts/setup.sh)"
+  echo "[demo] 1/3 set-up: launch_scripts/setup.sh (first run: several minutes; then seconds)"
+  "$HF_ROOT/launch_scripts/setup.sh" || die "launch_scripts/setup.sh failed (see above)"
 fi
+PKGS="hf_sim hf_perception hf_tracking hf_following hf_visual_servo hf_obstacle_map hf_local_planner hf_bringup"
 export PATH=/usr/bin:$PATH
 set +u; source "$HF_ROOT/launch_scripts/env.bash"; set -u
 

@@ -5,7 +5,7 @@
   <arg name="target_topic" default="tracking/target"/>
   <arg name="servo_topic" default="visual_servo/cmd_request"/>
   <arg name="viz" default="true" doc="rviz markers (state text, target, robot path): following_viz"/>
-  <node pkg="hf_following" type="following_node" name="following_node" output="screen" required="false">
+  <node pkg="hf_following" type="following_node" name="following_node" output="screen" required="true">
     <rosparam command="load" file="$(arg config)"/>
     <param name="action_mode" value="$(arg action_mode)"/>
     <remap from="tracking/target" to="$(arg target_topic)"/>

@@ -12,7 +12,7 @@
   <arg name="obstacles_topic" default="obstacles/points"/>
   <arg name="cmd_request_topic" default="following/cmd_request"/>
   <arg name="local_goal_topic" default="following/local_goal"/>
-  <node pkg="hf_local_planner" type="local_planner_node" name="local_planner" output="screen" required="false">
+  <node pkg="hf_local_planner" type="local_planner_node" name="local_planner" output="screen" required="true">
     <rosparam command="load" file="$(arg robot_config)"/>
     <rosparam command="load" file="$(arg config)"/>
     <param name="mode" value="$(arg mode)"/>

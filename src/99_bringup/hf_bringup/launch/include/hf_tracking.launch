@@ -9,7 +9,7 @@
   <arg name="fisheye_persons" default="perception/fisheye/persons"/>
   <arg name="rgbd_persons" default="perception/rgbd/persons"/>
   <arg name="active_camera_topic" default="following/active_camera"/>
-  <node pkg="hf_tracking" type="tracking_node" name="tracking_node" output="screen" required="false">
+  <node pkg="hf_tracking" type="tracking_node" name="tracking_node" output="screen" required="true">
     <rosparam command="load" file="$(arg config)"/>
     <param name="bank_file" value="$(arg bank_file)"/>
     <param name="core/use_reid" value="$(arg use_reid)"/>
