@@ -14,8 +14,6 @@
 
 namespace hf_visual_servo {
 
-namespace {
-
 std::size_t editDistance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
@@ -27,6 +25,9 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
   }
   return prev[b.size()];
 }
+
+namespace {
+
 
 std::map<std::string, double ServoParams::*> scalarFields() {
   return {{"gain_v", &ServoParams::gain_v},

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +26,9 @@ class vpServo;
 class vpGenericFeature;
 
 namespace hf_visual_servo {
+
+// Levenshtein distance, used to name the closest known key when a parameter is misspelled.
+std::size_t editDistance(const std::string& a, const std::string& b);
 
 struct ServoParams {
   double gain_v = 1.5;                      // 1/s, forward gain (v = gain_v * (law's v))
