@@ -227,10 +227,14 @@ Planner::Evaluation Planner::evaluate(const RobotState& s, double v, double omeg
       if (dseg < th) {
         contact = true;
         e.contact_arc = std::max(0.0, arc - step);
-        e.time_to_contact = std::max(0.0, t - h);
+        // a slow rollout runs past the horizon (to its stopping point): contact after the horizon
+        // scores like no contact, otherwise creeping toward an obstacle outscores every real motion
+        e.time_to_contact = std::min(p_.horizon, std::max(0.0, t - h));
       }
     }
-    if (want_goal) e.min_goal_dist = std::min(e.min_goal_dist, nav_active_ ? nav_value(x, y) : std::hypot(goal->x - x, goal->y - y));
+    // scoring looks at the horizon only (a slow rollout is extended far past it, to its stopping point)
+    if (want_goal && t <= p_.horizon + 1e-9)
+      e.min_goal_dist = std::min(e.min_goal_dist, nav_active_ ? nav_value(x, y) : std::hypot(goal->x - x, goal->y - y));
     if (points) points->push_back({x, y});
     d_prev = dk;
     px = x;
@@ -257,6 +261,13 @@ Planner::Evaluation Planner::evaluate(const RobotState& s, double v, double omeg
   }
   const double ramp_arc = arc;
   e.stop_arc = ramp_arc + braking_arc(v, omega);
+  // pose at the horizon (constant (v, omega) after the ramp): what the score sees
+  {
+    const double tau = std::max(0.0, p_.horizon - T1), dth = omega * tau;
+    const double chord = std::fabs(dth) > 1e-9 ? 2.0 * v / omega * std::sin(0.5 * dth) : v * tau;
+    e.horizon_x = x + chord * std::cos(th_yaw + 0.5 * dth);
+    e.horizon_y = y + chord * std::sin(th_yaw + 0.5 * dth);
+  }
 
   // Phase 2: constant (v, omega) until the horizon and at least past the stopping point.
   const double speed = std::fabs(v);
@@ -292,6 +303,11 @@ Planner::Evaluation Planner::evaluate(const RobotState& s, double v, double omeg
   e.end_yaw = wrap_angle(th_yaw);
   if (!std::isfinite(e.min_clearance)) e.min_clearance = std::max(d_prev, std::min(D0, Rc + 0.5)) - R;  // not moving
   e.admissible = e.contact_arc >= e.stop_arc;
+  if (want_goal && (!contact || e.time_to_contact >= p_.horizon - 1e-9))
+    e.min_goal_dist = std::min(e.min_goal_dist, nav_active_ ? nav_value(e.horizon_x, e.horizon_y)
+                                                            : std::hypot(goal->x - e.horizon_x, goal->y - e.horizon_y));
+  if (e.recovering)
+    e.horizon_gain = grid_.segment_distance(e.horizon_x, e.horizon_y, e.horizon_x, e.horizon_y, Rc + 0.5) - D0;
   if (e.recovering && arc > 0) {
     // Recovery: the dip of recovery_eps is for moving along an obstacle, not toward it: the rollout
     // must end no closer than now (prevents creeping into the obstacle cycle by cycle).
@@ -633,7 +649,7 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
     score += p_.w_clearance * clamp(e.min_clearance, 0.0, p_.clearance_cap) / p_.clearance_cap;
     score += p_.w_ttc * e.time_to_contact / p_.horizon;
     if (goal) score += p_.w_progress * (d_goal0 - e.min_goal_dist) / prog_scale;
-    if (e.recovering) score += p_.w_recovery * clamp(e.clearance_gain, 0.0, p_.clearance_cap) / p_.clearance_cap;
+    if (e.recovering) score += p_.w_recovery * clamp(e.horizon_gain, 0.0, p_.clearance_cap) / p_.clearance_cap;
     if (record_) {
       rollouts_.back().admissible = true;
       rollouts_.back().score = score;

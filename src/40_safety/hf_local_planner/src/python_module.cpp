@@ -141,6 +141,34 @@ class PyPlanner {
     return py::make_tuple(o.v, o.omega, status_dict(o.status));
   }
 
+  // Debugging aid: evaluate one command against the grid and navigation function of the last plan().
+  py::dict evaluate(const py::object& pose, const py::object& velocity, double v, double omega,
+                    const py::object& goal) const {
+    py::sequence ps = pose.cast<py::sequence>(), vs = velocity.cast<py::sequence>();
+    if (ps.size() != 3 || vs.size() != 2) throw py::value_error("pose (x, y, yaw) and velocity (v, omega) expected");
+    RobotState s;
+    s.x = ps[0].cast<double>();
+    s.y = ps[1].cast<double>();
+    s.yaw = ps[2].cast<double>();
+    s.v = vs[0].cast<double>();
+    s.omega = vs[1].cast<double>();
+    const Request r = parse_request(goal, 0.0);
+    const auto e = planner_.evaluate(s, v, omega, r.kind == Request::GOAL ? &r : nullptr);
+    py::dict d;
+    d["admissible"] = e.admissible;
+    d["contact_arc"] = e.contact_arc;
+    d["stop_arc"] = e.stop_arc;
+    d["min_clearance"] = e.min_clearance;
+    d["time_to_contact"] = e.time_to_contact;
+    d["min_goal_dist"] = e.min_goal_dist;
+    d["recovering"] = e.recovering;
+    d["clearance_gain"] = e.clearance_gain;
+    d["end"] = py::make_tuple(e.end_x, e.end_y, e.end_yaw);
+    d["horizon_pose"] = py::make_tuple(e.horizon_x, e.horizon_y);
+    d["horizon_gain"] = e.horizon_gain;
+    return d;
+  }
+
   py::list rollouts() const {
     py::list out;
     for (const auto& r : planner_.rollouts()) {
@@ -176,6 +204,9 @@ PYBIND11_MODULE(planner_core, m) {
            "(v, omega, status dict). request: None, ('velocity', v, omega), ('goal', x, y[, yaw]) or a dict. "
            "Stamps default to `now`; obstacles=None means no obstacle data (emergency stop). "
            "keep_obstacles=True reuses the obstacles set earlier (set_obstacles) and ignores `obstacles`.")
+      .def("evaluate", &PyPlanner::evaluate, py::arg("pose"), py::arg("velocity"), py::arg("v"), py::arg("omega"),
+           py::arg("goal") = py::none(),
+           "debugging: evaluate one command against the last plan()'s grid and navigation function (dict)")
       .def("set_obstacles", &PyPlanner::set_obstacles, py::arg("obstacles"), py::arg("stamp"))
       .def_property_readonly("interventions", [](const PyPlanner& p) { return p.planner_.interventions(); })
       .def_property_readonly("dropped_points", [](const PyPlanner& p) { return p.planner_.dropped_points(); })

@@ -151,6 +151,24 @@ TEST(Admissibility, BrakingFeasibility) {
   EXPECT_TRUE(e.admissible);
 }
 
+// A very slow rollout is extended past the horizon to its stopping point (safety check), but what the
+// score sees stays within the horizon: time to contact at most the horizon, progress only as far as the
+// robot gets in `horizon` s. Otherwise creeping at 2 mm/s toward a wall outscores every real command.
+TEST(Admissibility, SlowRolloutsScoredWithinTheHorizon) {
+  Planner pl;
+  const double R = pl.params().inflated_radius();
+  pl.set_obstacles(wall_x(R + 0.05, -2, 2), 0.0);
+  pl.prepare_grid(0, 0);
+  Request goal = Request::goal(3.0, 0.0, 0.0);
+  RobotState s = state(0, 0, 0, 0.002, 0, 0);
+  auto e = pl.evaluate(s, 0.002, 0.0, &goal);
+  EXPECT_TRUE(e.admissible);
+  EXPECT_LE(e.time_to_contact, pl.params().horizon + 1e-9);
+  EXPECT_NEAR(e.horizon_x, 0.002 * pl.params().horizon, 1e-4);
+  EXPECT_NEAR(e.min_goal_dist, 3.0 - 0.002 * pl.params().horizon, 1e-3);
+  EXPECT_GT(e.end_x, e.horizon_x);  // the safety check did look further
+}
+
 TEST(Admissibility, BrakingArcCurvaturePreserved) {
   Planner pl;
   EXPECT_NEAR(pl.braking_arc(1.0, 0.0), 0.25, 1e-12);

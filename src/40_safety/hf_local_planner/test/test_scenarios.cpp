@@ -142,9 +142,10 @@ TEST(Recovery, CommandedIntoWallStaysStopped) {
   EXPECT_TRUE(r.stopped) << "moving at " << r.final_v;
 }
 
-// The old rule (recovery_eps = 0: never closer than now) stalls here (x stays ~0.005 m): shows the
-// test above measures the fix.
-TEST(Recovery, WithoutEpsTheRobotStalls) {
+// Without the eps dip the robot still leaves the wall: it backs off first (the end-of-rollout rule allows
+// moving away). Before the scores were limited to the horizon, this stalled at x ~ 0.005 m, because a
+// creeping rollout (extended far past the horizon to its stopping point) outscored every real motion.
+TEST(Recovery, WithoutEpsTheRobotStillLeaves) {
   sim::Scenario s = wall_start("recovery_no_eps");
   s.kind = Request::GOAL;
   s.goal_x = 5.0;
@@ -152,5 +153,6 @@ TEST(Recovery, WithoutEpsTheRobotStalls) {
   p.recovery_eps = 0.0;
   const sim::Result r = sim::run(s, p);
   EXPECT_EQ(r.collisions, 0);
-  EXPECT_LT(r.final_x, 0.5) << "the old rule no longer stalls here: this test no longer shows the fix";
+  EXPECT_GE(r.min_clearance, 0.1 - 1e-3);
+  EXPECT_GT(r.final_x, 3.0) << "stalled next to the wall: ended at " << r.final_x << "," << r.final_y;
 }

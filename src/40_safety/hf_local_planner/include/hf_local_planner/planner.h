@@ -118,6 +118,8 @@ class Planner {
     double end_x = 0, end_y = 0, end_yaw = 0, min_goal_dist = 0;
     bool recovering = false;     // started inside the margin (recovery rule applied)
     double clearance_gain = 0;   // m, recovering: exact clearance at the rollout's end minus now
+    double horizon_x = 0, horizon_y = 0;  // pose after `horizon` s (scoring; the rollout may run longer)
+    double horizon_gain = 0;     // m, recovering: clearance at the horizon pose minus now (scoring)
   };
   // Evaluate command (v, omega) from state s against the current grid (call prepare_grid first).
   Evaluation evaluate(const RobotState& s, double v, double omega, const Request* goal,
