@@ -74,7 +74,9 @@ def test_no_switch_to_rgbd_when_target_outside_its_fov():
 
 
 def test_rgbd_lost_holds_goal_then_searches_toward_last_side_then_gives_up():
-    c = FollowingController({'min_dwell_time': 0.0, 'give_up_time': 10.0, 'initial_camera': 'rgbd'})
+    # the paper's search (rotation only)
+    c = FollowingController({'min_dwell_time': 0.0, 'give_up_time': 10.0, 'initial_camera': 'rgbd',
+                             'search_goto_last_seen': False})
     d = c.update(0.0, tgt(0.0, camera='rgbd', pos=(3.0, 0.5, 0)), None, (0, 0, 0))
     assert d.mode == T.F_GOAL
     goal = d.local_goal
@@ -88,6 +90,59 @@ def test_rgbd_lost_holds_goal_then_searches_toward_last_side_then_gives_up():
     assert d.active_camera == 'fisheye'          # the wide camera searches
     d = c.update(11.0, tgt(11.0, state=T.SEARCHING, camera='fisheye', box=None, side=T.SIDE_LEFT), None, (0.5, 0, 0))
     assert d.mode == T.F_GAVE_UP and d.cmd_request == (0.0, 0.0)
+
+
+def test_lost_in_front_drives_to_where_it_was_last_seen_then_rotates():
+    # the target walks away at 1 m/s straight ahead, then vanishes (behind an obstacle) in front of the robot
+    c = FollowingController({'min_dwell_time': 0.0, 'initial_camera': 'rgbd', 'goal_lead_time': 0.0,
+                             'search_extrapolation': 1.0})
+    for i in range(11):
+        t = 0.1 * i
+        d = c.update(t, tgt(t, camera='rgbd', pos=(3.0 + t, 0.0, 0.0)), None, (0.0, 0.0, 0.0))
+        assert d.mode == T.F_GOAL
+    d = c.update(1.5, tgt(1.5, state=T.REIDENTIFYING, camera='rgbd', box=None), None, (0.0, 0.0, 0.0))
+    assert d.mode == T.F_HOLD_GOAL                       # the paper's 2 s hold first
+    d = c.update(3.5, tgt(3.5, state=T.SEARCHING, camera='rgbd', box=None), None, (0.5, 0.0, 0.0))
+    assert d.mode == T.F_SEARCH and d.cmd_request is None
+    gx, gy, gyaw = d.local_goal                          # last seen at x = 4.0, moving +x: 1 s extrapolated
+    assert gx == pytest.approx(5.0, abs=0.15) and gy == pytest.approx(0.0, abs=0.05)
+    assert gyaw == pytest.approx(0.0, abs=0.1)
+    assert 'last seen' in d.reason
+    # reached: rotate again (no forward speed)
+    d = c.update(5.0, tgt(5.0, state=T.SEARCHING, camera='fisheye', box=None), None, (4.8, 0.0, 0.0))
+    assert d.mode == T.F_SEARCH and d.local_goal is None and d.cmd_request[0] == 0.0 and d.cmd_request[1] != 0
+    # tracked again: following resumes and the search starts afresh next time
+    d = c.update(5.5, tgt(5.5, camera='fisheye'), (0.4, 0.1, 5.5), (4.8, 0.0, 0.0))
+    assert d.mode == T.F_SERVO
+
+
+def test_lost_to_the_side_rotates_first_then_drives_to_last_seen():
+    c = FollowingController({'lost_grace_time': 0.0, 'search_rotate_time': 4.0})
+    # target near the right edge of the fisheye image (bearing ~ -70 deg), ground point known
+    box = (600, 150, 30, 200)
+    c.update(0.0, tgt(0.0, box=box), (0.2, -0.6, 0.0), (0, 0, 0))
+    d = c.update(0.1, tgt(0.1, state=T.REIDENTIFYING, box=None), None, (0, 0, 0))
+    assert d.mode == T.F_SEARCH and d.cmd_request[0] == 0.0 and d.cmd_request[1] < 0
+    d = c.update(3.9, tgt(3.9, state=T.SEARCHING, box=None), None, (0, 0, 0))
+    assert d.local_goal is None and d.cmd_request[1] < 0  # still rotating toward the last side
+    d = c.update(4.2, tgt(4.2, state=T.SEARCHING, box=None), None, (0, 0, 0))
+    assert d.mode == T.F_SEARCH and d.local_goal is not None and d.local_goal[1] < 0  # to the right
+    # the ablation without path planning (servo only) never hands out a search goal
+    c = FollowingController({'lost_grace_time': 0.0, 'search_rotate_time': 0.0, 'action_mode': 'servo_only'})
+    c.update(0.0, tgt(0.0, box=box), (0.2, -0.6, 0.0), (0, 0, 0))
+    d = c.update(2.0, tgt(2.0, state=T.SEARCHING, box=None), None, (0, 0, 0))
+    assert d.local_goal is None and d.cmd_request[0] == 0.0
+
+
+def test_servo_feedforward_adds_the_target_speed_away_from_the_robot():
+    for k, expect_more in ((0.0, False), (1.0, True)):
+        c = FollowingController({'servo_feedforward': k})
+        v = None
+        for i in range(10):   # the target box stays put while the robot drives at 1 m/s: target walks away
+            t = 0.05 * i
+            d = c.update(t, tgt(t, box=(300, 100, 60, 300)), (0.3, 0.0, t), (1.0 * t, 0.0, 0.0))
+            v = d.cmd_request[0]
+        assert (v > 0.3 + 0.5) == expect_more, (k, v)
 
 
 def test_fisheye_lost_searches_immediately_after_grace_to_the_right():

@@ -45,8 +45,15 @@ SCHEMA = {
     'follow_distance': Param(1.2, float, 'm: local goal placed this far short of the target', positive),
     'goal_lead_time': Param(0.8, float, 's: the local goal leads the target by its estimated velocity times '
                             'this (0 = the paper: at the target position, follow_distance short)', non_negative),
-    'velocity_filter': Param(0.3, float, 'EMA weight of a new target velocity sample (goal lead)',
-                             lambda x: 0 < x <= 1),
+    'velocity_filter': Param(0.3, float, 'EMA weight of a new target velocity sample (goal lead, servo '
+                             'feed-forward)', lambda x: 0 < x <= 1),
+    'servo_feedforward': Param(0.0, float, 'servo mode: add this fraction of the target\'s speed away from the '
+                               'robot (its odom velocity from the motion tracker, projected on the robot heading) to '
+                               'the servo\'s forward speed, so a walking target is followed near the desired '
+                               'distance instead of a proportional lag behind it (0 = the pure servo law)',
+                               non_negative),
+    'servo_feedforward_max_v': Param(1.5, float, 'm/s cap on the servo forward speed with the feed-forward',
+                                     positive),
     'hold_goal_mode': Param('target', str, "what the held goal is when the target is lost on rgbd: 'target' = "
                             "the target's last known position (paper), extrapolated by its velocity for up to "
                             "hold_extrapolation s and hold_goal_distance short of it; 'last' = the last goal",
@@ -64,6 +71,21 @@ SCHEMA = {
     'lost_switch_immediately': Param(False, bool, 'target lost on rgbd: switch to search_camera at once (the goal '
                                      'is still held for hold_goal_time); False: only after the hold'),
     'give_up_time': Param(20.0, float, 's of searching after which the robot stops (GAVE_UP)', positive),
+    'search_goto_last_seen': Param(True, bool, 'search beyond the paper: drive (through the local planner, '
+                                   'around obstacles) to where the target was last seen when rotating cannot '
+                                   'find it - after search_rotate_time of rotation, or at once when it was '
+                                   'lost in front of the robot (occluded, not out of view); False = paper'),
+    'search_rotate_time': Param(4.0, float, 's of rotation before driving to the last-seen position (half a '
+                                'turn at 0.8 rad/s: with the 180 deg fisheye the robot has looked all around)',
+                                non_negative),
+    'search_goto_time': Param(8.0, float, 's at most driving to the last-seen position before rotating again',
+                              positive),
+    'search_occluded_bearing_deg': Param(45.0, float, 'target lost within this bearing of the heading: it went '
+                                         'behind something, drive to where it was last seen first',
+                                         non_negative),
+    'search_goal_tolerance': Param(0.5, float, 'm: last-seen position reached, rotate again', positive),
+    'search_extrapolation': Param(1.5, float, 's of target-velocity extrapolation of the last-seen position',
+                                  non_negative),
     'target_timeout': Param(0.5, float, 's after which tracking/target is stale: stop', positive),
     'servo_timeout': Param(0.3, float, 's after which visual_servo/cmd_request is stale: stop', positive),
     'fisheye_focal_px': Param(262.0, float, 'fisheye equidistant focal (robot.yaml), for bearings and the '
@@ -142,6 +164,8 @@ class FollowingController:
         self._lost_camera = None             # active camera when the target was lost
         self._tgt_odom = None                # (t, x, y) of the target in odom, for its velocity
         self._tgt_vel = (0.0, 0.0)
+        self._last_bearing = None            # rad, base_link bearing of the target when last tracked
+        self._search = None                  # ('rotate' | 'goto', since, goal) while searching
 
     @property
     def action_mode(self):
@@ -177,27 +201,46 @@ class FollowingController:
             return -u / self.cfg['fisheye_focal_px']
         return None
 
+    def _update_target_velocity(self, now, xy, odom_pose):
+        """Target position in odom from (x, y) in base_link; updates the filtered target velocity (odom)."""
+        ox, oy, oyaw = odom_pose
+        c, s = math.cos(oyaw), math.sin(oyaw)
+        tx_o, ty_o = ox + c * xy[0] - s * xy[1], oy + s * xy[0] + c * xy[1]
+        if now is None:
+            return tx_o, ty_o
+        if self._tgt_odom is not None and 0.02 < now - self._tgt_odom[0] < 0.5:
+            dt = now - self._tgt_odom[0]
+            a = self.cfg['velocity_filter']
+            vx, vy = (tx_o - self._tgt_odom[1]) / dt, (ty_o - self._tgt_odom[2]) / dt
+            self._tgt_vel = ((1 - a) * self._tgt_vel[0] + a * vx, (1 - a) * self._tgt_vel[1] + a * vy)
+        elif self._tgt_odom is None or now - self._tgt_odom[0] >= 0.5:
+            self._tgt_vel = (0.0, 0.0)
+        if self._tgt_odom is None or now - self._tgt_odom[0] > 0.02:
+            self._tgt_odom = (now, tx_o, ty_o)
+        if math.hypot(*self._tgt_vel) > 2.5:  # not a walking person: noise
+            self._tgt_vel = (0.0, 0.0)
+        return tx_o, ty_o
+
+    def _servo_feedforward(self, xy, odom_pose):
+        """Forward speed to add to the servo's: the target's speed away from the robot, along the heading."""
+        k = self.cfg['servo_feedforward']
+        if k <= 0 or xy is None or odom_pose is None or not _finite(*odom_pose):
+            return 0.0
+        d = math.hypot(xy[0], xy[1])
+        if d < 1e-6:
+            return 0.0
+        c, s = math.cos(odom_pose[2]), math.sin(odom_pose[2])
+        ux, uy = (c * xy[0] - s * xy[1]) / d, (s * xy[0] + c * xy[1]) / d   # robot -> target, odom
+        radial = self._tgt_vel[0] * ux + self._tgt_vel[1] * uy
+        return k * max(0.0, radial) * max(0.0, xy[0] / d)
+
     def _goal_from(self, xy, odom_pose, now=None):
         """Local goal in odom, follow_distance short of the target on the robot-target line (optionally
         led by the target's velocity, goal_lead_time)."""
         ox, oy, oyaw = odom_pose
-        c, s = math.cos(oyaw), math.sin(oyaw)
-        tx_o, ty_o = ox + c * xy[0] - s * xy[1], oy + s * xy[0] + c * xy[1]
+        tx_o, ty_o = self._update_target_velocity(now, xy, odom_pose)
         lead = self.cfg['goal_lead_time']
-        if now is not None:
-            if self._tgt_odom is not None and 0.02 < now - self._tgt_odom[0] < 0.5:
-                dt = now - self._tgt_odom[0]
-                a = self.cfg['velocity_filter']
-                vx, vy = (tx_o - self._tgt_odom[1]) / dt, (ty_o - self._tgt_odom[2]) / dt
-                self._tgt_vel = ((1 - a) * self._tgt_vel[0] + a * vx, (1 - a) * self._tgt_vel[1] + a * vy)
-            elif self._tgt_odom is None or now - self._tgt_odom[0] >= 0.5:
-                self._tgt_vel = (0.0, 0.0)
-            if self._tgt_odom is None or now - self._tgt_odom[0] > 0.02:
-                self._tgt_odom = (now, tx_o, ty_o)
         if lead > 0:
-            sp = math.hypot(*self._tgt_vel)
-            if sp > 2.5:  # not a walking person: noise
-                self._tgt_vel = (0.0, 0.0)
             tx_o += self._tgt_vel[0] * lead
             ty_o += self._tgt_vel[1] * lead
         dx, dy = tx_o - ox, ty_o - oy
@@ -228,6 +271,42 @@ class FollowingController:
             if near or edge:
                 return self._switch(now, 'fisheye')
         return False
+
+    def _last_seen_position(self, now):
+        """Where the target was last seen (odom), extrapolated by its velocity, or None."""
+        if self._tgt_odom is None:
+            return None
+        k = min(max(0.0, now - self._tgt_odom[0]), self.cfg['search_extrapolation'])
+        return self._tgt_odom[1] + self._tgt_vel[0] * k, self._tgt_odom[2] + self._tgt_vel[1] * k
+
+    def _search_goal(self, now, odom_pose):
+        """Search phases beyond the paper's rotation: rotate for search_rotate_time, then drive to the last-seen
+        position (at once when the target vanished in front of the robot), then rotate again. Returns the local
+        goal (odom) while driving, None while rotating."""
+        c = self.cfg
+        if not c['search_goto_last_seen'] or c['action_mode'] == 'servo_only' or odom_pose is None \
+                or not _finite(*odom_pose):
+            return None
+        if self._search is None:
+            occluded = self._last_bearing is not None and \
+                abs(self._last_bearing) <= math.radians(c['search_occluded_bearing_deg'])
+            self._search = ('rotate', now - (c['search_rotate_time'] if occluded else 0.0), None)
+        phase, since, goal = self._search
+        if phase == 'rotate' and now - since >= c['search_rotate_time']:
+            p = self._last_seen_position(now)
+            if p is None or math.hypot(p[0] - odom_pose[0], p[1] - odom_pose[1]) <= c['search_goal_tolerance']:
+                self._search = ('rotate', now, None)     # nothing to drive to: keep rotating
+                return None
+            yaw = math.atan2(self._tgt_vel[1], self._tgt_vel[0]) if math.hypot(*self._tgt_vel) > 0.2 else \
+                math.atan2(p[1] - odom_pose[1], p[0] - odom_pose[0])
+            self._search = phase, since, goal = ('goto', now, (p[0], p[1], yaw))
+        if phase == 'goto':
+            if now - since > c['search_goto_time'] or \
+                    math.hypot(goal[0] - odom_pose[0], goal[1] - odom_pose[1]) <= c['search_goal_tolerance']:
+                self._search = ('rotate', now, None)
+                return None
+            return goal
+        return None
 
     # ------------------------------------------------------------------ main
     def update(self, now: float, target: Optional[T.TargetInfo], servo_cmd=None,
@@ -280,6 +359,10 @@ class FollowingController:
             self._last_distance = math.hypot(*xy) if xy is not None else T.NAN
             self._last_seen_time = now
             self._lost_camera = None
+            self._search = None
+            self._last_bearing = bearing
+            if xy is not None and odom_pose is not None and _finite(*odom_pose):
+                self._update_target_velocity(now, xy, odom_pose)
             switched = self._camera_rules(now, target, xy, bearing)
             if switched:
                 # the tracker needs a frame of the new camera: keep the last command for this cycle
@@ -294,7 +377,12 @@ class FollowingController:
                 self._last_goal = None
                 if servo is None:
                     return stop(T.F_SERVO, 'visual_servo/cmd_request missing or stale')
-                self._last_cmd = (servo.v, servo.omega)
+                v = servo.v
+                if c['servo_feedforward'] > 0 and xy is not None and odom_pose is not None and _finite(*odom_pose):
+                    ff = self._servo_feedforward(xy, odom_pose)
+                    if ff > 0:
+                        v = min(v + ff, max(c['servo_feedforward_max_v'], v))
+                self._last_cmd = (v, servo.omega)
                 return Decision(T.F_SERVO, cam, self._last_cmd, None,
                                 'servo on %s' % cam, self._last_distance)
             if xy is None:
@@ -341,6 +429,11 @@ class FollowingController:
         if cam != c['search_camera'] and self._dwell_ok(now):
             switched = self._switch(now, c['search_camera'])
         self._last_goal = None
+        goal = self._search_goal(now, odom_pose)
+        if goal is not None:
+            return Decision(T.F_SEARCH, self.active_camera, None, goal,
+                            'target lost %.1f s: driving to where it was last seen' % lost_for,
+                            self._last_distance, camera_switched=switched)
         w = c['search_omega'] * (1.0 if side == T.SIDE_LEFT else -1.0 if side == T.SIDE_RIGHT else 1.0)
         self._last_cmd = (0.0, w)
         return Decision(T.F_SEARCH, self.active_camera, self._last_cmd, None,
