@@ -107,13 +107,17 @@ def camera_info_msg(cam, stamp):
 
 
 def sensor_mode_cloud(obs_points_map, T_map_lidar):
-    """Sensor mode: a light 2.5D stand-in for the Mid-360 (hits of the 2D scan at three heights)."""
+    """Sensor mode: a light stand-in for the Mid-360: the hits of the 2D scan, in the lidar's horizontal plane
+    (z = 0 in the lidar frame; 0.55 m above the floor).
+
+    Every point lies in the plane of the rays that hit it, so hf_obstacle_map's ray casting clears what it
+    marked: once a person has walked on, the next scans' rays pass through the voxels the person occupied.
+    (The earlier stand-in put the hits at 0.15, 0.5 and 0.9 m: a ray to a hit at 0.15 m only comes down to
+    that height near its end, so the low and high voxels a person left near the robot were never traversed
+    again and stayed occupied; the followed person left a wall of phantom obstacles along its path.)"""
     if not len(obs_points_map):
         return np.zeros((0, 4), np.float32)
-    pts = []
-    for z in (0.15, 0.5, 0.9):
-        pts.append(np.c_[obs_points_map, np.full(len(obs_points_map), z)])
-    P = np.concatenate(pts)
+    P = np.c_[obs_points_map, np.full(len(obs_points_map), T_map_lidar[2, 3])]
     inv_R = T_map_lidar[:3, :3].T
     local = (P - T_map_lidar[:3, 3]) @ inv_R.T
     return np.c_[local, np.full(len(local), 100.0)].astype(np.float32)
