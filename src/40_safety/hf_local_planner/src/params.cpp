@@ -155,6 +155,10 @@ const std::vector<Entry>& entries() {
                     "m, the path prefers this much room beyond the margin", pos, P));
     t.push_back(dbl("nav_near_cost", &PlannerParams::nav_near_cost,
                     "extra path cost factor at the margin, falling linearly to 0 at nav_buffer", nonneg, N));
+    t.push_back(dbl("goal_snap_radius", &PlannerParams::goal_snap_radius,
+                    "m, a goal closer to an obstacle than the inflated footprint (a person behind a desk, beside a "
+                    "wall) is reached at the free cells within this radius of it (0 = drive into the penalty zone)",
+                    nonneg, N));
     t.push_back(dbl("lookahead", &PlannerParams::lookahead,
                     "m, the goal controller steers toward the point this far along the planned path", pos, P));
     t.push_back(dbl("max_request", &PlannerParams::max_request,

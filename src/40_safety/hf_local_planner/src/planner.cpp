@@ -351,13 +351,26 @@ void Planner::build_navigation(double gx, double gy, double cx, double cy) {
     }
   // Seeds: the goal cell, or the border cells when the goal is outside (free ones preferred).
   std::vector<std::pair<int, double>> seeds;
+  nav_snapped_ = false;
   const int gix = static_cast<int>(std::floor((gx - nav_ox_) / nav_res_));
   const int giy = static_cast<int>(std::floor((gy - nav_oy_) / nav_res_));
   auto centre_dist = [&](int ix, int iy) {
     return std::hypot(gx - (nav_ox_ + (ix + 0.5) * nav_res_), gy - (nav_oy_ + (iy + 0.5) * nav_res_));
   };
   if (gix >= 0 && giy >= 0 && gix < n && giy < n) {
-    seeds.push_back({giy * n + gix, centre_dist(gix, giy)});
+    // A goal inside the inflated footprint (the target stands behind a desk or next to a wall): seed the
+    // free cells near it instead, so the path ends where the robot fits rather than at the least bad
+    // way through the penalty zone (which flips between alternatives as the scan changes).
+    if (nav_blocked_[giy * n + gix] && p_.goal_snap_radius > 0) {
+      const int r = static_cast<int>(std::ceil(p_.goal_snap_radius / nav_res_));
+      for (int iy = std::max(0, giy - r); iy <= std::min(n - 1, giy + r); ++iy)
+        for (int ix = std::max(0, gix - r); ix <= std::min(n - 1, gix + r); ++ix) {
+          const double dc = centre_dist(ix, iy);
+          if (dc <= p_.goal_snap_radius && !nav_blocked_[iy * n + ix]) seeds.push_back({iy * n + ix, dc});
+        }
+    }
+    nav_snapped_ = !seeds.empty();
+    if (seeds.empty()) seeds.push_back({giy * n + gix, centre_dist(gix, giy)});
   } else {
     for (int pass = 0; pass < 2 && seeds.empty(); ++pass)
       for (int i = 0; i < n; ++i)
@@ -583,8 +596,13 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
       double cx, cy;
       nav_carrot(s.x, s.y, p_.lookahead, &cx, &cy);
       const double remaining = nav_value(s.x, s.y);
-      if (std::hypot(cx - s.x, cy - s.y) > 0.5 * p_.nav_resolution)
+      if (std::hypot(cx - s.x, cy - s.y) > 0.5 * p_.nav_resolution) {
         goal_controller(s, cx, cy, std::min(remaining, std::hypot(r.x - s.x, r.y - s.y) + 2.0 * p_.lookahead), &vd, &wd);
+      } else if (nav_snapped_) {
+        // at the free cells next to a goal the robot cannot reach: stop there, facing the goal
+        vd = 0.0;
+        wd = clamp(p_.goal_k_omega * wrap_angle(std::atan2(r.y - s.y, r.x - s.x) - s.yaw), -L.max_omega, L.max_omega);
+      }
     }
   }
 

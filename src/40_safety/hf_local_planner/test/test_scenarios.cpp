@@ -156,3 +156,27 @@ TEST(Recovery, WithoutEpsTheRobotStillLeaves) {
   EXPECT_GE(r.min_clearance, 0.1 - 1e-3);
   EXPECT_GT(r.final_x, 3.0) << "stalled next to the wall: ended at " << r.final_x << "," << r.final_y;
 }
+
+// A goal inside the inflated footprint (a person standing 0.2 m from a wall): the robot drives to the free
+// cells beside it and stops there, outside the margin, instead of pushing into the penalty zone. Without
+// snapping (goal_snap_radius 0) it ends closer to the wall.
+TEST(GoalSnap, GoalBesideAWallIsReachedAtTheFreeCells) {
+  sim::Scenario s;
+  s.name = "goal_beside_wall";
+  s.walls = {{-2.0, 1.0, 8.0, 1.0}};
+  s.start_v = 0.0;
+  s.kind = Request::GOAL;
+  s.goal_x = 3.0;
+  s.goal_y = 0.8;
+  s.duration = 10.0;
+  PlannerParams p = sim::loop_params();
+  const sim::Result r = sim::run(s, p);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GE(r.min_clearance, p.safety_margin - 0.02);
+  EXPECT_NEAR(r.final_x, 3.0, 0.4) << r.final_x << "," << r.final_y;
+  EXPECT_TRUE(r.stopped) << "moving at " << r.final_v;
+  p.goal_snap_radius = 0.0;
+  const sim::Result r0 = sim::run(s, p);
+  EXPECT_EQ(r0.collisions, 0);
+  EXPECT_GT(r.min_clearance, r0.min_clearance + 0.05) << "snapping kept no more room than pushing into the zone";
+}

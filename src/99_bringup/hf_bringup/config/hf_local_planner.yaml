@@ -40,6 +40,7 @@ nav_extent: 4.0               # m
 nav_recenter: 1.0             # m
 nav_buffer: 0.3               # m
 nav_near_cost: 3.0
+goal_snap_radius: 1.0          # m, a goal inside the inflated footprint is reached at the free cells this close
 lookahead: 1.0                # m
 max_request: 100.0
 intervention_tol_v: 0.05      # m/s

@@ -70,6 +70,7 @@ struct PlannerParams {
   double nav_recenter = 1.0;         // m, re-centre the navigation grid after this much motion
   double nav_buffer = 0.3;           // m, beyond the margin: cells closer than this cost more
   double nav_near_cost = 3.0;        // extra cost factor at the margin (linear to 0 at nav_buffer)
+  double goal_snap_radius = 1.0;     // m, a goal inside the inflated footprint is reached at the free cells this close
   double lookahead = 1.0;            // m, carrot distance along the navigation function path
   double max_request = 100.0;        // |requested v|,|omega| above this (or non-finite) is rejected
   double intervention_tol_v = 0.05;      // m/s, output vs nominal difference counted as intervention

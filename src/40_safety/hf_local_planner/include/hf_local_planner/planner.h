@@ -162,6 +162,7 @@ class Planner {
   int nav_n_ = 0;
   double nav_res_ = 0.1, nav_ox_ = 0, nav_oy_ = 0;
   bool nav_active_ = false;
+  bool nav_snapped_ = false;  // the goal cell is blocked: seeded from the free cells near it
   double nav_gx_ = 0, nav_gy_ = 0;
   uint64_t nav_builds_ = 0;
   // distance grid anchor / cache
