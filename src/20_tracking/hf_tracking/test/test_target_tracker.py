@@ -347,3 +347,38 @@ def test_wrong_handover_is_dropped_by_the_reid_check(world):
         tracked += info.state == T.TRACKING
     assert info.state != T.TRACKING and tracked <= 4
     assert any('swap' in w for w in tt.pop_warnings())
+
+
+def test_provisional_handover_needs_the_acceptance_bar(world):
+    """The bearing hand-over takes a look-alike seen from behind (no face) whose torso scores just below the
+    threshold (excess -0.02: within the tolerance an established track gets). As a provisional association
+    it must reach the threshold (verify_min_excess 0): dropped. With the old tolerance it is kept."""
+    rng, tgt, _ = world
+
+    def run(config):
+        tt, t = _registered(world, config)
+        mean = S.unit(tt.bank.torso_mean)
+        orth = S.unit(rng.normal(size=mean.size) - mean * float(np.dot(rng.normal(size=mean.size), mean)))
+        orth = S.unit(orth - mean * float(np.dot(orth, mean)))
+        c = tt.cfg['thresholds']['sim_torso_v1'] - 0.02
+
+        def look_alike(u):
+            p = S.person(None, u, 150, 180, emb=False)
+            if tt.need_embeddings:
+                p.torso_embedding = S.unit(c * mean + math.sqrt(1 - c * c) * orth)
+                p.torso_model = 'sim_torso_v1'
+            return p
+        for k in range(5):
+            info, t = step(tt, t, [S.person(tgt, 250, 300, 0, rng=rng, emb=False)])
+        tt.set_active_camera('rgbd')
+        b = math.atan2(-(250 - 320), 262.0)
+        u = 320 - 457.0 * math.tan(b)
+        tracked = 0
+        for k in range(20):
+            info, t = step(tt, t, [look_alike(u)], camera='rgbd')
+            tracked += info.state == T.TRACKING
+        return info, tracked
+    info, tracked = run({})
+    assert info.state != T.TRACKING and tracked <= 4
+    info, tracked = run({'verify_min_excess': -0.05})
+    assert info.state == T.TRACKING and tracked >= 15

@@ -79,6 +79,10 @@ SCHEMA = {
     'swap_fail_checks': Param(2, int, 'consecutive failed checks that drop the target track', lambda x: x >= 1),
     'swap_margin': Param(0.05, float, 'a check fails when the score is this far below the threshold',
                          non_negative),
+    'verify_min_excess': Param(0.0, float, 'a provisional association (hand-over by bearing, re-attach after a gap, '
+                               'a jump, a crossing) is kept only if its score reaches the threshold plus this; '
+                               'periodic checks of an established track tolerate swap_margin below it',
+                               lambda x: -1.0 <= x <= 1.0),
     'swap_reject_time': Param(3.0, float, 's a track that failed the swap check is not re-accepted',
                               non_negative),
     'overlap_iou': Param(0.1, float, 'target box overlapping another this much: check appearance after',
@@ -667,7 +671,9 @@ class TargetTracker:
                   if j != i and q.track_id != T.NO_TRACK]
         rivals = [(x, j) for x, j in rivals if math.isfinite(x)]
         best_rival = max(rivals) if rivals else None
-        if s.excess >= -c['swap_margin'] and not (best_rival and best_rival[0] >= 0 and
+        # a provisional association must reach the acceptance bar; an established track only has to stay near it
+        floor = c['verify_min_excess'] if self.check_due else -c['swap_margin']
+        if s.excess >= floor and not (best_rival and best_rival[0] >= 0 and
                                                   best_rival[0] - s.excess >= c['reid_margin']):
             self.check_fails = 0
             self.check_due = False
