@@ -8,4 +8,5 @@ catkin_install_python(PROGRAMS ${NODE_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   add_rostest(test/tracking_node.test)
+  add_rostest(test/tracking_node_order.test)
 endif()

@@ -1,6 +1,7 @@
 """Thin ROS wrapper of `hf_tracking.target_tracker.TargetTracker` (tracking_node)."""
 import os
 import threading
+import time
 
 import actionlib
 import numpy as np
@@ -13,7 +14,7 @@ from std_msgs.msg import Bool, String
 
 from hf_common import convert
 from hf_common import types as T
-from hf_common.params import Param, ParamError, positive, validate
+from hf_common.params import Param, ParamError, non_negative, positive, validate
 from hf_tracking.bank import BankError
 from hf_tracking.target_tracker import TargetTracker
 
@@ -24,6 +25,10 @@ NODE_SCHEMA = {
     'base_frame': Param('base_link', str, 'frame of tracking/target positions'),
     'tf_timeout': Param(0.1, float, 's to wait for camera -> base_frame', positive),
     'subscribe_cameras': Param(['fisheye', 'rgbd'], list, 'subscribes perception/<camera>/persons for each'),
+    'sync_wait': Param(0.1, float, 'wall s an active-camera frame waits for the other cameras\' frames of the same '
+                       'stamp, so those go to the tracker first (as in the in-process evaluation); only while '
+                       'the cameras\' stamps coincide (simulator, synchronised cameras); 0 = arrival order',
+                       non_negative),
 }
 
 
@@ -48,7 +53,13 @@ class TrackingNode:
         except (ParamError, ValueError) as err:
             rospy.logfatal(str(err))
             raise rospy.ROSInitException(str(err))
+        # One lock around the core and everything published from it: rospy runs each subscription's callbacks
+        # in its own thread, so the two cameras' frames arrive concurrently and in either order. The condition
+        # lets an active-camera frame wait (sync_wait) for the other cameras' frames of its stamp.
         self.lock = threading.RLock()
+        self.cv = threading.Condition(self.lock)
+        self._done_stamp = {}           # camera -> stamp of its last frame given to the core
+        self._sync_timeouts = 0         # active frames that stopped waiting for another camera
         self.bank_file = os.path.expanduser(self.p['bank_file'])
         self.tf_buffer = tf2_ros.Buffer(rospy.Duration(10.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
@@ -104,7 +115,30 @@ class TrackingNode:
                 self.core.set_active_camera(msg.data)
             except ValueError as err:
                 rospy.logwarn('tracking: following/active_camera: %s', err)
-        self._publish_need()
+            self._publish_need()
+
+    def _others_pending(self, camera, stamp):
+        """Cameras synchronised with `camera` (their last frame had its last stamp) whose frame of `stamp`
+        has not reached the core yet."""
+        mine = self._done_stamp.get(camera)
+        if mine is None:
+            return []
+        return [c for c, s in self._done_stamp.items() if c != camera and s == mine and s < stamp]
+
+    def _wait_for_others(self, camera, stamp):
+        """Called with the lock held: the frames of one stamp go to the core inactive cameras first, the
+        active camera last (the evaluation's order), so its TargetInfo includes this step's other frames."""
+        if self.p['sync_wait'] <= 0 or camera != self.core.active:
+            return
+        deadline = time.monotonic() + self.p['sync_wait']
+        while self._others_pending(camera, stamp) and not rospy.is_shutdown():
+            left = deadline - time.monotonic()
+            if left <= 0:
+                self._sync_timeouts += 1
+                rospy.logdebug('tracking: %s frame %.3f stopped waiting for %s', camera, stamp,
+                               ', '.join(self._others_pending(camera, stamp)))
+                return
+            self.cv.wait(left)
 
     def on_persons(self, msg, camera):
         if msg.camera and msg.camera != camera:
@@ -113,21 +147,26 @@ class TrackingNode:
         frame = convert.frame_from_msg(msg)
         frame.camera = camera
         M = self.camera_to_base(msg.header.frame_id)
-        with self.lock:
+        stamp = float(frame.stamp)
+        with self.cv:
+            self._wait_for_others(camera, stamp)
             info = self.core.update(frame, M)
+            self._done_stamp[camera] = max(stamp, self._done_stamp.get(camera, -float('inf')))
+            self.cv.notify_all()
             tracks = self.core.tracks(camera)
             warnings = self.core.pop_warnings()
             active = self.core.active
-        for w in warnings:
-            rospy.logwarn('tracking: %s', w)
-        if tracks is not None and tracks.stamp == frame.stamp and camera in self.pub_tracks:
-            self.pub_tracks[camera].publish(convert.frame_to_msg(tracks, header=msg.header))
-        if camera == active:
-            out = convert.target_to_msg(info, self.p['base_frame'])
-            out.header.stamp = msg.header.stamp
-            self.pub_target.publish(out)
-            self._last_info = info
-        self._publish_need()
+            for w in warnings:
+                rospy.logwarn('tracking: %s', w)
+            # published under the lock: tracking/target goes out in the order the core produced it
+            if tracks is not None and tracks.stamp == frame.stamp and camera in self.pub_tracks:
+                self.pub_tracks[camera].publish(convert.frame_to_msg(tracks, header=msg.header))
+            if camera == active:
+                out = convert.target_to_msg(info, self.p['base_frame'])
+                out.header.stamp = msg.header.stamp
+                self.pub_target.publish(out)
+                self._last_info = info
+            self._publish_need()
         self._diagnostics()
 
     def _publish_need(self):
@@ -149,6 +188,7 @@ class TrackingNode:
         ds.message = '%s: %s' % (state, info.message if info else '')
         with self.lock:
             ds.values = [KeyValue('active_camera', self.core.active),
+                         KeyValue('sync_timeouts', str(self._sync_timeouts)),
                          KeyValue('bank', repr(self.core.bank)),
                          KeyValue('rejected', repr(self.core.rejected))]
         arr = DiagnosticArray(status=[ds])
