@@ -11,7 +11,7 @@ from hf_common import types as T
 from hf_following.controller import FollowingController
 from hf_following.evaluation import metrics as M
 from hf_following.evaluation.cli import table_markdown
-from hf_following.evaluation.runner import Components, TrialSpec, run_trial
+from hf_following.evaluation.runner import Components, TrialSpec, _reid_delay, run_trial
 
 
 def rows_rec(n=200, dt=0.05, dist=1.5, tracking=True, stack_on='target', behind_after=None):
@@ -200,3 +200,18 @@ def test_report_files(tmp_path):
     report.plot_paths(str(tmp_path / 'p.png'), r['trace'])
     report.plot_timeline(str(tmp_path / 't.png'), r['trace'])
     assert (tmp_path / 'p.png').stat().st_size > 1000 and (tmp_path / 't.png').stat().st_size > 1000
+
+
+def test_reid_latency_holds_embedding_frames_and_drops_the_camera_meanwhile():
+    fr = lambda t, emb: SimpleNamespace(stamp=t, embeddings_computed=emb)
+    busy = {}
+    out = _reid_delay({'fisheye': fr(0.0, False), 'rgbd': fr(0.0, True)}, busy, 0.0, 0.125)
+    assert list(out) == ['fisheye'] and 'rgbd' in busy          # the rgbd frame is in the re-id models
+    out = _reid_delay({'fisheye': fr(0.05, True), 'rgbd': fr(0.05, False)}, busy, 0.05, 0.125)
+    assert out == {}                                            # rgbd frame dropped, fisheye now busy
+    out = _reid_delay({'fisheye': fr(0.10, False), 'rgbd': fr(0.10, False)}, busy, 0.10, 0.125)
+    assert out == {}
+    out = _reid_delay({'fisheye': fr(0.15, False), 'rgbd': fr(0.15, False)}, busy, 0.15, 0.125)
+    assert out['rgbd'].stamp == 0.0 and 'fisheye' not in out    # released with its own (old) stamp
+    out = _reid_delay({'fisheye': fr(0.20, False), 'rgbd': fr(0.20, False)}, busy, 0.20, 0.125)
+    assert out['fisheye'].stamp == 0.05 and out['rgbd'].stamp == 0.20 and not busy

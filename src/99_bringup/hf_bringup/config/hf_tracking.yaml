@@ -4,6 +4,7 @@
 bank_file: ~/.ros/hf_tracking/bank.npz   # loaded at start when it exists; saved after each registration
 base_frame: base_link
 tf_timeout: 0.1
+sync_wait: 0.1                 # s (wall) an active-camera frame waits for the other camera's frame of the same stamp
 subscribe_cameras: [fisheye, rgbd]   # perception/<camera>/persons subscribed
 core:
   use_reid: true                 # ablation w/o re-id (paper baseline: nearest track after a loss)

@@ -75,8 +75,9 @@ SCHEMA = {
                                    'around obstacles) to where the target was last seen when rotating cannot '
                                    'find it - after search_rotate_time of rotation, or at once when it was '
                                    'lost in front of the robot (occluded, not out of view); False = paper'),
-    'search_rotate_time': Param(4.0, float, 's of rotation before driving to the last-seen position (half a '
-                                'turn at 0.8 rad/s: with the 180 deg fisheye the robot has looked all around)',
+    'search_rotate_time': Param(4.0, float, 's of rotation before driving to the last-seen position (about half '
+                                'a turn at 0.8 rad/s: with the fisheye\'s ~140 deg horizontal view the robot has '
+                                'looked all around)',
                                 non_negative),
     'search_goto_time': Param(8.0, float, 's at most driving to the last-seen position before rotating again',
                               positive),

@@ -20,6 +20,10 @@ from hf_following.evaluation import metrics as M
 from hf_following.evaluation.paper import VARIANT_SWITCHES
 
 CONTROL_DT = 0.05
+# s a frame with embeddings takes through the re-id models before the tracker sees it (the paper runs
+# re-id at 8 fps on its robot); the camera's frames in between are dropped (one perception thread).
+# Frames without embeddings (the motion tracker's path) take no modelled time. Override: 'reid_latency'.
+REID_LATENCY = 0.0
 SERVO_NODE_ONLY = ('base_frame', 'tf_timeout', 'max_target_age')                  # servo_node only
 PLANNER_NODE_ONLY = ('tf_timeout', 'max_marker_rollouts', 'diagnostics_period')   # local_planner_node only
 
@@ -209,6 +213,26 @@ def _target_path_clearance(sim, rec):
     return float(np.min(clearance(world, pts)))
 
 
+def _reid_delay(frames, in_reid, now, latency):
+    """Frames the tracker receives this step: a frame with embeddings is held for `latency` s (the re-id
+    models are busy with it) and the same camera's frames meanwhile are dropped."""
+    out = {}
+    for cam, fr in frames.items():
+        if fr is None:
+            continue
+        if cam in in_reid:
+            release, held = in_reid[cam]
+            if now + 1e-9 >= release:
+                out[cam] = held
+                del in_reid[cam]
+            continue
+        if _get(fr, 'embeddings_computed', default=False):
+            in_reid[cam] = (now + latency, fr)
+            continue
+        out[cam] = fr
+    return out
+
+
 def run_trial(spec: TrialSpec, components: Optional[Components] = None):
     t_wall = time.time()
     try:
@@ -234,6 +258,8 @@ def _run(spec, comp):
     interventions = 0
     steps = 0
     last_emb = -1e9
+    reid_latency = float(spec.overrides.get('reid_latency', REID_LATENCY))
+    in_reid = {}             # camera -> (time its frame leaves the re-id models, frame)
     obs = sim.step(0.0, 0.0)
     while True:
         steps += 1
@@ -259,6 +285,8 @@ def _run(spec, comp):
                 if due:
                     last_emb = now
                 frames = comp.perception(images, c2b, due)
+        if reid_latency > 0:
+            frames = _reid_delay(frames, in_reid, now, reid_latency)
         # every camera's frame goes to the tracker (the inactive camera keeps its tracks linked by bearing,
         # for the hand-over); the returned TargetInfo is always the active camera's
         for cam in sorted(frames, key=lambda c: c == active):
@@ -326,10 +354,15 @@ def _run(spec, comp):
                     _get(gt, 'min_obstacle_distance', 'obstacle_distance', default=math.nan), 0)
             state_counts[d.mode_name] = state_counts.get(d.mode_name, 0) + 1
             if spec.record_trace:
-                trace.append(dict(t=now, robot=rp, target=txy, interferers=ixy, mode=d.mode_name,
+                trace.append(dict(t=now, robot=rp, target=txy, interferers=ixy, estimate=sxy, mode=d.mode_name,
                                   camera=d.active_camera, state=T.STATE_NAMES[info.state] if info else 'none',
                                   face=info.face_similarity if info else math.nan,
-                                  torso=info.torso_similarity if info else math.nan, v=v_cmd, w=w_cmd))
+                                  torso=info.torso_similarity if info else math.nan, v=v_cmd, w=w_cmd,
+                                  planner=_get(status, 'reason', default=''),
+                                  request=request[1] if request[0] == 'velocity' else None,
+                                  nominal=tuple(_get(status, 'nominal', default=(math.nan, math.nan))),
+                                  clearance=_get(status, 'min_clearance', default=math.nan),
+                                  why=d.reason, tracker=info.message if info else ''))
         obs = sim.step(v_cmd, w_cmd)
     m = M.trial_metrics(rec)
     m['target_path_clearance'] = _target_path_clearance(sim, rec)
