@@ -21,9 +21,13 @@ from hf_following.evaluation.paper import VARIANT_SWITCHES
 
 CONTROL_DT = 0.05
 # s a frame with embeddings takes through the re-id models before the tracker sees it (the paper runs
-# re-id at 8 fps on its robot); the camera's frames in between are dropped (one perception thread).
-# Frames without embeddings (the motion tracker's path) take no modelled time. Override: 'reid_latency'.
-REID_LATENCY = 0.0
+# re-id at 8 fps on its robot). Modelled where the target decision waits for re-id: without the motion
+# model (w/o motion) every frame goes through re-id, so a frame with embeddings is held this long and the
+# camera's frames meanwhile are dropped (the paper's explanation of that variant's low speed). With the
+# motion model re-id runs beside the tracker at the camera rate and is not delayed here. Overrides:
+# 'reid_latency' (s), 'reid_latency_all' (true: delay every variant's embedding frames, one perception
+# thread; costs Ours many targets because each check stalls the motion path).
+REID_LATENCY = 0.125
 SERVO_NODE_ONLY = ('base_frame', 'tf_timeout', 'max_target_age')                  # servo_node only
 PLANNER_NODE_ONLY = ('tf_timeout', 'max_marker_rollouts', 'diagnostics_period')   # local_planner_node only
 
@@ -259,6 +263,9 @@ def _run(spec, comp):
     steps = 0
     last_emb = -1e9
     reid_latency = float(spec.overrides.get('reid_latency', REID_LATENCY))
+    sync_reid = not bool(getattr(tracker, 'cfg', {}).get('use_motion', True))
+    if not (sync_reid or spec.overrides.get('reid_latency_all', False)):
+        reid_latency = 0.0
     in_reid = {}             # camera -> (time its frame leaves the re-id models, frame)
     obs = sim.step(0.0, 0.0)
     while True:
