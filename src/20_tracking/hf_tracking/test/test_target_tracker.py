@@ -331,20 +331,28 @@ def test_face_veto_rejects_look_alike_with_another_face(world):
     assert s.excess > 0.1
 
 
-def test_wrong_handover_is_dropped_by_the_reid_check(world):
-    """On the switch only the interferer stands at the target's bearing in the new camera: the bearing
-    hand-over takes it provisionally, the re-id check (embeddings requested) drops it."""
-    rng, tgt, intf = world
-    tt, t = _registered(world)
+def _switch_to_rgbd_with(tt, t, rng, tgt, make_person, frames=20):
+    """Track the target on the fisheye at u = 250, switch to rgbd where only make_person(u) stands at the
+    target's bearing; returns the last TargetInfo and how many rgbd frames were TRACKING."""
     for k in range(5):
         info, t = step(tt, t, [S.person(tgt, 250, 300, 0, rng=rng, emb=False)])
     tt.set_active_camera('rgbd')
     b = math.atan2(-(250 - 320), 262.0)
     u = 320 - 457.0 * math.tan(b)
     tracked = 0
-    for k in range(20):
-        info, t = step(tt, t, [S.person(intf, u, 150, 0, rng=rng, emb=tt.need_embeddings)], camera='rgbd')
+    for k in range(frames):
+        info, t = step(tt, t, [make_person(u)], camera='rgbd')
         tracked += info.state == T.TRACKING
+    return info, tracked
+
+
+def test_wrong_handover_is_dropped_by_the_reid_check(world):
+    """On the switch only the interferer stands at the target's bearing in the new camera: the bearing
+    hand-over takes it provisionally, the re-id check (embeddings requested) drops it."""
+    rng, tgt, intf = world
+    tt, t = _registered(world)
+    info, tracked = _switch_to_rgbd_with(
+        tt, t, rng, tgt, lambda u: S.person(intf, u, 150, 0, rng=rng, emb=tt.need_embeddings))
     assert info.state != T.TRACKING and tracked <= 4
     assert any('swap' in w for w in tt.pop_warnings())
 
@@ -368,16 +376,7 @@ def test_provisional_handover_needs_the_acceptance_bar(world):
                 p.torso_embedding = S.unit(c * mean + math.sqrt(1 - c * c) * orth)
                 p.torso_model = 'sim_torso_v1'
             return p
-        for k in range(5):
-            info, t = step(tt, t, [S.person(tgt, 250, 300, 0, rng=rng, emb=False)])
-        tt.set_active_camera('rgbd')
-        b = math.atan2(-(250 - 320), 262.0)
-        u = 320 - 457.0 * math.tan(b)
-        tracked = 0
-        for k in range(20):
-            info, t = step(tt, t, [look_alike(u)], camera='rgbd')
-            tracked += info.state == T.TRACKING
-        return info, tracked
+        return _switch_to_rgbd_with(tt, t, rng, tgt, look_alike)
     info, tracked = run({})
     assert info.state != T.TRACKING and tracked <= 4
     info, tracked = run({'verify_min_excess': -0.05})
