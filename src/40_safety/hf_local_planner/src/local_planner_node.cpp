@@ -1,5 +1,6 @@
 // local_planner_node: thin ROS wrapper around hf_local_planner::Planner.
-// Subscribes following/cmd_request, following/local_goal, obstacles/points, odom; publishes cmd_vel
+// Subscribes following/cmd_request, following/local_goal, obstacles/points, lidar/points (the raw scan, see
+// lidar_obstacles), odom; publishes cmd_vel
 // (the only publisher of it), local_planner/status, local_planner/interventions,
 // local_planner/trajectories (only when subscribed) and diagnostics.
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -23,6 +24,7 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <unordered_set>
 
 #include "hf_local_planner/planner.h"
 
@@ -39,10 +41,23 @@ struct NodeParams {
   double tf_timeout = 0.0;          // s, waiting for a transform of a goal / cloud (0 = what tf has now)
   int max_marker_rollouts = 60;     // rollouts drawn on local_planner/trajectories
   double diagnostics_period = 1.0;  // s
+  // The latest raw lidar scan (lidar/points) is added to the obstacle map's points for the planner and its
+  // e-stop: the rolling OctoMap needs several hits before a cell that was seen free becomes occupied, so a
+  // person walking toward the robot was often missing from obstacles/points (and the map's body crop hides
+  // everything within 0.1 m of the footprint).
+  bool lidar_obstacles = true;
+  double lidar_min_z = 0.08;       // m in base_link: lower points are the floor
+  double lidar_max_z = 1.80;       // m in base_link: higher points are ceiling / overhead
+  double lidar_max_range = 4.0;    // m (xy from base_link): farther points are left to the map
+  double lidar_body_margin = 0.0;  // m: points closer than footprint_radius + this are the robot itself
+  double lidar_cell = 0.05;        // m: the scan is reduced to one point per cell of this grid (odom)
 };
 
-const std::vector<std::string> kNodeKeys = {"odom_frame", "base_frame", "tf_timeout", "max_marker_rollouts",
-                                            "diagnostics_period"};
+const std::vector<std::string> kNodeKeys = {
+    "odom_frame",  "base_frame",  "tf_timeout",      "max_marker_rollouts", "diagnostics_period", "lidar_obstacles",
+    "lidar_min_z", "lidar_max_z", "lidar_max_range", "lidar_body_margin",   "lidar_cell"};
+
+constexpr double kLidarTfSlack = 0.1;  // s: odom pose at most this far from a raw scan's stamp
 
 bool xml_to_value(XmlRpc::XmlRpcValue& v, ParamValue* out) {
   switch (v.getType()) {
@@ -124,8 +139,27 @@ void load_params(ros::NodeHandle& pnh, hf_local_planner::PlannerParams* pp, Node
         np->diagnostics_period = as_double(kv.second);
         if (!(np->diagnostics_period > 0 && std::isfinite(np->diagnostics_period)))
           throw ParamError("diagnostics_period must be > 0");
+      } else if (k == "lidar_obstacles") {
+        if (!std::holds_alternative<bool>(kv.second)) throw ParamError("lidar_obstacles must be a bool");
+        np->lidar_obstacles = std::get<bool>(kv.second);
+      } else if (k == "lidar_min_z" || k == "lidar_max_z") {
+        const double v = as_double(kv.second);
+        if (!std::isfinite(v) || std::fabs(v) > 10.0) throw ParamError(k + " must be finite, within +-10 m");
+        (k == "lidar_min_z" ? np->lidar_min_z : np->lidar_max_z) = v;
+      } else if (k == "lidar_max_range") {
+        np->lidar_max_range = as_double(kv.second);
+        if (!(np->lidar_max_range > 0 && np->lidar_max_range <= 50.0))
+          throw ParamError("lidar_max_range must be in (0, 50] m");
+      } else if (k == "lidar_body_margin") {
+        np->lidar_body_margin = as_double(kv.second);
+        if (!(np->lidar_body_margin >= 0 && np->lidar_body_margin <= 0.5))
+          throw ParamError("lidar_body_margin must be in [0, 0.5] m");
+      } else if (k == "lidar_cell") {
+        np->lidar_cell = as_double(kv.second);
+        if (!(np->lidar_cell >= 0.01 && np->lidar_cell <= 0.5)) throw ParamError("lidar_cell must be in [0.01, 0.5] m");
       }
     }
+    if (!(np->lidar_min_z < np->lidar_max_z)) throw ParamError("lidar_min_z must be below lidar_max_z");
   } catch (const ParamError& e) {
     throw ParamError(pnh.getNamespace() + ": " + e.what());
   }
@@ -152,14 +186,16 @@ class LocalPlannerNode {
     diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("diagnostics", 1);
     odom_sub_ = nh_.subscribe("odom", 5, &LocalPlannerNode::odom_cb, this, ros::TransportHints().tcpNoDelay());
     cloud_sub_ = nh_.subscribe("obstacles/points", 2, &LocalPlannerNode::cloud_cb, this);
+    if (np_.lidar_obstacles)
+      lidar_sub_ = nh_.subscribe("lidar/points", 1, &LocalPlannerNode::lidar_cb, this, ros::TransportHints().tcpNoDelay());
     cmd_sub_ = nh_.subscribe("following/cmd_request", 5, &LocalPlannerNode::cmd_cb, this);
     goal_sub_ = nh_.subscribe("following/local_goal", 5, &LocalPlannerNode::goal_cb, this);
     timer_ = nh_.createTimer(ros::Duration(pp.control_period), &LocalPlannerNode::cycle, this);
     diag_timer_ = nh_.createTimer(ros::Duration(np.diagnostics_period), &LocalPlannerNode::diagnostics, this);
     (void)pnh;
-    ROS_INFO("local_planner: mode=%s margin=%.2f m footprint=%.2f m period=%.3f s e-stop=%s",
+    ROS_INFO("local_planner: mode=%s margin=%.2f m footprint=%.2f m period=%.3f s e-stop=%s raw lidar=%s",
              hf_local_planner::mode_name(pp.mode).c_str(), pp.safety_margin, pp.footprint_radius, pp.control_period,
-             pp.emergency_stop ? "on" : "OFF");
+             pp.emergency_stop ? "on" : "OFF", np.lidar_obstacles ? "on" : "off");
   }
 
  private:
@@ -219,22 +255,109 @@ class LocalPlannerNode {
         return;
       }
     }
-    pts_.clear();
-    pts_.reserve(static_cast<size_t>(m->width) * m->height);
+    map_pts_.clear();
+    map_pts_.reserve(static_cast<size_t>(m->width) * m->height);
     sensor_msgs::PointCloud2ConstIterator<float> ix(*m, "x"), iy(*m, "y");
     sensor_msgs::PointCloud2ConstIterator<float> iz(*m, has_z(*m) ? "z" : "x");
     const bool z = has_z(*m);
     size_t bad = 0;
     for (; ix != ix.end(); ++ix, ++iy, ++iz) {
       const tf2::Vector3 p = T * tf2::Vector3(*ix, *iy, z ? *iz : 0.0f);
-      if (std::isfinite(p.x()) && std::isfinite(p.y())) pts_.push_back({p.x(), p.y()});
+      if (std::isfinite(p.x()) && std::isfinite(p.y())) map_pts_.push_back({p.x(), p.y()});
       else ++bad;
     }
-    planner_.set_obstacles(pts_, stamp);
     last_cloud_stamp_ = stamp;
-    if (pts_.empty()) ++empty_clouds_;
+    have_map_ = true;
+    if (map_pts_.empty()) ++empty_clouds_;
     dropped_ += bad;
     ++clouds_;
+    commit_obstacles(now);
+  }
+
+  // The raw scan: floor / ceiling / the robot itself / far points dropped, the rest in odom, one point per
+  // lidar_cell cell. Added to the map's points (commit_obstacles); it does not make stale map data fresh.
+  void lidar_cb(const sensor_msgs::PointCloud2::ConstPtr& m) {
+    const double now = ros::Time::now().toSec();
+    if (m->header.stamp.isZero() || m->header.frame_id.empty()) {
+      reject("lidar cloud without stamp or frame_id: ignored");
+      return;
+    }
+    const double stamp = m->header.stamp.toSec();
+    if (stamp < last_lidar_stamp_) {
+      reject("lidar cloud older than the previous one (out of order): ignored");
+      return;
+    }
+    if (now - stamp > planner_.params().obstacle_timeout) {
+      char buf[128];
+      std::snprintf(buf, sizeof(buf), "lidar cloud %.3f s old (obstacle_timeout %.3f s): ignored", now - stamp,
+                    planner_.params().obstacle_timeout);
+      reject(buf);
+      return;
+    }
+    bool has_x = false, has_y = false, has_zf = false;
+    for (const auto& f : m->fields) {
+      if (f.name == "x") has_x = f.datatype == sensor_msgs::PointField::FLOAT32;
+      if (f.name == "y") has_y = f.datatype == sensor_msgs::PointField::FLOAT32;
+      if (f.name == "z") has_zf = f.datatype == sensor_msgs::PointField::FLOAT32;
+    }
+    if (!has_x || !has_y || !has_zf) {
+      reject("lidar cloud without float32 x/y/z fields: ignored");
+      return;
+    }
+    if (static_cast<size_t>(m->row_step) * m->height != m->data.size() ||
+        static_cast<size_t>(m->point_step) * m->width > m->row_step) {
+      reject("malformed lidar cloud: ignored");
+      return;
+    }
+    tf2::Transform base_T_s, odom_T_base;
+    try {
+      tf2::fromMsg(tf_buffer_.lookupTransform(np_.base_frame, m->header.frame_id, m->header.stamp,
+                                              ros::Duration(np_.tf_timeout)).transform, base_T_s);
+      geometry_msgs::TransformStamped ob;
+      try {
+        ob = tf_buffer_.lookupTransform(np_.odom_frame, np_.base_frame, m->header.stamp, ros::Duration(np_.tf_timeout));
+      } catch (const tf2::ExtrapolationException&) {
+        // odometry not yet at the scan stamp (this loop never waits long for tf): the latest pose, if it is
+        // within kLidarTfSlack of the stamp (a pose slightly older than the scan puts the points closer to
+        // the robot's current position when it drives toward them)
+        ob = tf_buffer_.lookupTransform(np_.odom_frame, np_.base_frame, ros::Time(0));
+        if (std::fabs((ob.header.stamp - m->header.stamp).toSec()) > kLidarTfSlack) throw;
+      }
+      tf2::fromMsg(ob.transform, odom_T_base);
+    } catch (const tf2::TransformException& e) {
+      reject("lidar cloud in frame '" + m->header.frame_id + "' cannot be transformed: " + e.what());
+      return;
+    }
+    const double crop = planner_.params().footprint_radius + np_.lidar_body_margin;
+    const double inv = 1.0 / np_.lidar_cell;
+    lidar_pts_.clear();
+    lidar_cells_.clear();
+    sensor_msgs::PointCloud2ConstIterator<float> ix(*m, "x"), iy(*m, "y"), iz(*m, "z");
+    for (; ix != ix.end(); ++ix, ++iy, ++iz) {
+      if (!std::isfinite(*ix) || !std::isfinite(*iy) || !std::isfinite(*iz)) continue;
+      const tf2::Vector3 b = base_T_s * tf2::Vector3(*ix, *iy, *iz);
+      if (b.z() < np_.lidar_min_z || b.z() > np_.lidar_max_z) continue;
+      const double r = std::hypot(b.x(), b.y());
+      if (r < crop || r > np_.lidar_max_range) continue;
+      const tf2::Vector3 o = odom_T_base * b;
+      const int64_t cx = static_cast<int64_t>(std::floor(o.x() * inv)), cy = static_cast<int64_t>(std::floor(o.y() * inv));
+      if (!lidar_cells_.insert(cx * 2000003LL + cy).second) continue;
+      lidar_pts_.push_back({(cx + 0.5) * np_.lidar_cell, (cy + 0.5) * np_.lidar_cell});
+    }
+    last_lidar_stamp_ = stamp;
+    ++lidar_clouds_;
+    commit_obstacles(now);
+  }
+
+  // The planner (and its e-stop) get the map's points plus the latest raw scan while that is fresh. The
+  // stamp is the map's: stale or missing map data stop the robot exactly as before.
+  void commit_obstacles(double now) {
+    if (!have_map_) return;
+    const bool lidar_fresh = np_.lidar_obstacles && now - last_lidar_stamp_ <= planner_.params().obstacle_timeout;
+    pts_.assign(map_pts_.begin(), map_pts_.end());
+    if (lidar_fresh) pts_.insert(pts_.end(), lidar_pts_.begin(), lidar_pts_.end());
+    planner_.set_obstacles(pts_, last_cloud_stamp_);
+    committed_lidar_points_ = lidar_fresh ? lidar_pts_.size() : 0;
   }
 
   static bool has_z(const sensor_msgs::PointCloud2& m) {
@@ -398,6 +521,8 @@ class LocalPlannerNode {
     kv("min_clearance_m", std::to_string(st.min_clearance));
     kv("obstacle_clouds", std::to_string(clouds_));
     kv("obstacle_points", std::to_string(planner_.obstacle_count()));
+    kv("lidar_clouds", std::to_string(lidar_clouds_));
+    kv("lidar_points (raw scan cells in use)", std::to_string(committed_lidar_points_));
     kv("empty_clouds (free space)", std::to_string(empty_clouds_));
     kv("dropped_non_finite_points", std::to_string(dropped_));
     kv("rejected_inputs", std::to_string(rejections_));
@@ -413,14 +538,17 @@ class LocalPlannerNode {
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
   ros::Publisher cmd_pub_, status_pub_, interventions_pub_, traj_pub_, diag_pub_;
-  ros::Subscriber odom_sub_, cloud_sub_, cmd_sub_, goal_sub_;
+  ros::Subscriber odom_sub_, cloud_sub_, lidar_sub_, cmd_sub_, goal_sub_;
   ros::Timer timer_, diag_timer_;
   hf_local_planner::RobotState state_;
   bool have_odom_ = false;
   hf_local_planner::Request request_;
   hf_local_planner::PlanOutput last_;
-  std::vector<hf_local_planner::Point2> pts_;
-  double last_cloud_stamp_ = -1e300;
+  std::vector<hf_local_planner::Point2> pts_, map_pts_, lidar_pts_;
+  std::unordered_set<int64_t> lidar_cells_;
+  bool have_map_ = false;
+  double last_cloud_stamp_ = -1e300, last_lidar_stamp_ = -1e300;
+  size_t lidar_clouds_ = 0, committed_lidar_points_ = 0;
   size_t empty_clouds_ = 0;
   size_t dropped_ = 0, clouds_ = 0, rejections_ = 0, reported_rejections_ = 0, cycles_ = 0, estops_ = 0;
   std::string last_rejection_;

@@ -4,7 +4,8 @@
 The test node integrates cmd_vel (under the robot's acceleration limits), publishes odom, generated
 obstacle clouds and the request (following/cmd_request or following/local_goal), and checks the
 planner's output: it stops before a wall, passes a doorway toward a goal, stops on stale obstacle
-data, rejects NaN requests and goals in unknown frames.
+data, rejects NaN requests and goals in unknown frames, and (without the map) stops before a wall that
+only the raw lidar scan shows (lidar/points beside an empty obstacles/points: the node's lidar_obstacles).
 
 ~with_map:=true runs it through hf_obstacle_map instead: the node then publishes lidar scans in
 livox_frame plus the odom -> base_link -> livox_frame tfs, and the map node produces obstacles/points.
@@ -58,6 +59,7 @@ class Loop(object):
         self.walls = []
         self.request = None          # ('velocity', v, w) | ('goal', x, y, frame) | ('nan',)
         self.publish_clouds = True
+        self.walls_in_map = True     # False: the walls only in a raw lidar/points scan, obstacles/points empty
         self.reset()
         self.cmd = (0.0, 0.0)
         self.cmds = []
@@ -70,15 +72,16 @@ class Loop(object):
         rospy.Subscriber('cmd_vel', Twist, self._on_cmd, queue_size=5)
         rospy.Subscriber('local_planner/status', PlannerStatus, self._on_status, queue_size=20)
         rospy.Subscriber('local_planner/interventions', UInt32, self._on_interventions, queue_size=5)
-        self.tfb = tf2_ros.TransformBroadcaster() if with_map else None
-        if with_map:
-            self.static = tf2_ros.StaticTransformBroadcaster()
-            t = TransformStamped()
-            t.header.stamp = rospy.Time.now()
-            t.header.frame_id, t.child_frame_id = 'base_link', 'livox_frame'
-            t.transform.translation.z = LIDAR_Z
-            t.transform.rotation.w = 1.0
-            self.static.sendTransform(t)
+        self.pub_raw = None if with_map else rospy.Publisher('lidar/points', PointCloud2, queue_size=2)
+        self.tfb = tf2_ros.TransformBroadcaster()
+        # tf odom -> base_link -> livox_frame (the map, and the planner's raw scan, need it)
+        self.static = tf2_ros.StaticTransformBroadcaster()
+        t = TransformStamped()
+        t.header.stamp = rospy.Time.now()
+        t.header.frame_id, t.child_frame_id = 'base_link', 'livox_frame'
+        t.transform.translation.z = LIDAR_Z
+        t.transform.rotation.w = 1.0
+        self.static.sendTransform(t)
         self.last = rospy.Time.now()
         rospy.Timer(rospy.Duration(0.02), self._step)
         rospy.Timer(rospy.Duration(0.1), self._cloud)
@@ -95,6 +98,7 @@ class Loop(object):
                 request = (request[0], request[1], request[2] + oy, request[3])
             self.request = request
             self.publish_clouds = True
+            self.walls_in_map = True
             self.min_clear = float('inf')
             self.collided = False
             self.cmds = []
@@ -146,21 +150,32 @@ class Loop(object):
         o.pose.pose.orientation.z, o.pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
         o.twist.twist.linear.x, o.twist.twist.angular.z = v, w
         self.pub_odom.publish(o)
-        if self.tfb is not None:
-            t = TransformStamped()
-            t.header.stamp = now
-            t.header.frame_id, t.child_frame_id = 'odom', 'base_link'
-            t.transform.translation.x, t.transform.translation.y = x, y
-            t.transform.rotation.z, t.transform.rotation.w = math.sin(yaw / 2), math.cos(yaw / 2)
-            self.tfb.sendTransform(t)
+        t = TransformStamped()
+        t.header.stamp = now
+        t.header.frame_id, t.child_frame_id = 'odom', 'base_link'
+        t.transform.translation.x, t.transform.translation.y = x, y
+        t.transform.rotation.z, t.transform.rotation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        self.tfb.sendTransform(t)
 
     def _cloud(self, ev):
         with self.lock:
             if not self.publish_clouds:
                 return
             walls = list(self.walls)
+            in_map = self.walls_in_map
             x, y, yaw = self.x, self.y, self.yaw
         now = rospy.Time.now()
+        if not self.with_map and not in_map:
+            # the walls in the raw scan only (+ floor and ceiling hits and a point inside the footprint, which
+            # the planner must ignore); the "map" reports free space
+            raw = [(0.1, 0.0, 0.3 - LIDAR_Z), (1.0, 0.0, -LIDAR_Z), (1.0, 0.3, 2.2 - LIDAR_Z)]
+            for (x0, y0, x1, y1) in walls:
+                n = max(1, int(math.ceil(math.hypot(x1 - x0, y1 - y0) / 0.05)))
+                for i in range(n + 1):
+                    dx, dy = x0 + (x1 - x0) * i / n - x, y0 + (y1 - y0) * i / n - y
+                    raw.append((math.cos(yaw) * dx + math.sin(yaw) * dy, -math.sin(yaw) * dx + math.cos(yaw) * dy, 0.0))
+            self.pub_raw.publish(point_cloud2.create_cloud_xyz32(Header(frame_id='livox_frame', stamp=now), raw))
+            walls = []
         pts = []
         for (x0, y0, x1, y1) in walls:
             n = max(1, int(math.ceil(math.hypot(x1 - x0, y1 - y0) / 0.05)))
@@ -301,6 +316,20 @@ class TestPlannerNode(unittest.TestCase):
         self.run_for(5.0)
         self.assertLess(math.hypot(self.loop.x - 1.5, self.loop.y - oy), 0.25,
                         'did not reach the goal: %.2f, %.2f' % (self.loop.x, self.loop.y))
+
+    def test_f_raw_scan_obstacle_stops(self):
+        if self.with_map:
+            self.skipTest('with the map the raw scan feeds both; covered by test_a')
+        self.loop.reset(walls=[wall(2.5, -3.0, 3.0)], request=('velocity', 0.8, 0.0), oy=36.0)
+        with self.loop.lock:
+            self.loop.walls_in_map = False
+        self.run_for(6.0)
+        L = self.loop
+        self.assertFalse(L.collided, 'collision with a wall seen only by the raw scan')
+        self.assertGreater(L.x, 1.0, 'the robot did not move (x=%.2f): floor / ceiling / own-body points taken '
+                           'as obstacles?' % L.x)
+        self.assertGreaterEqual(L.min_clear, MARGIN - self.tolerance(), 'clearance %.3f below the margin' % L.min_clear)
+        self.assertLess(abs(L.v), 0.05, 'still moving at %.2f m/s' % L.v)
 
 
 if __name__ == '__main__':

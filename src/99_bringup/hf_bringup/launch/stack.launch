@@ -51,5 +51,6 @@
     <arg name="mode" value="$(arg planner_mode)"/>
     <arg name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
     <arg name="odom_topic" value="$(arg odom_topic)"/>
+    <arg name="lidar_topic" value="$(arg lidar_topic)"/>
   </include>
 </launch>

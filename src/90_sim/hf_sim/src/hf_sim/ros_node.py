@@ -226,9 +226,13 @@ class SimNode:
 
     def publish(self, obs):
         t = stamp_of(obs.t)
-        self.clock_pub.publish(Clock(clock=t))
         gt = obs.truth
-        for k, (ts, x, y, yaw, v, w) in enumerate(obs.odom_samples):
+        # The planner's inputs of this step (odom + tf, and in sensor mode the lidar scan) go out BEFORE /clock:
+        # the local planner's 20 Hz cycle fires on /clock, and with the scan published after it, the cycle at a
+        # scan's time planned with the previous scan (0.1 s older; measured on closed_loop.test seed 1: the
+        # cycle at t = 47.0 s used the 46.9 s scan). The in-process evaluation plans each step with that step's
+        # scan.
+        for ts, x, y, yaw, v, w in obs.odom_samples:
             st = stamp_of(ts)
             od = Odometry()
             od.header = Header(stamp=st, frame_id='odom')
@@ -242,6 +246,20 @@ class SimNode:
             tfm.transform.translation = Vector3(x, y, 0.0)
             tfm.transform.rotation = _quat(yaw)
             self.tf.sendTransform(tfm)
+        if self.p['mode'] == 'sensor' and obs.obstacle_points_new:
+            self.asked['obstacles'] = t.to_sec()
+            T_map_lidar = self.sim.T_map_base() @ self.sim.T_base_lidar
+            # obstacle_points are in odom; with slip the map differs, but the stand-in cloud is built in map
+            T_om = self.sim.T_odom_base() @ np.linalg.inv(self.sim.T_map_base())
+            pm = (obs.obstacle_points - T_om[:2, 3]) @ T_om[:2, :2]
+            self.lidar_pub.publish(cloud_msg(sensor_mode_cloud(pm, T_map_lidar),
+                                             self.sim.robot_cfg['sensors']['lidar']['frame'], t))
+        if self.p['mode'] != 'sensor' and obs.lidar_points is not None:
+            self.lidar_pub.publish(cloud_msg(obs.lidar_points, self.sim.robot_cfg['sensors']['lidar']['frame'], t))
+            self.asked['obstacles'] = t.to_sec()
+        self.clock_pub.publish(Clock(clock=t))
+        for k, (ts, x, y, yaw, v, w) in enumerate(obs.odom_samples):
+            st = stamp_of(ts)
             tx, ty, tyaw = obs.truth_samples[k]
             g = Odometry()
             g.header = Header(stamp=st, frame_id='map')
@@ -271,22 +289,11 @@ class SimNode:
             for c, f in obs.frames.items():
                 self.persons_pubs[c].publish(convert.frame_to_msg(f, Header(stamp=stamp_of(f.stamp), frame_id=f.frame_id)))
                 self.asked['tracks/' + c] = stamp_of(f.stamp).to_sec()
-            if obs.obstacle_points_new:
-                self.asked['obstacles'] = t.to_sec()
-                T_map_lidar = self.sim.T_map_base() @ self.sim.T_base_lidar
-                # obstacle_points are in odom; with slip the map differs, but the stand-in cloud is built in map
-                T_om = self.sim.T_odom_base() @ np.linalg.inv(self.sim.T_map_base())
-                pm = (obs.obstacle_points - T_om[:2, 3]) @ T_om[:2, :2]
-                self.lidar_pub.publish(cloud_msg(sensor_mode_cloud(pm, T_map_lidar),
-                                                 self.sim.robot_cfg['sensors']['lidar']['frame'], t))
         else:
             for c, img in obs.images.items():
                 self.image_pubs[c].publish(image_msg(img['rgb'], 'rgb8', self.sim.cameras[c].frame, t))
                 if 'depth' in img:
                     self.depth_pub.publish(image_msg(img['depth'], '32FC1', self.sim.cameras[c].frame, t))
-            if obs.lidar_points is not None:
-                self.lidar_pub.publish(cloud_msg(obs.lidar_points, self.sim.robot_cfg['sensors']['lidar']['frame'], t))
-                self.asked['obstacles'] = t.to_sec()
         if self.steps % 20 == 0:
             self._diag(t)
 

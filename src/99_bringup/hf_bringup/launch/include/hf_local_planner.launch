@@ -1,4 +1,5 @@
-<!-- local_planner_node (hf_local_planner): following/cmd_request | following/local_goal + obstacles/points + odom
+<!-- local_planner_node (hf_local_planner): following/cmd_request | following/local_goal + obstacles/points
+     (+ the raw lidar scan, lidar_topic, beside the map: lidar_obstacles) + odom
      -> cmd_vel (the only publisher), local_planner/status, local_planner/interventions,
      local_planner/trajectories (when subscribed), diagnostics. Relative topics.
      mode: safer | passthrough (ablation "w/o path planning"); emergency_stop:=false only for ablations. -->
@@ -10,6 +11,7 @@
   <arg name="cmd_vel_topic" default="cmd_vel"/>
   <arg name="odom_topic" default="odom"/>
   <arg name="obstacles_topic" default="obstacles/points"/>
+  <arg name="lidar_topic" default="lidar/points"/>
   <arg name="cmd_request_topic" default="following/cmd_request"/>
   <arg name="local_goal_topic" default="following/local_goal"/>
   <node pkg="hf_local_planner" type="local_planner_node" name="local_planner" output="screen" required="true">
@@ -20,6 +22,7 @@
     <remap from="cmd_vel" to="$(arg cmd_vel_topic)"/>
     <remap from="odom" to="$(arg odom_topic)"/>
     <remap from="obstacles/points" to="$(arg obstacles_topic)"/>
+    <remap from="lidar/points" to="$(arg lidar_topic)"/>
     <remap from="following/cmd_request" to="$(arg cmd_request_topic)"/>
     <remap from="following/local_goal" to="$(arg local_goal_topic)"/>
   </node>
