@@ -94,6 +94,24 @@ Request parse_request(const py::object& r, double stamp) {
       "request must be None, ('velocity', v, omega), ('goal', x, y[, yaw]), {'v', 'omega'} or {'x', 'y'[, 'yaw']}");
 }
 
+// pose (x, y, yaw) and velocity (v, omega) sequences -> RobotState (stamp left unset)
+RobotState parse_state(const py::object& pose, const py::object& velocity) {
+  auto seq = [](const py::object& o, size_t n, const char* what) {
+    py::sequence s = o.cast<py::sequence>();
+    if (s.size() != n) throw py::value_error(std::string(what) + " must have " + std::to_string(n) + " elements");
+    return s;
+  };
+  py::sequence ps = seq(pose, 3, "pose (x, y, yaw)");
+  py::sequence vs = seq(velocity, 2, "velocity (v, omega)");
+  RobotState s;
+  s.x = ps[0].cast<double>();
+  s.y = ps[1].cast<double>();
+  s.yaw = ps[2].cast<double>();
+  s.v = vs[0].cast<double>();
+  s.omega = vs[1].cast<double>();
+  return s;
+}
+
 class PyPlanner {
  public:
   explicit PyPlanner(const py::dict& params) : planner_(parse_params(to_param_map(params), "Planner")) {}
@@ -117,19 +135,7 @@ class PyPlanner {
   py::tuple plan(const py::object& pose, const py::object& velocity, const py::object& request,
                  const py::object& obstacles, double now, const py::object& odom_stamp,
                  const py::object& obstacles_stamp, const py::object& request_stamp, bool keep_obstacles) {
-    auto seq = [](const py::object& o, size_t n, const char* what) {
-      py::sequence s = o.cast<py::sequence>();
-      if (s.size() != n) throw py::value_error(std::string(what) + " must have " + std::to_string(n) + " elements");
-      return s;
-    };
-    py::sequence ps = seq(pose, 3, "pose (x, y, yaw)");
-    py::sequence vs = seq(velocity, 2, "velocity (v, omega)");
-    RobotState s;
-    s.x = ps[0].cast<double>();
-    s.y = ps[1].cast<double>();
-    s.yaw = ps[2].cast<double>();
-    s.v = vs[0].cast<double>();
-    s.omega = vs[1].cast<double>();
+    RobotState s = parse_state(pose, velocity);
     s.stamp = odom_stamp.is_none() ? now : odom_stamp.cast<double>();
     if (!keep_obstacles) set_obstacles(obstacles, obstacles_stamp.is_none() ? now : obstacles_stamp.cast<double>());
     const Request r = parse_request(request, request_stamp.is_none() ? now : request_stamp.cast<double>());
@@ -144,14 +150,7 @@ class PyPlanner {
   // Debugging aid: evaluate one command against the grid and navigation function of the last plan().
   py::dict evaluate(const py::object& pose, const py::object& velocity, double v, double omega,
                     const py::object& goal) const {
-    py::sequence ps = pose.cast<py::sequence>(), vs = velocity.cast<py::sequence>();
-    if (ps.size() != 3 || vs.size() != 2) throw py::value_error("pose (x, y, yaw) and velocity (v, omega) expected");
-    RobotState s;
-    s.x = ps[0].cast<double>();
-    s.y = ps[1].cast<double>();
-    s.yaw = ps[2].cast<double>();
-    s.v = vs[0].cast<double>();
-    s.omega = vs[1].cast<double>();
+    const RobotState s = parse_state(pose, velocity);
     const Request r = parse_request(goal, 0.0);
     const auto e = planner_.evaluate(s, v, omega, r.kind == Request::GOAL ? &r : nullptr);
     py::dict d;

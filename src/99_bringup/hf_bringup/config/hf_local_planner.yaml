@@ -50,3 +50,9 @@ rotate_in_place: true
 tf_timeout: 0.0               # s (0: use what tf has now; never blocks the control loop)
 max_marker_rollouts: 60
 diagnostics_period: 1.0       # s
+lidar_obstacles: true         # the latest raw lidar scan joins the map's points (planner + e-stop): the map needs 3 hits per cell, a walking person shows late
+lidar_min_z: 0.08             # m in base_link: floor points below dropped
+lidar_max_z: 1.80             # m: ceiling points above dropped
+lidar_max_range: 4.0          # m from the robot
+lidar_body_margin: 0.0        # m beyond the footprint: own-body points dropped
+lidar_cell: 0.05              # m: one point per cell

@@ -29,7 +29,8 @@ CONTROL_DT = 0.05
 # thread; costs Ours many targets because each check stalls the motion path).
 REID_LATENCY = 0.125
 SERVO_NODE_ONLY = ('base_frame', 'tf_timeout', 'max_target_age')                  # servo_node only
-PLANNER_NODE_ONLY = ('tf_timeout', 'max_marker_rollouts', 'diagnostics_period')   # local_planner_node only
+PLANNER_NODE_ONLY = ('tf_timeout', 'max_marker_rollouts', 'diagnostics_period', 'lidar_obstacles', 'lidar_min_z',
+                     'lidar_max_z', 'lidar_max_range', 'lidar_body_margin', 'lidar_cell')   # local_planner_node only
 
 
 @dataclass
