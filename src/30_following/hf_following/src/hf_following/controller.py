@@ -47,7 +47,7 @@ SCHEMA = {
                             'this (0 = the paper: at the target position, follow_distance short)', non_negative),
     'velocity_filter': Param(0.3, float, 'EMA weight of a new target velocity sample (goal lead, servo '
                              'feed-forward)', lambda x: 0 < x <= 1),
-    'servo_feedforward': Param(0.0, float, 'servo mode: add this fraction of the target\'s speed away from the '
+    'servo_feedforward': Param(1.0, float, 'servo mode: add this fraction of the target\'s speed away from the '
                                'robot (its odom velocity from the motion tracker, projected on the robot heading) to '
                                'the servo\'s forward speed, so a walking target is followed near the desired '
                                'distance instead of a proportional lag behind it (0 = the pure servo law)',
