@@ -155,8 +155,8 @@ def fake_planner(pose, vel, request, obstacles, now):
     return min(1.6, 1.2 * d) * max(0.0, math.cos(err)), 2.0 * err, {'intervened': False}
 
 
-def comps(swap=False, action_mode='both'):
-    return Components(FakeSim(), FakeTracker(swap), FollowingController({'action_mode': action_mode}),
+def comps(swap=False, action_mode='both', **controller):
+    return Components(FakeSim(), FakeTracker(swap), FollowingController(dict(action_mode=action_mode, **controller)),
                       fake_servo, fake_planner, {})
 
 
@@ -168,8 +168,14 @@ def test_closed_loop_with_fakes_follows(action_mode):
     assert 0.8 < r["avg_speed"] < 1.6
     assert 0.8 < r['avg_follow_dist'] < 3.0
     if action_mode == 'both':
-        cams = {s['camera'] for s in r['trace']}
-        assert cams == {'fisheye', 'rgbd'}          # it switched to rgbd as the target walked away
+        # the servo feed-forward keeps the robot close enough that it stays on the fisheye; the pure servo
+        # law lags, the box shrinks below 45 % and the controller switches to rgbd
+        assert {s['camera'] for s in r['trace']} == {'fisheye'}
+        r0 = run_trial(TrialSpec('ours', 'markers', 0, 0, 'fake', record_trace=True),
+                       comps(action_mode=action_mode, servo_feedforward=0.0))
+        assert r0['ok'] and not r0['lost'], r0.get('traceback')
+        assert {s['camera'] for s in r0['trace']} == {'fisheye', 'rgbd'}
+        assert r['avg_follow_dist'] < r0['avg_follow_dist'] - 0.1
 
 
 def test_closed_loop_detects_wrong_person():
