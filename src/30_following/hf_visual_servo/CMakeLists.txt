@@ -6,7 +6,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)   # the core is linked into the pybind11
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-find_package(catkin REQUIRED COMPONENTS roscpp geometry_msgs sensor_msgs diagnostic_msgs hf_msgs tf2 tf2_ros tf2_eigen)
+find_package(catkin REQUIRED COMPONENTS hf_param_check roscpp geometry_msgs sensor_msgs diagnostic_msgs hf_msgs tf2 tf2_ros tf2_eigen)
 find_package(VISP REQUIRED COMPONENTS visp_core visp_vs visp_visual_features)
 find_package(Eigen3 REQUIRED)
 find_package(pybind11 REQUIRED)
@@ -16,7 +16,7 @@ catkin_python_setup()
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS roscpp geometry_msgs sensor_msgs diagnostic_msgs hf_msgs tf2 tf2_ros tf2_eigen
+  CATKIN_DEPENDS hf_param_check roscpp geometry_msgs sensor_msgs diagnostic_msgs hf_msgs tf2 tf2_ros tf2_eigen
   DEPENDS VISP)
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 

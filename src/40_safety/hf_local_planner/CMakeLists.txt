@@ -7,18 +7,19 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
-find_package(catkin REQUIRED COMPONENTS roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs
+find_package(catkin REQUIRED COMPONENTS hf_param_check roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs
   diagnostic_msgs tf2 tf2_ros tf2_geometry_msgs hf_msgs)
 find_package(pybind11 CONFIG REQUIRED)
 
 catkin_python_setup()
 catkin_package(INCLUDE_DIRS include LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs diagnostic_msgs tf2 tf2_ros
+  CATKIN_DEPENDS hf_param_check roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs diagnostic_msgs tf2 tf2_ros
   tf2_geometry_msgs hf_msgs)
 
 # ROS-free core library (no catkin include dirs on purpose)
 add_library(${PROJECT_NAME}_core src/params.cpp src/distance_grid.cpp src/planner.cpp src/safety_sim.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
+target_include_directories(${PROJECT_NAME}_core PRIVATE ${hf_param_check_INCLUDE_DIRS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 
 # ROS node (thin wrapper)

@@ -6,6 +6,7 @@
   <maintainer email="dev@example.com">hf developers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>hf_param_check</depend>
   <build_depend>pybind11-dev</build_depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>

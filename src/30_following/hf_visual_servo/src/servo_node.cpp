@@ -1,6 +1,7 @@
 // servo_node: thin ROS wrapper around hf_visual_servo::VisualServo.
 //   tracking/target (hf_msgs/TargetState) + fisheye/camera_info + rgbd/rgb/camera_info
 //   -> visual_servo/cmd_request (geometry_msgs/Twist), only while state == TRACKING and the box is usable.
+#include <hf_param_check/closest_key.h>
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -32,13 +33,9 @@ class ServoNode {
       for (auto it = all.begin(); it != all.end(); ++it) {
         const std::string& key = it->first;
         if (std::find(known.begin(), known.end(), key) == known.end()) {
-          std::string best, msg = pnh.getNamespace() + ": unknown parameter '" + key + "'";
-          std::size_t best_d = 1000;
-          for (const auto& k : known) {
-            const std::size_t d = editDistance(key, k);
-            if (d < best_d) { best_d = d; best = k; }
-          }
-          if (best_d <= std::max<std::size_t>(3, key.size() / 3)) msg += " (did you mean '" + best + "'?)";
+          std::string msg = pnh.getNamespace() + ": unknown parameter '" + key + "'";
+          const std::string best = hf_param_check::closestKey(key, known);
+          if (!best.empty()) msg += " (did you mean '" + best + "'?)";
           std::sort(known.begin(), known.end());
           msg += "; known:";
           for (const auto& k : known) msg += " " + k;

@@ -7,24 +7,13 @@
 #include <stdexcept>
 
 #include <visp3/core/vpHomogeneousMatrix.h>
+#include <hf_param_check/closest_key.h>
 #include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpVelocityTwistMatrix.h>
 #include <visp3/visual_features/vpGenericFeature.h>
 #include <visp3/vs/vpServo.h>
 
 namespace hf_visual_servo {
-
-std::size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
 
 namespace {
 
@@ -46,14 +35,9 @@ std::map<std::string, double ServoParams::*> scalarFields() {
 }
 
 [[noreturn]] void unknownKey(const std::string& key) {
-  std::string best;
-  std::size_t best_d = 1000;
-  for (const auto& k : ServoParams::keys()) {
-    const std::size_t d = editDistance(key, k);
-    if (d < best_d) { best_d = d; best = k; }
-  }
+  const std::string best = hf_param_check::closestKey(key, ServoParams::keys());
   std::string msg = "hf_visual_servo: unknown parameter '" + key + "'";
-  if (best_d <= std::max<std::size_t>(3, key.size() / 3)) msg += " (did you mean '" + best + "'?)";
+  if (!best.empty()) msg += " (did you mean '" + best + "'?)";
   msg += "; known:";
   for (const auto& k : ServoParams::keys()) msg += " " + k;
   throw std::invalid_argument(msg);

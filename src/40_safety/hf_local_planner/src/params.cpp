@@ -1,3 +1,4 @@
+#include <hf_param_check/closest_key.h>
 #include "hf_local_planner/params.h"
 
 #include <algorithm>
@@ -188,17 +189,6 @@ const std::vector<Entry>& entries() {
   return table;
 }
 
-size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
 
 std::string type_of(const ParamValue& v) {
   if (std::holds_alternative<bool>(v)) return "bool";
@@ -212,16 +202,7 @@ std::string type_of(const ParamValue& v) {
 std::string mode_name(PlannerMode m) { return m == PlannerMode::SAFER ? "safer" : "passthrough"; }
 
 std::string closest_key(const std::string& key, const std::vector<std::string>& known) {
-  std::string best;
-  size_t best_d = std::max<size_t>(3, key.size() / 3) + 1;
-  for (const auto& k : known) {
-    size_t d = edit_distance(key, k);
-    if (d < best_d) {
-      best_d = d;
-      best = k;
-    }
-  }
-  return best;
+  return hf_param_check::closestKey(key, known);
 }
 
 const std::vector<ParamInfo>& param_infos() {

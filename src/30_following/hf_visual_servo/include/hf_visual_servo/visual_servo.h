@@ -27,8 +27,6 @@ class vpGenericFeature;
 
 namespace hf_visual_servo {
 
-// Levenshtein distance, used to name the closest known key when a parameter is misspelled.
-std::size_t editDistance(const std::string& a, const std::string& b);
 
 struct ServoParams {
   double gain_v = 1.5;                      // 1/s, forward gain (v = gain_v * (law's v))

@@ -11,22 +11,11 @@
 #include <string>
 #include <vector>
 
+#include <hf_param_check/closest_key.h>
 #include <ros/ros.h>
 #include <XmlRpcValue.h>
 
 namespace hf_obstacle_map {
-
-inline std::size_t editDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j)
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
 
 class StrictParams {
  public:
@@ -87,14 +76,9 @@ class StrictParams {
     bool bad = false;
     for (const auto& kv : values_) {
       if (known_.count(kv.first)) continue;
-      std::string best;
-      std::size_t best_d = 1000;
-      for (const auto& k : known_) {
-        const std::size_t d = editDistance(kv.first, k);
-        if (d < best_d) { best_d = d; best = k; }
-      }
+      const std::string best = hf_param_check::closestKey(kv.first, known_);
       err << (bad ? ", " : "") << kv.first;
-      if (!best.empty() && best_d <= std::max<std::size_t>(3, kv.first.size() / 3)) err << " (did you mean '" << best << "'?)";
+      if (!best.empty()) err << " (did you mean '" << best << "'?)";
       bad = true;
     }
     if (bad) {
