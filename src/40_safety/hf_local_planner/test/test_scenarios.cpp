@@ -92,13 +92,20 @@ sim::Scenario wall_start(const std::string& name) {
   s.duration = 8.0;
   return s;
 }
-}  // namespace
 
-TEST(Recovery, GoalAlongWallMovesAndRegainsClearance) {
-  sim::Scenario s = wall_start("recovery_goal_along_wall");
+// the same start with a goal 5 m along the wall
+sim::Scenario wall_start_goal(const std::string& name, double start_yaw = 0.0) {
+  sim::Scenario s = wall_start(name);
+  s.start_yaw = start_yaw;
   s.kind = Request::GOAL;
   s.goal_x = 5.0;
   s.goal_y = 0.0;
+  return s;
+}
+}  // namespace
+
+TEST(Recovery, GoalAlongWallMovesAndRegainsClearance) {
+  const sim::Scenario s = wall_start_goal("recovery_goal_along_wall");
   const PlannerParams p = sim::loop_params();
   const sim::Result r = sim::run(s, p);
   EXPECT_EQ(r.collisions, 0);
@@ -115,11 +122,7 @@ TEST(Recovery, GoalAlongWallMovesAndRegainsClearance) {
 // within stop_distance ahead), so the planner must turn in place first instead of choosing forward
 // commands that the e-stop zeroes (omega included) forever.
 TEST(Recovery, FacingTheWallTurnsAwayThenMoves) {
-  sim::Scenario s = wall_start("recovery_facing_wall");
-  s.start_yaw = 0.5;
-  s.kind = Request::GOAL;
-  s.goal_x = 5.0;
-  s.goal_y = 0.0;
+  const sim::Scenario s = wall_start_goal("recovery_facing_wall", 0.5);
   const PlannerParams p = sim::loop_params();
   const sim::Result r = sim::run(s, p);
   EXPECT_EQ(r.collisions, 0);
@@ -146,9 +149,7 @@ TEST(Recovery, CommandedIntoWallStaysStopped) {
 // moving away). Before the scores were limited to the horizon, this stalled at x ~ 0.005 m, because a
 // creeping rollout (extended far past the horizon to its stopping point) outscored every real motion.
 TEST(Recovery, WithoutEpsTheRobotStillLeaves) {
-  sim::Scenario s = wall_start("recovery_no_eps");
-  s.kind = Request::GOAL;
-  s.goal_x = 5.0;
+  const sim::Scenario s = wall_start_goal("recovery_no_eps");
   PlannerParams p = sim::loop_params();
   p.recovery_eps = 0.0;
   const sim::Result r = sim::run(s, p);

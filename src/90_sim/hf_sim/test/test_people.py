@@ -73,20 +73,24 @@ def test_interferer_out_of_view_during_registration():
                     assert 'interferer' not in f.truth, (world, seed, sim.t)
 
 
+def _toward_target(sim, stop_distance, max_v):
+    """A crude follower: (v, omega) that turns toward the target and closes to stop_distance."""
+    tg = sim.people[0]
+    rx, ry, ryaw = sim.robot.pose
+    err = math.atan2(tg.pos[1] - ry, tg.pos[0] - rx) - ryaw
+    err = math.atan2(math.sin(err), math.cos(err))
+    d = math.hypot(tg.pos[1] - ry, tg.pos[0] - rx)
+    return float(np.clip(d - stop_distance, 0, max_v)) * max(0.0, math.cos(err)), float(np.clip(2 * err, -1.5, 1.5))
+
+
 def test_interferer_crosses_between_robot_and_target():
     crossings = 0
     for seed in range(3):
         sim = Simulation(load_world('office_c'), seed=seed, scenario={'condition': 'courses'})
         while sim.phase != 'done':
             # follow the target roughly so robot-target lines exist in the whole world
-            tg = sim.people[0]
-            rx, ry, ryaw = sim.robot.pose
-            err = math.atan2(tg.pos[1] - ry, tg.pos[0] - rx) - ryaw
-            err = math.atan2(math.sin(err), math.cos(err))
-            d = math.hypot(tg.pos[1] - ry, tg.pos[0] - rx)
-            walking = sim.phase == 'walking'
-            sim.step(float(np.clip(d - 1.5, 0, 1.2)) * max(0.0, math.cos(err)) if walking else 0.0,
-                     float(np.clip(2 * err, -1.5, 1.5)) if walking else 0.0)
+            v, w = _toward_target(sim, 1.5, 1.2) if sim.phase == 'walking' else (0.0, 0.0)
+            sim.step(v, w)
         kinds = {k for _, _, k in sim.scenario.behaviours}
         assert 'cross' in kinds or 'pass_close' in kinds
         crossings += sim.crossings
@@ -175,14 +179,9 @@ def test_target_resumes_when_the_robot_catches_up():
     2 m in view (not by the time-out), and the target finishes its markers."""
     sim = Simulation(load_world('office_a'), seed=4, scenario={'condition': 'courses', 'course': 'zigzag'})
     while sim.phase != 'done':
-        tg = sim.people[0]
-        rx, ry, ryaw = sim.robot.pose
-        err = math.atan2(tg.pos[1] - ry, tg.pos[0] - rx) - ryaw
-        err = math.atan2(math.sin(err), math.cos(err))
-        d = math.hypot(tg.pos[1] - ry, tg.pos[0] - rx)
-        waiting = tg.speed_factor == 0.0
-        v = float(np.clip(d - 1.2, 0, 0.8)) * max(0.0, math.cos(err)) if sim.phase == 'walking' and waiting else 0.0
-        sim.step(v, float(np.clip(2 * err, -1.5, 1.5)) if sim.phase == 'walking' else 0.0)
+        v, w = _toward_target(sim, 1.2, 0.8) if sim.phase == 'walking' else (0.0, 0.0)
+        waiting = sim.people[0].speed_factor == 0.0
+        sim.step(v if waiting else 0.0, w)
     waits = sim.scenario.target_waits
     assert waits
     resumed = [w for w in waits if w[1] is not None and w[1] - w[0] < 29.9]
