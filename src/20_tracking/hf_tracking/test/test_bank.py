@@ -82,3 +82,65 @@ def test_check_embedding():
     assert check_embedding([np.nan, 1, 1, 1], 4)[1] == 'not finite'
     v, _ = check_embedding([3.0, 4.0], 2)
     assert np.allclose(v, [0.6, 0.8])
+
+
+def _unit(v):
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _two_view_person(rng, dim=256, front_back_cos=0.5):
+    """Torso appearance with a shared part and a front / back part, like a jacket seen from both sides."""
+    shared, uf, ub = _unit(rng.normal(size=(3, dim)))
+    beta = np.sqrt(1.0 / front_back_cos - 1.0)
+    return _unit(shared + beta * uf), _unit(shared + beta * ub)
+
+
+def _views(rng, front, back, n, noise=0.3):
+    w = rng.uniform(0, 1, size=(n, 1))             # 1 = front, 0 = back (a 360-degree turn)
+    base = _unit(w * front + (1 - w) * back)
+    return _unit(base + rng.normal(size=base.shape) * noise / np.sqrt(base.shape[1])).astype(np.float32)
+
+
+def test_similarity_topk_compares_a_view_with_the_banks_views_of_it():
+    rng = np.random.default_rng(3)
+    front, back = _two_view_person(rng)
+    bank = FeatureBank(np.zeros((0, 128), np.float32), _views(rng, front, back, 100), '', 'sim_torso_v1')
+    seen_from_behind = _views(rng, back, back, 1)[0]
+    by_mean = bank.similarity('torso', seen_from_behind)
+    by_top10 = bank.similarity('torso', seen_from_behind, topk=10)
+    assert by_mean == pytest.approx(float(bank.torso_mean @ seen_from_behind))
+    assert by_top10 > by_mean + 0.05, (by_mean, by_top10)       # the 360-degree mean lies between the views
+    # topk >= bank size = the mean of all single cosines
+    assert bank.similarity('torso', seen_from_behind, topk=1000) == pytest.approx(
+        float((bank.torso @ seen_from_behind).mean()), abs=1e-6)
+
+
+def test_topk_separates_the_target_from_a_look_alike_better_than_the_mean():
+    from hf_tracking import reid
+    rng = np.random.default_rng(4)
+    front, back = _two_view_person(rng)
+    # the look-alike: both views at cosine 0.8 to the target's
+    other = [_unit(0.8 * v + 0.6 * _unit(rng.normal(size=256) - (rng.normal(size=256) @ v) * v)) for v in (front, back)]
+    bank = FeatureBank(np.zeros((0, 128), np.float32), _views(rng, front, back, 100), '', 'sim_torso_v1')
+    th = {'sim_torso_v1': 0.8}
+    gaps = {}
+    for k in (0, 10):
+        topk = {'sim_torso_v1': k}
+        target = [reid.score_candidate(bank, None, e, th, topk=topk).torso for e in _views(rng, back, back, 50)]
+        look_alike = [reid.score_candidate(bank, None, e, th, topk=topk).torso
+                      for e in _views(rng, other[1], other[1], 50)]
+        gaps[k] = np.mean(target) - np.mean(look_alike)
+    assert gaps[10] > gaps[0] + 0.02, gaps
+    # models not listed keep the paper's bank mean
+    e = _views(rng, back, back, 1)[0]
+    assert reid.score_candidate(bank, None, e, th, topk={'other_model': 10}).torso == pytest.approx(
+        float(bank.torso_mean @ e), abs=1e-6)
+
+
+def test_bank_topk_parameter_is_validated():
+    from hf_common.params import ParamError
+    from hf_tracking.target_tracker import TargetTracker
+    for bad in ({'sim_torso_v1': -1}, {'sim_torso_v1': 2.5}, {'sim_torso_v1': True}):
+        with pytest.raises(ParamError, match='bank_topk'):
+            TargetTracker({'bank_topk': bad})
+    assert TargetTracker({'bank_topk': {'sim_torso_v1': 10}}).cfg['bank_topk'] == {'sim_torso_v1': 10}

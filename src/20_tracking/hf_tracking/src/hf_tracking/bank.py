@@ -89,6 +89,19 @@ class FeatureBank:
     def torso_dim(self):
         return int(self.torso.shape[1]) if len(self.torso) else 0
 
+    def similarity(self, part: str, vec: np.ndarray, topk: int = 0) -> float:
+        """Cosine similarity of a unit vector to the bank's `part` ('face' | 'torso'): to the bank mean
+        (topk 0, the paper's rule), or the mean of the `topk` highest cosines to the single bank embeddings.
+        The k-nearest score compares a view with the views of the bank most like it (a back with the
+        registration's backs) instead of with the 360-degree average, which lies between all views."""
+        if topk <= 0:
+            mean = self._face_mean if part == 'face' else self._torso_mean
+            return float(np.dot(mean, vec))
+        arr = self.face if part == 'face' else self.torso
+        cos = arr @ vec
+        k = min(int(topk), len(cos))
+        return float(np.partition(cos, len(cos) - k)[len(cos) - k:].mean())
+
     @property
     def face_mean(self):
         return self._face_mean

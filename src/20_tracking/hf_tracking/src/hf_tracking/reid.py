@@ -1,7 +1,7 @@
 """Re-identification against the feature bank (ROS-free), as in the paper plus safeguards.
 
 Paper: mean of the bank embeddings per part; cosine similarity of a candidate's face and torso embedding to
-those means; score = max(face, torso); the best candidate above the threshold is the target. Thresholds here
+those means (per model `bank_topk` replaces the mean by the k nearest bank embeddings, see FeatureBank.similarity); score = max(face, torso); the best candidate above the threshold is the target. Thresholds here
 are per embedding model (`thresholds: {model: cosine}`), so the score of a candidate is the largest *excess*
 over the threshold of its part (with equal thresholds this ranks exactly like max(face, torso)).
 Safeguards: the best candidate must beat the second best by `margin`, and (in the tracker) win on
@@ -35,17 +35,19 @@ class Decision:
 
 
 def score_candidate(bank, face_vec: Optional[np.ndarray], torso_vec: Optional[np.ndarray], thresholds,
-                    use_face=True, use_torso=True, face_veto=math.inf) -> Score:
+                    use_face=True, use_torso=True, face_veto=math.inf, topk=None) -> Score:
     """Score one candidate. Vectors must already be validated (L2-normalised, the bank's model and dim).
     Beyond the paper: a visible face that is more than `face_veto` below its threshold vetoes the candidate
-    (excess = the face's), however well the torso (clothes) matches."""
+    (excess = the face's), however well the torso (clothes) matches. `topk` {model: k}: models listed
+    score by the mean of their k nearest bank embeddings instead of the bank mean (FeatureBank.similarity)."""
+    topk = topk or {}
     s = Score()
     parts = []
     if use_face and face_vec is not None and bank.face_mean is not None and bank.face_model in thresholds:
-        s.face = float(np.dot(bank.face_mean, face_vec))
+        s.face = bank.similarity('face', face_vec, topk.get(bank.face_model, 0))
         parts.append(s.face - thresholds[bank.face_model])
     if use_torso and torso_vec is not None and bank.torso_mean is not None and bank.torso_model in thresholds:
-        s.torso = float(np.dot(bank.torso_mean, torso_vec))
+        s.torso = bank.similarity('torso', torso_vec, topk.get(bank.torso_model, 0))
         parts.append(s.torso - thresholds[bank.torso_model])
     if parts:
         s.excess = max(parts)

@@ -66,6 +66,11 @@ SCHEMA = {
     'use_torso': Param(True, bool, 'ablation w/o torso: ignore torso embeddings'),
     'thresholds': Param(dict(DEFAULT_THRESHOLDS), dict, 'cosine threshold per embedding model name',
                         _thresholds_ok, 'dict model name -> cosine in [-1, 1]'),
+    'bank_topk': Param({}, dict, 'per embedding model name: score a candidate by the mean cosine of its k '
+                       'nearest bank embeddings instead of the cosine to the bank mean (models not listed: the '
+                       "paper's bank mean)", lambda d: all(isinstance(k, str) and isinstance(v, int)
+                                                          and not isinstance(v, bool) and v >= 0
+                                                          for k, v in d.items()), 'dict model name -> k >= 0'),
     'reid_margin': Param(0.05, float, 'best candidate must beat the second best by this (excess over '
                          'threshold)', non_negative),
     'reid_confirmations': Param(3, int, 'consecutive frames with embeddings the same candidate must win',
@@ -469,7 +474,7 @@ class TargetTracker:
         if self.bank is None:
             return reid.Score()
         return reid.score_candidate(self.bank, e[0], e[1], self.cfg['thresholds'], self.cfg['use_face'],
-                                    self.cfg['use_torso'], self.cfg['face_veto'])
+                                    self.cfg['use_torso'], self.cfg['face_veto'], self.cfg['bank_topk'])
 
     # ------------------------------------------------------------------ registration
     def _registration_step(self, cam, frame, persons, emb, stamp):
