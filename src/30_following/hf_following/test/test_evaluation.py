@@ -14,8 +14,8 @@ from hf_following.evaluation.cli import table_markdown
 from hf_following.evaluation.runner import Components, TrialSpec, _reid_delay, run_trial
 
 
-def rows_rec(n=200, dt=0.05, dist=1.5, tracking=True, stack_on='target', behind_after=None):
-    rec = M.TrialRecorder()
+def rows_rec(n=200, dt=0.05, dist=1.5, tracking=True, stack_on='target', behind_after=None, lidar_offset=0.0):
+    rec = M.TrialRecorder(lidar_range_offset=lidar_offset)
     for i in range(n):
         t = i * dt
         tx, ty = 2.0 + t, 0.0
@@ -34,6 +34,23 @@ def test_metrics_follow_ok():
     assert m['avg_follow_dist'] == pytest.approx(1.5)
     assert not m['lost'] and not m['wrong_person']
     assert m['min_obstacle_dist'] == pytest.approx(0.7, abs=0.02)
+    assert m['min_obstacle_clearance'] == pytest.approx(0.7, abs=0.02)
+
+
+def test_obstacle_distance_is_the_lidar_range_and_clearance_is_kept():
+    """The paper's figure is a lidar range (sensor origin -> obstacle): clearance + footprint radius for a
+    lidar on the base centre; the footprint clearance stays beside it."""
+    m = M.trial_metrics(rows_rec(lidar_offset=0.3))
+    assert m['min_obstacle_dist'] == pytest.approx(1.0, abs=0.02)
+    assert m['avg_obstacle_dist'] == pytest.approx(m['avg_obstacle_clearance'] + 0.3)
+    assert m['min_obstacle_clearance'] == pytest.approx(0.7, abs=0.02)
+    robot = {'footprint_radius': 0.3, 'sensors': {'lidar': {'xyz': [0.0, 0.0, 0.55]}}}
+    assert M.lidar_range_offset(robot) == pytest.approx(0.3)
+    robot['sensors']['lidar']['xyz'] = [0.1, 0.0, 0.55]        # off-centre lidar: nearer the front obstacles
+    assert M.lidar_range_offset(robot) == pytest.approx(0.2)
+    a = M.aggregate([m, M.trial_metrics(rows_rec())])
+    assert a['min_obstacle_clearance'] == pytest.approx(0.7, abs=0.02)
+    assert a['min_obstacle_dist'] == pytest.approx(0.7, abs=0.02)
 
 
 def test_metrics_lost_and_wrong():
@@ -48,7 +65,7 @@ def test_metrics_lost_and_wrong():
 def test_aggregate_and_table():
     a = M.aggregate([M.trial_metrics(rows_rec()), M.trial_metrics(rows_rec(stack_on='interferer'))])
     assert a['trials'] == 2 and a['wrong_person'] == 1 and a['lost'] == 0
-    assert set(a) == set(M.METRIC_KEYS)
+    assert set(a) == set(M.METRIC_KEYS) | set(M.CLEARANCE_KEYS)
     md = table_markdown({'ours': {'markers': a}}, ['ours'], ['markers'])
     assert '| Ours |' in md and '/ 0.92' in md
     json.dumps(a)
@@ -202,7 +219,7 @@ def test_report_files(tmp_path):
     from hf_following.evaluation import report
     r = run_trial(TrialSpec('ours', 'courses', 0, 0, 'fake', record_trace=True), comps())
     out = report.write_metrics(str(tmp_path / 'metrics.json'), r)
-    assert set(out['ours']['courses']) == set(M.METRIC_KEYS)
+    assert set(out['ours']['courses']) == set(M.METRIC_KEYS) | set(M.CLEARANCE_KEYS)
     report.plot_paths(str(tmp_path / 'p.png'), r['trace'])
     report.plot_timeline(str(tmp_path / 't.png'), r['trace'])
     assert (tmp_path / 'p.png').stat().st_size > 1000 and (tmp_path / 't.png').stat().st_size > 1000

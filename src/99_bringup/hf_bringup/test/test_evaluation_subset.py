@@ -35,7 +35,8 @@ def test_ours_follows_safely(ours):
     assert sum(t['followed_fraction'] for t in ours) / len(ours) > 0.35
     assert agg['avg_speed'] > 0.25
     assert 0.8 < agg['avg_follow_dist'] < 3.0
-    assert agg['min_obstacle_dist'] > 0.0
+    assert agg['min_obstacle_clearance'] > 0.0
+    assert agg['min_obstacle_dist'] == pytest.approx(agg['min_obstacle_clearance'] + 0.30)
 
 
 def test_ablation_runs_and_differs(ours):

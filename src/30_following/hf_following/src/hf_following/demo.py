@@ -39,7 +39,8 @@ def main():
                           'robot, target and interferer paths (%s)' % (world_name or 'map'))
         report.plot_timeline(os.path.join(out, 'timeline.png'), mon.trace, 'state / camera / similarity')
         status = {'ok': True, 'metrics': {k: m[k] for k in ('avg_speed', 'avg_follow_dist', 'avg_obstacle_dist',
-                                                               'min_obstacle_dist', 'collisions', 'lost',
+                                                               'min_obstacle_dist', 'min_obstacle_clearance',
+                                                               'collisions', 'lost',
                                                                'wrong_person')}}
         print('\n[demo] report written to %s: metrics.json, paths.png, timeline.png' % out, flush=True)
         print('[demo] ' + json.dumps(status['metrics']), flush=True)

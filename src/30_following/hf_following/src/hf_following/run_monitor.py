@@ -41,7 +41,11 @@ class RunMonitor:
         self.cmd = (0.0, 0.0)
         self.new_collisions = 0
         self.collisions = []
-        self.rec = M.TrialRecorder()
+        from hf_following.evaluation.runner import _robot_yaml
+        robot_yaml = _robot_yaml()
+        robot_cfg = dict(robot_yaml['robot'], sensors=robot_yaml.get('sensors', {}))
+        self.footprint_radius = float(robot_cfg['footprint_radius'])
+        self.rec = M.TrialRecorder(lidar_range_offset=M.lidar_range_offset(robot_cfg))
         self.trace = []
         self.reg_result = None
         self.reg_feedback = None
@@ -116,8 +120,6 @@ class RunMonitor:
             d = math.hypot(txy[0] - rp[0], txy[1] - rp[1])
             self.say('walking: tracking=%s following=%s camera=%s dist=%.2f m v=%.2f m/s' % (
                 self.trace[-1]['state'], self.trace[-1]['mode'], self.trace[-1]['camera'], d, speed))
-
-    footprint_radius = 0.30
 
     # ---------------------------------------------------------------- driving
     def wait_for(self, cond, timeout_wall, what):

@@ -110,8 +110,8 @@ def table_markdown(results, variants, conditions):
         lines.append('\n### %s (%s)\n' % ('Target walking to random markers' if cond == 'markers'
                                           else 'Target following courses', cond))
         lines.append('| Variant | Avg. speed (m/s) ours / paper | Avg. following dist. (m) ours / paper | '
-                     'Avg. dist. to obstacles (m) ours / paper | Min. dist. to obstacles (m) | Collisions | '
-                     '# losing target ours / paper | # following wrong person ours / paper |')
+                     'Avg. dist. to obstacles, lidar range (m) ours / paper | Footprint clearance avg / min (m) | '
+                     'Collisions | # losing target ours / paper | # following wrong person ours / paper |')
         lines.append('|---|---|---|---|---|---|---|---|')
         for v in [x for x in VARIANTS if x in variants]:
             r = results.get(v, {}).get(cond)
@@ -120,9 +120,10 @@ def table_markdown(results, variants, conditions):
             if r is None:
                 continue
             n = r['trials']
-            lines.append('| %s | %s / %.2f | %s / %.1f | %s / %.2f | %s | %d | %d/%d / %d/%d | %d/%d / %d/%d |' % (
+            lines.append('| %s | %s / %.2f | %s / %.1f | %s / %.2f | %s / %s | %d | %d/%d / %d/%d | %d/%d / %d/%d |' % (
                 LABELS[v], fmt(r['avg_speed']), p[0], fmt(r['avg_follow_dist']), p[1],
-                fmt(r['avg_obstacle_dist']), p[2], fmt(r['min_obstacle_dist']), r['collisions'],
+                fmt(r['avg_obstacle_dist']), p[2], fmt(r.get('avg_obstacle_clearance', math.nan)),
+                fmt(r.get('min_obstacle_clearance', math.nan)), r['collisions'],
                 r['lost'], n, p[3], pt, r['wrong_person'], n, p[4], pt))
     return '\n'.join(lines) + '\n'
 

@@ -14,9 +14,12 @@ Definitions (constants below):
 * wrong_person trial: wrong(t) holds for more than WRONG_TIME seconds in a row.
 * avg_speed: mean true robot speed over the steps where followed(t) and not wrong(t).
 * avg_follow_dist: mean robot-target centre distance over the same steps.
-* avg_obstacle_dist / min_obstacle_dist: mean / minimum distance from the robot footprint to the nearest
-  static obstacle over the walking phase (the simulator's ground truth; the paper measured it with the
-  lidar).
+* avg_obstacle_dist / min_obstacle_dist: the paper's figure, "the average distance to obstacles according
+  to the Livox Mid-360 lidar": mean / minimum range from the lidar to the nearest static obstacle over the
+  walking phase, from ground truth (footprint clearance + `lidar_range_offset`, the footprint radius minus
+  the lidar's horizontal offset from the base centre; 0.30 m on our robot, whose lidar sits on the centre).
+* avg_obstacle_clearance / min_obstacle_clearance: the same from the robot footprint (0 = contact), the
+  stricter figure, reported beside the paper's.
 * collisions: new contacts of the robot with a static obstacle, or with a person while the robot moves
   (|v| > MOVING_SPEED); a person walking into the stopped robot is counted apart
   (person_contacts_robot_stopped, per trial in trials.jsonl), not as a robot collision.
@@ -34,6 +37,7 @@ MOVING_SPEED = 0.05        # m/s: a contact with a person counts as a robot coll
 
 METRIC_KEYS = ('trials', 'avg_speed', 'avg_follow_dist', 'avg_obstacle_dist', 'min_obstacle_dist',
                'collisions', 'lost', 'wrong_person')
+CLEARANCE_KEYS = ('avg_obstacle_clearance', 'min_obstacle_clearance')   # beside the issue's schema
 
 
 def _wrap(a):
@@ -51,7 +55,8 @@ def _longest_run(flags, dt):
 class TrialRecorder:
     """Rows of ground truth and stack claims, one per walking-phase control step."""
 
-    def __init__(self):
+    def __init__(self, lidar_range_offset=0.0):
+        self.lidar_range_offset = float(lidar_range_offset)
         self.rows = []
         self.collisions = 0
         self.person_contacts_stopped = 0
@@ -109,15 +114,18 @@ def trial_metrics(rec: TrialRecorder):
     v = np.array([abs(r['v']) for r in rows])
     fd = np.array([math.hypot(r['tx'] - r['rx'], r['ty'] - r['ry']) for r in rows])
     od = np.array([r['od'] for r in rows])
-    od = od[np.isfinite(od)]
+    od = od[np.isfinite(od)]        # footprint clearance
+    rng = od + rec.lidar_range_offset
     lost_run = _longest_run(~followed, dt)
     wrong_run = _longest_run(wrong, dt)
     return {
         'duration': float(t[-1] - t[0]),
         'avg_speed': float(v[ok].mean()) if ok.any() else math.nan,
         'avg_follow_dist': float(fd[ok].mean()) if ok.any() else math.nan,
-        'avg_obstacle_dist': float(od.mean()) if od.size else math.nan,
-        'min_obstacle_dist': float(od.min()) if od.size else math.nan,
+        'avg_obstacle_dist': float(rng.mean()) if od.size else math.nan,
+        'min_obstacle_dist': float(rng.min()) if od.size else math.nan,
+        'avg_obstacle_clearance': float(od.mean()) if od.size else math.nan,
+        'min_obstacle_clearance': float(od.min()) if od.size else math.nan,
         'collisions': int(rec.collisions),
         'person_contacts_robot_stopped': int(rec.person_contacts_stopped),
         'lost': bool(lost_run > LOST_TIME or not followed[-1]),
@@ -128,18 +136,28 @@ def trial_metrics(rec: TrialRecorder):
     }
 
 
+def lidar_range_offset(robot_cfg):
+    """m from the footprint clearance to the lidar's range: footprint radius - lidar's horizontal offset."""
+    xyz = robot_cfg.get('sensors', {}).get('lidar', {}).get('xyz', [0.0, 0.0, 0.0])
+    return float(robot_cfg['footprint_radius']) - math.hypot(float(xyz[0]), float(xyz[1]))
+
+
 def aggregate(trials):
     """results.json cell from a list of trial_metrics() dicts (failed trials must be dropped by caller)."""
     def mean(key):
-        vals = [x[key] for x in trials if math.isfinite(x[key])]
+        vals = [x[key] for x in trials if math.isfinite(x.get(key, math.nan))]
         return float(np.mean(vals)) if vals else math.nan
-    mins = [x['min_obstacle_dist'] for x in trials if math.isfinite(x['min_obstacle_dist'])]
+    def minimum(key):
+        vals = [x[key] for x in trials if math.isfinite(x.get(key, math.nan))]
+        return float(min(vals)) if vals else math.nan
     return {
         'trials': len(trials),
         'avg_speed': mean('avg_speed'),
         'avg_follow_dist': mean('avg_follow_dist'),
         'avg_obstacle_dist': mean('avg_obstacle_dist'),
-        'min_obstacle_dist': float(min(mins)) if mins else math.nan,
+        'min_obstacle_dist': minimum('min_obstacle_dist'),
+        'avg_obstacle_clearance': mean('avg_obstacle_clearance'),
+        'min_obstacle_clearance': minimum('min_obstacle_clearance'),
         'collisions': int(sum(x['collisions'] for x in trials)),
         'lost': int(sum(bool(x['lost']) for x in trials)),
         'wrong_person': int(sum(bool(x['wrong_person']) for x in trials)),

@@ -104,7 +104,8 @@ def make_components(spec: TrialSpec) -> Components:
     robot = _robot_yaml()
     intr = camera_intrinsics(robot)
     world = load_world(spec.world)
-    sim = Simulation(world, seed=spec.seed, mode=spec.mode, scenario=spec.condition)
+    sim = Simulation(world, seed=spec.seed, mode=spec.mode,
+                     scenario=dict(spec.overrides.get('scenario', {}), condition=spec.condition))
 
     tcfg = dict(_load_yaml('hf_tracking.yaml').get('core', {}))
     tcfg.update(use_reid=sw['use_reid'], use_motion=sw['use_motion'], use_face=sw['use_face'],
@@ -253,7 +254,8 @@ def run_trial(spec: TrialSpec, components: Optional[Components] = None):
 
 def _run(spec, comp):
     sim, tracker, ctrl = comp.sim, comp.tracker, comp.controller
-    rec = M.TrialRecorder()
+    ry = _robot_yaml()
+    rec = M.TrialRecorder(lidar_range_offset=M.lidar_range_offset(dict(ry['robot'], sensors=ry.get('sensors', {}))))
     trace = []
     v_cmd = w_cmd = 0.0
     reg_started = False
@@ -335,6 +337,7 @@ def _run(spec, comp):
                 to = (odom[0] + c_ * txy[0] - s_ * txy[1], odom[1] + s_ * txy[0] + c_ * txy[1])
                 obstacles = obstacles[np.hypot(obstacles[:, 0] - to[0], obstacles[:, 1] - to[1]) > excl]
         v_cmd, w_cmd, status = comp.planner(odom, odom_v, request, obstacles, now)
+        ctrl.planner_feedback(now, v_cmd)
         if _get(status, 'intervened', default=False):
             interventions += 1
         new_coll = _get(gt, 'collisions', default=[]) or []
