@@ -215,3 +215,42 @@ def test_hold_last_goal_mode():
     goal = d.local_goal
     d = c.update(1.0, tgt(1.0, state=T.REIDENTIFYING, camera='rgbd', box=None), None, (0.5, 0, 0))
     assert d.mode == T.F_HOLD_GOAL and d.local_goal == goal
+
+
+def _drive(c, t0, t1, servo_v, planner_v, dt=0.05):
+    """Controller cycles with a planner that outputs planner_v whatever the servo asks; the decisions."""
+    out, t = [], t0
+    while t < t1 - 1e-9:
+        d = c.update(t, tgt(t), (servo_v, 0.0, t), (0, 0, 0))
+        out.append((round(t, 3), d))
+        c.planner_feedback(t, planner_v)
+        t += dt
+    return out
+
+
+def test_a_servo_request_the_planner_keeps_cutting_becomes_a_local_goal_then_the_servo_again():
+    c = FollowingController({'servo_feedforward': 0.0, 'servo_blocked_time': 0.3})
+    ds = _drive(c, 0.0, 0.30, 0.8, 0.1)              # blocked, but not yet for servo_blocked_time
+    assert all(d.mode == T.F_SERVO for _, d in ds)
+    ds = _drive(c, 0.30, 1.0, 0.8, 0.1)
+    t_goal = min(t for t, d in ds if d.mode == T.F_GOAL)
+    assert t_goal <= 0.35
+    goal = [d for t, d in ds if d.mode == T.F_GOAL][0]
+    assert goal.active_camera == 'fisheye' and goal.cmd_request is None and 'servo blocked' in goal.reason
+    assert goal.local_goal[0] > 0 and goal.local_goal[1] == pytest.approx(0.0, abs=0.05)   # toward the target
+    ds = _drive(c, 1.0, t_goal + 1.5 - 0.01, 0.8, 0.8)  # the fallback lasts servo_fallback_time
+    assert all(d.mode == T.F_GOAL for _, d in ds)
+    ds = _drive(c, t_goal + 1.5 + 0.01, t_goal + 3.0, 0.8, 0.75)   # free again: the servo drives
+    assert all(d.mode == T.F_SERVO for _, d in ds)
+
+
+def test_no_fallback_when_the_planner_follows_the_servo_or_it_is_off_or_the_request_is_slow():
+    on = {'servo_blocked_time': 0.3}
+    for cfg, servo_v, planner_v in ((on, 0.8, 0.6),                          # output >= half the request
+                                    ({}, 0.8, 0.0),                          # off (default): the paper
+                                    (on, 0.2, 0.0)):                         # slow request (< min_v)
+        c = FollowingController(dict(cfg, servo_feedforward=0.0))
+        assert all(d.mode == T.F_SERVO for _, d in _drive(c, 0.0, 3.0, servo_v, planner_v)), cfg
+    # servo_only (w/o path planning) and planner_only ablations are not changed
+    c = FollowingController({'action_mode': 'servo_only', 'servo_feedforward': 0.0, 'servo_blocked_time': 0.3})
+    assert all(d.mode == T.F_SERVO for _, d in _drive(c, 0.0, 3.0, 0.8, 0.0))

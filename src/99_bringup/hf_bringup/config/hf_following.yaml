@@ -38,3 +38,9 @@ search_goto_time: 8.0
 search_occluded_bearing_deg: 45.0
 search_goal_tolerance: 0.5
 search_extrapolation: 1.5
+servo_blocked_time: 0.0            # beyond the paper, off: > 0 = a servo request the planner keeps cutting (corner,
+                                   # door) becomes a local goal at the fisheye target for servo_fallback_time;
+                                   # 0.3 measured on 30+15 trials: lost 3->5/30, 4->5/15 (docs/evaluation.md)
+servo_blocked_ratio: 0.5
+servo_blocked_min_v: 0.3
+servo_fallback_time: 1.5

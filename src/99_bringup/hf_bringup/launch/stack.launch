@@ -36,6 +36,7 @@
 
   <include file="$(find hf_bringup)/launch/include/hf_following.launch">
     <arg name="action_mode" value="$(arg _action_mode)"/>
+    <arg name="cmd_vel_topic" value="$(arg cmd_vel_topic)"/>
   </include>
 
   <include file="$(find hf_bringup)/launch/include/hf_visual_servo.launch">

@@ -87,6 +87,16 @@ SCHEMA = {
     'search_goal_tolerance': Param(0.5, float, 'm: last-seen position reached, rotate again', positive),
     'search_extrapolation': Param(1.5, float, 's of target-velocity extrapolation of the last-seen position',
                                   non_negative),
+    'servo_blocked_time': Param(0.0, float, 'beyond the paper: s the local planner may cut a servo request '
+                                'below servo_blocked_ratio before the fisheye target becomes a local goal '
+                                '(the planner then goes round the obstacle instead of braking in front of '
+                                'it; 0 = off, the paper)', non_negative),
+    'servo_blocked_ratio': Param(0.5, float, 'planner output / requested forward speed below this = blocked',
+                                 lambda x: 0.0 < x <= 1.0, 'in (0, 1]'),
+    'servo_blocked_min_v': Param(0.3, float, 'm/s, servo requests slower than this are never blocked',
+                                 non_negative),
+    'servo_fallback_time': Param(1.5, float, 's a blocked servo stays a local goal before it is tried again',
+                                 positive),
     'target_timeout': Param(0.5, float, 's after which tracking/target is stale: stop', positive),
     'servo_timeout': Param(0.3, float, 's after which visual_servo/cmd_request is stale: stop', positive),
     'fisheye_focal_px': Param(262.0, float, 'fisheye equidistant focal (robot.yaml), for bearings and the '
@@ -167,10 +177,24 @@ class FollowingController:
         self._tgt_vel = (0.0, 0.0)
         self._last_bearing = None            # rad, base_link bearing of the target when last tracked
         self._search = None                  # ('rotate' | 'goto', since, goal) while searching
+        self._servo_request_v = None         # forward speed of the last servo request (None: not in servo)
+        self._blocked_since = None           # first planner feedback that cut the servo request
+        self._fallback_until = -math.inf     # servo replaced by a local goal until then
 
     @property
     def action_mode(self):
         return self.cfg['action_mode']
+
+    def planner_feedback(self, now: float, v_out: float):
+        """The local planner's output forward speed for the last request (cmd_vel). A servo request that
+        the planner keeps cutting (an obstacle between the robot and the target, a corner) is blocked."""
+        req = self._servo_request_v
+        c = self.cfg
+        if req is None or c['servo_blocked_time'] <= 0 or req < c['servo_blocked_min_v'] \
+                or not _finite(now, v_out) or v_out >= c['servo_blocked_ratio'] * req:
+            self._blocked_since = None
+        elif self._blocked_since is None:
+            self._blocked_since = now
 
     # ------------------------------------------------------------------ helpers
     def _switch(self, now, camera):
@@ -320,6 +344,7 @@ class FollowingController:
         """
         c = self.cfg
         cam = self.active_camera
+        self._servo_request_v = None         # set again below when this cycle's request is the servo's
 
         def stop(mode, reason):
             self._last_cmd = (0.0, 0.0)
@@ -374,6 +399,15 @@ class FollowingController:
                 return d
             use_servo = (c['action_mode'] == 'servo_only'
                          or (c['action_mode'] == 'both' and cam == 'fisheye'))
+            if use_servo and c['action_mode'] == 'both' and xy is not None and odom_pose is not None \
+                    and _finite(*odom_pose) and (now < self._fallback_until or (
+                        self._blocked_since is not None and now - self._blocked_since >= c['servo_blocked_time'])):
+                if now >= self._fallback_until:
+                    self._fallback_until = now + c['servo_fallback_time']
+                self._blocked_since = None
+                self._last_goal = self._goal_from(xy, odom_pose, now)
+                return Decision(T.F_GOAL, cam, None, self._last_goal,
+                                'servo blocked by obstacles: local goal on %s' % cam, self._last_distance)
             if use_servo:
                 self._last_goal = None
                 if servo is None:
@@ -384,6 +418,7 @@ class FollowingController:
                     if ff > 0:
                         v = min(v + ff, max(c['servo_feedforward_max_v'], v))
                 self._last_cmd = (v, servo.omega)
+                self._servo_request_v = v
                 return Decision(T.F_SERVO, cam, self._last_cmd, None,
                                 'servo on %s' % cam, self._last_distance)
             if xy is None:

@@ -1,5 +1,6 @@
 """Thin ROS wrapper of `hf_following.controller.FollowingController` (following_node)."""
 import math
+import threading
 
 import rospy
 import tf2_ros
@@ -35,6 +36,7 @@ class FollowingNode:
         self.core = FollowingController({k: params[k] for k in CORE_SCHEMA})
         self.target = None
         self.servo = None
+        self.lock = threading.Lock()        # the core is driven by the timer and the cmd_vel feedback
         self.tf_buffer = tf2_ros.Buffer(rospy.Duration(5.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.pub_camera = rospy.Publisher('following/active_camera', String, queue_size=1, latch=True)
@@ -48,6 +50,8 @@ class FollowingNode:
         self._last_diag = rospy.Time(0)
         rospy.Subscriber('tracking/target', TargetState, self.on_target, queue_size=1)
         rospy.Subscriber('visual_servo/cmd_request', Twist, self.on_servo, queue_size=1)
+        # the local planner's output: a servo request it keeps cutting becomes a local goal (servo_blocked_*)
+        rospy.Subscriber('cmd_vel', Twist, self.on_cmd_vel, queue_size=1)
         self.timer = rospy.Timer(rospy.Duration(1.0 / self.p['rate']), self.on_timer)
         rospy.loginfo('following_node: action_mode=%s, initial camera %s', self.core.action_mode,
                       self.core.active_camera)
@@ -57,6 +61,10 @@ class FollowingNode:
         # the node's clock decides staleness: use the receive time if the stamp is zero
         if self.target.stamp <= 0:
             self.target.stamp = rospy.get_time()
+
+    def on_cmd_vel(self, msg):
+        with self.lock:
+            self.core.planner_feedback(rospy.get_time(), msg.linear.x)
 
     def on_servo(self, msg):
         self.servo = ServoCommand(msg.linear.x, msg.angular.z, rospy.get_time())
@@ -74,7 +82,8 @@ class FollowingNode:
     def on_timer(self, _evt):
         now = rospy.get_time()
         pose = self.odom_pose()
-        d = self.core.update(now, self.target, self.servo, pose)
+        with self.lock:
+            d = self.core.update(now, self.target, self.servo, pose)
         reason = d.reason
         if pose is None and d.local_goal is not None:
             # never hand out a goal computed without tf: stop instead
