@@ -196,7 +196,7 @@ def test_static_tfs_optical_rotation():
 
 
 def test_goal_lead_uses_target_velocity():
-    c = FollowingController({'initial_camera': 'rgbd', 'goal_lead_time': 1.0, 'velocity_filter': 1.0})
+    c = FollowingController({'initial_camera': 'rgbd', 'goal_lead_time': 1.0})
     # target walks +y at 1 m/s, 3 m ahead; robot static at the origin
     for k in range(5):
         t = 0.1 * k
@@ -254,3 +254,37 @@ def test_no_fallback_when_the_planner_follows_the_servo_or_it_is_off_or_the_requ
     # servo_only (w/o path planning) and planner_only ablations are not changed
     c = FollowingController({'action_mode': 'servo_only', 'servo_feedforward': 0.0, 'servo_blocked_time': 0.3})
     assert all(d.mode == T.F_SERVO for _, d in _drive(c, 0.0, 3.0, 0.8, 0.0))
+
+
+def test_target_velocity_is_a_line_fit_robust_to_depth_noise_repeats_and_track_jumps():
+    """The search drives to the last-seen position extrapolated by this velocity: a finite difference of
+    noisy frames (depth noise 5 cm at 15 Hz = +-1.5 m/s) sent it behind walls."""
+    import numpy as np
+    rng = np.random.default_rng(0)
+    c = FollowingController({'initial_camera': 'rgbd'})
+    t = 0.0
+    for k in range(30):                      # 2 s at 15 Hz, walking -x at 1 m/s, 5 cm noise
+        t = k / 15.0
+        pos = (4.0 - 1.0 * t + rng.normal(0, 0.05), 0.5 + rng.normal(0, 0.05), 0)
+        for rep in range(2):                 # the controller (20+ Hz) sees each frame more than once
+            c.update(t + 0.02 * rep, tgt(t, camera='rgbd', pos=pos), None, (0, 0, 0))
+    vx, vy = c._tgt_vel
+    assert vx == pytest.approx(-1.0, abs=0.15) and vy == pytest.approx(0.0, abs=0.15), c._tgt_vel
+    # another track 3 m away: a jump, not a 45 m/s walk; the line restarts there
+    c.update(t + 1 / 15.0, tgt(t + 1 / 15.0, camera='rgbd', pos=(1.0, 3.0, 0)), None, (0, 0, 0))
+    assert c._tgt_vel == (0.0, 0.0)
+
+
+def test_a_provisional_association_is_followed_but_not_remembered_for_the_search():
+    c = FollowingController({'initial_camera': 'rgbd'})
+    for k in range(15):                                  # the target walks +x, 3 m ahead, tracked
+        t = k / 15.0
+        c.update(t, tgt(t, camera='rgbd', pos=(3.0 + t, 0.0, 0)), None, (0, 0, 0))
+    memory = c._tgt_odom[1:], c._tgt_vel
+    t = 1.0
+    p = tgt(t, camera='rgbd', pos=(2.5, -0.6, 0))          # a hand-over by bearing to someone else, unchecked
+    p.provisional = True
+    d = c.update(t, p, None, (0, 0, 0))
+    assert d.mode == T.F_GOAL and d.local_goal[1] < 0      # acted on: the goal goes toward it
+    assert (c._tgt_odom[1:], c._tgt_vel) == memory         # but the last-seen memory is the target's
+    assert c._last_seen_position(t + 0.5)[0] > 3.5

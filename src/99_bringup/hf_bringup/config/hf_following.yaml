@@ -15,7 +15,7 @@ rgbd_camera_x: 0.18
 min_dwell_time: 1.0
 follow_distance: 1.2
 goal_lead_time: 0.8               # s the goal leads the target by its velocity (0 = paper)
-velocity_filter: 0.3
+velocity_window: 1.0               # s: least-squares line over the target positions (odom) of this window
 hold_goal_time: 2.0                # paper: keep the last goal 2 s on rgbd
 lost_grace_time: 0.3
 search_omega: 0.8

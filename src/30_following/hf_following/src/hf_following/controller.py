@@ -16,9 +16,12 @@ the robot pose in odom. It decides
 
 The node (`following_node`) and the in-process evaluation call exactly this class.
 """
+import collections
 import math
 from dataclasses import dataclass
 from typing import Optional, Tuple
+
+import numpy as np
 
 from hf_common import types as T
 from hf_common.params import Param, non_negative, one_of, positive, validate
@@ -45,8 +48,8 @@ SCHEMA = {
     'follow_distance': Param(1.2, float, 'm: local goal placed this far short of the target', positive),
     'goal_lead_time': Param(0.8, float, 's: the local goal leads the target by its estimated velocity times '
                             'this (0 = the paper: at the target position, follow_distance short)', non_negative),
-    'velocity_filter': Param(0.3, float, 'EMA weight of a new target velocity sample (goal lead, servo '
-                             'feed-forward)', lambda x: 0 < x <= 1),
+    'velocity_window': Param(1.0, float, 's of target positions (odom, one per tracker frame) whose least-squares '
+                             'line gives the target velocity (goal lead, servo feed-forward, search)', positive),
     'servo_feedforward': Param(1.0, float, 'servo mode: add this fraction of the target\'s speed away from the '
                                'robot (its odom velocity from the motion tracker, projected on the robot heading) to '
                                'the servo\'s forward speed, so a walking target is followed near the desired '
@@ -173,7 +176,8 @@ class FollowingController:
         self._last_side = T.SIDE_UNKNOWN
         self._last_distance = T.NAN
         self._lost_camera = None             # active camera when the target was lost
-        self._tgt_odom = None                # (t, x, y) of the target in odom, for its velocity
+        self._tgt_odom = None                # (t, x, y): the target's last odom position and when
+        self._tgt_track = collections.deque()  # (stamp, x, y) samples within velocity_window
         self._tgt_vel = (0.0, 0.0)
         self._last_bearing = None            # rad, base_link bearing of the target when last tracked
         self._search = None                  # ('rotate' | 'goto', since, goal) while searching
@@ -226,24 +230,34 @@ class FollowingController:
             return -u / self.cfg['fisheye_focal_px']
         return None
 
-    def _update_target_velocity(self, now, xy, odom_pose):
-        """Target position in odom from (x, y) in base_link; updates the filtered target velocity (odom)."""
+    def _update_target_velocity(self, now, xy, odom_pose, stamp=None):
+        """Target position in odom from (x, y) in base_link. With a time, adds one sample per measurement
+        (`stamp`, the tracker frame's time; else `now`) and refits the target velocity (odom) as the
+        least-squares slope over the last velocity_window s: a finite difference of successive frames turns
+        5 cm of depth noise into 1 m/s, and a search goal extrapolated from it lands behind the next wall."""
         ox, oy, oyaw = odom_pose
         c, s = math.cos(oyaw), math.sin(oyaw)
         tx_o, ty_o = ox + c * xy[0] - s * xy[1], oy + s * xy[0] + c * xy[1]
         if now is None:
             return tx_o, ty_o
-        if self._tgt_odom is not None and 0.02 < now - self._tgt_odom[0] < 0.5:
-            dt = now - self._tgt_odom[0]
-            a = self.cfg['velocity_filter']
-            vx, vy = (tx_o - self._tgt_odom[1]) / dt, (ty_o - self._tgt_odom[2]) / dt
-            self._tgt_vel = ((1 - a) * self._tgt_vel[0] + a * vx, (1 - a) * self._tgt_vel[1] + a * vy)
-        elif self._tgt_odom is None or now - self._tgt_odom[0] >= 0.5:
-            self._tgt_vel = (0.0, 0.0)
-        if self._tgt_odom is None or now - self._tgt_odom[0] > 0.02:
-            self._tgt_odom = (now, tx_o, ty_o)
-        if math.hypot(*self._tgt_vel) > 2.5:  # not a walking person: noise
-            self._tgt_vel = (0.0, 0.0)
+        t = stamp if stamp is not None and math.isfinite(stamp) else now
+        tr = self._tgt_track
+        if tr and t <= tr[-1][0] + 1e-3:
+            return tx_o, ty_o                 # the same tracker frame again (the controller runs faster)
+        if tr and (t - tr[-1][0] > 0.5 or math.hypot(tx_o - tr[-1][1], ty_o - tr[-1][2]) > 2.5 * (t - tr[-1][0]) + 0.5):
+            tr.clear()                        # a gap or a jump (another track): start a new line
+        tr.append((t, tx_o, ty_o))
+        while tr and tr[0][0] < t - self.cfg['velocity_window']:
+            tr.popleft()
+        self._tgt_odom = (now, tx_o, ty_o)
+        self._tgt_vel = (0.0, 0.0)
+        if len(tr) >= 3 and tr[-1][0] - tr[0][0] >= 0.25:
+            a = np.asarray(tr, float)
+            dt = a[:, 0] - a[:, 0].mean()
+            den = float(dt @ dt)
+            vx, vy = float(dt @ (a[:, 1] - a[:, 1].mean())) / den, float(dt @ (a[:, 2] - a[:, 2].mean())) / den
+            if math.hypot(vx, vy) <= 2.5:     # faster is not a walking person: noise
+                self._tgt_vel = (vx, vy)
         return tx_o, ty_o
 
     def _servo_feedforward(self, xy, odom_pose):
@@ -263,7 +277,7 @@ class FollowingController:
         """Local goal in odom, follow_distance short of the target on the robot-target line (optionally
         led by the target's velocity, goal_lead_time)."""
         ox, oy, oyaw = odom_pose
-        tx_o, ty_o = self._update_target_velocity(now, xy, odom_pose)
+        tx_o, ty_o = self._update_target_velocity(None, xy, odom_pose)   # position only: update() sampled it
         lead = self.cfg['goal_lead_time']
         if lead > 0:
             tx_o += self._tgt_vel[0] * lead
@@ -378,17 +392,21 @@ class FollowingController:
         if tracked:
             xy = self._target_xy(target)
             bearing = self._bearing(target, xy)
-            if bearing is not None:
+            # a provisional association (the tracker still checks its appearance) is followed but not
+            # remembered: if it was the interferer, the search must go to where the *target* was last seen
+            remember = not target.provisional
+            if bearing is not None and remember:
                 self._last_side = T.SIDE_LEFT if bearing > 0 else T.SIDE_RIGHT
-            if target.last_seen_side != T.SIDE_UNKNOWN:
+            if target.last_seen_side != T.SIDE_UNKNOWN and remember:
                 self._last_side = target.last_seen_side
             self._last_distance = math.hypot(*xy) if xy is not None else T.NAN
             self._last_seen_time = now
             self._lost_camera = None
             self._search = None
-            self._last_bearing = bearing
-            if xy is not None and odom_pose is not None and _finite(*odom_pose):
-                self._update_target_velocity(now, xy, odom_pose)
+            if remember:
+                self._last_bearing = bearing
+                if xy is not None and odom_pose is not None and _finite(*odom_pose):
+                    self._update_target_velocity(now, xy, odom_pose, target.stamp)
             switched = self._camera_rules(now, target, xy, bearing)
             if switched:
                 # the tracker needs a frame of the new camera: keep the last command for this cycle
