@@ -23,4 +23,6 @@ bool position_valid
 geometry_msgs/Point position  # target position in base_link (metres); NaN when unknown
 int8 last_seen_side           # SIDE_* where the target was last seen
 float32 seconds_since_seen    # 0 while seen
+bool provisional              # TRACKING on an association still awaiting its appearance check (hand-over by
+                              # bearing, re-attach after a gap, a jump): act on it, do not remember it yet
 string message                # human-readable reason for the state (e.g. "no bank loaded")

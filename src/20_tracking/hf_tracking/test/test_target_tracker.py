@@ -232,6 +232,11 @@ def test_handover_between_cameras_by_bearing(world):
                                S.person(intf, 620, 150, 0, rng=rng, emb=False)], camera='rgbd')
     assert info.camera == 'rgbd' and info.state == T.TRACKING and abs(info.bbox[0] + info.bbox[2] / 2 - u) < 2
     assert tt.need_embeddings               # the hand-over is confirmed by re-id
+    assert info.provisional                 # ... and until then it is reported as provisional
+    for k in range(3):
+        info, t = step(tt, t, [S.person(tgt, u, 150, 0, rng=rng, emb=True),
+                               S.person(intf, 620, 150, 0, rng=rng, emb=True)], camera='rgbd')
+    assert info.state == T.TRACKING and not info.provisional, info.message
     with pytest.raises(ValueError):
         tt.set_active_camera('thermal')
 

@@ -44,3 +44,4 @@ servo_blocked_time: 0.0            # beyond the paper, off: > 0 = a servo reques
 servo_blocked_ratio: 0.5
 servo_blocked_min_v: 0.3
 servo_fallback_time: 1.5
+trust_provisional: false           # a provisional TRACKING (TargetState.provisional) is followed, not remembered

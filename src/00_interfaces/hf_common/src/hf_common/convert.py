@@ -97,6 +97,7 @@ def target_to_msg(t: T.TargetInfo, frame_id='base_link') -> TargetState:
     m.last_seen_side = int(t.last_seen_side)
     m.seconds_since_seen = float(t.seconds_since_seen)
     m.message = t.message
+    m.provisional = bool(t.provisional)
     return m
 
 
@@ -107,4 +108,4 @@ def target_from_msg(m: TargetState) -> T.TargetInfo:
                         torso_similarity=m.torso_similarity, bbox=box_from_msg(m.bbox),
                         image_width=m.image_width, image_height=m.image_height, position=pos,
                         last_seen_side=m.last_seen_side, seconds_since_seen=m.seconds_since_seen,
-                        message=m.message)
+                        message=m.message, provisional=bool(m.provisional))

@@ -80,6 +80,7 @@ class TargetInfo:
     last_seen_side: int = SIDE_UNKNOWN
     seconds_since_seen: float = 0.0
     message: str = ''
+    provisional: bool = False     # TRACKING on an association awaiting its appearance check
 
     @property
     def position_valid(self) -> bool:

@@ -100,6 +100,9 @@ SCHEMA = {
                                  non_negative),
     'servo_fallback_time': Param(1.5, float, 's a blocked servo stays a local goal before it is tried again',
                                  positive),
+    'trust_provisional': Param(False, bool, 'remember (last-seen position, velocity, side) a TRACKING target '
+                               'whose association the tracker still checks (TargetState.provisional); False: '
+                               'follow it but search from where the confirmed target was last seen'),
     'target_timeout': Param(0.5, float, 's after which tracking/target is stale: stop', positive),
     'servo_timeout': Param(0.3, float, 's after which visual_servo/cmd_request is stale: stop', positive),
     'fisheye_focal_px': Param(262.0, float, 'fisheye equidistant focal (robot.yaml), for bearings and the '
@@ -394,7 +397,7 @@ class FollowingController:
             bearing = self._bearing(target, xy)
             # a provisional association (the tracker still checks its appearance) is followed but not
             # remembered: if it was the interferer, the search must go to where the *target* was last seen
-            remember = not target.provisional
+            remember = c['trust_provisional'] or not target.provisional
             if bearing is not None and remember:
                 self._last_side = T.SIDE_LEFT if bearing > 0 else T.SIDE_RIGHT
             if target.last_seen_side != T.SIDE_UNKNOWN and remember:
