@@ -13,7 +13,7 @@ rgbd_hfov_deg: 70.0
 rgbd_fov_margin_deg: 8.0
 rgbd_camera_x: 0.18
 min_dwell_time: 1.0
-follow_distance: 1.2
+follow_distance: 1.0               # m short of the target (goal modes); was 1.2 (see hf_visual_servo.yaml)
 goal_lead_time: 0.8               # s the goal leads the target by its velocity (0 = paper)
 velocity_window: 1.0               # s: least-squares line over the target positions (odom) of this window
 hold_goal_time: 2.0                # paper: keep the last goal 2 s on rgbd

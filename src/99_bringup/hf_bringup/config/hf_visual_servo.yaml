@@ -5,7 +5,7 @@ tf_timeout: 0.05                       # s, camera mount lookup (base_link <- ca
 max_target_age: 0.5                    # s; older tracking/target messages are ignored
 gain_v: 1.5                            # 1/s (a person walking at 1 m/s is followed at ~1.85 m)
 gain_omega: 2.0                        # 1/s
-desired_height_fraction: 0.78          # fisheye: box 78 % of the image height ~ a 1.75 m person 1.0 m from the camera (1.2 m from the robot centre)
+desired_height_fraction: 0.87          # fisheye: box 87 % of the image height ~ a 1.75 m person 0.85 m from the camera (1.05 m from the robot centre); 75+15 trials: 0.78 -> 0.87 and follow_distance 1.2 -> 1.0 gave 1.47 -> 1.33 m (markers)
 desired_height_fraction_pinhole: 0.85  # rgbd (servo_only ablation): 85 % ~ 1.9 m (the whole person cannot fit at 1.2 m)
 desired_bearing: 0.0                   # rad (+ = right in the image)
 person_height: 1.75                    # m, range estimate in the interaction matrix only
