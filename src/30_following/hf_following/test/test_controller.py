@@ -288,3 +288,14 @@ def test_a_provisional_association_is_followed_but_not_remembered_for_the_search
     assert d.mode == T.F_GOAL and d.local_goal[1] < 0      # acted on: the goal goes toward it
     assert (c._tgt_odom[1:], c._tgt_vel) == memory         # but the last-seen memory is the target's
     assert c._last_seen_position(t + 0.5)[0] > 3.5
+
+
+def test_rviz_text_says_when_the_target_is_provisional():
+    from types import SimpleNamespace
+    from hf_following.viz import describe
+    info = tgt(0.0)
+    assert 'provisional' not in describe(info, None)
+    info.provisional = True
+    assert 'provisional' in describe(info, None)
+    follow = SimpleNamespace(mode=T.F_SERVO, active_camera='fisheye', action_mode='both', reason='servo on fisheye')
+    assert 'servo [fisheye, both]' in describe(info, follow)

@@ -19,7 +19,9 @@ STATE_COLORS = {T.TRACKING: (0.1, 0.8, 0.1), T.REIDENTIFYING: (1.0, 0.7, 0.0), T
 def describe(target, follow):
     parts = []
     if target is not None:
-        parts.append('%s id %d' % (T.STATE_NAMES[target.state] if target.state < 5 else '?', target.target_track_id))
+        parts.append('%s id %d%s' % (T.STATE_NAMES[target.state] if target.state < 5 else '?', target.target_track_id,
+                                     ' (provisional: appearance check pending)' if getattr(target, 'provisional', False)
+                                     else ''))
         parts.append('face %s torso %s' % tuple('%.2f' % s if math.isfinite(s) else '-' for s in
                                                  (target.face_similarity, target.torso_similarity)))
     if follow is not None:
