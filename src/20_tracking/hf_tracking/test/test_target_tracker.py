@@ -386,3 +386,18 @@ def test_provisional_handover_needs_the_acceptance_bar(world):
     assert info.state != T.TRACKING and tracked <= 4
     info, tracked = run({'verify_min_excess': -0.05})
     assert info.state == T.TRACKING and tracked >= 15
+
+
+def test_without_the_motion_model_nothing_is_provisional(world):
+    """w/o motion every TRACKING frame is a re-id decision; a provisional flag would never be cleared."""
+    rng, tgt, intf = world
+    tt, t = _registered(world, {'use_motion': False})
+    tt.set_active_camera('rgbd')
+    tt.set_active_camera('fisheye')             # a camera switch sets the hand-over check
+    seen = 0
+    for k in range(12):
+        info, t = step(tt, t, [S.person(tgt, 250, 300, 0, rng=rng, emb=True),
+                               S.person(intf, 560, 300, 0, rng=rng, emb=True)])
+        seen += info.state == T.TRACKING
+        assert not info.provisional
+    assert seen > 0

@@ -299,3 +299,15 @@ def test_rviz_text_says_when_the_target_is_provisional():
     assert 'provisional' in describe(info, None)
     follow = SimpleNamespace(mode=T.F_SERVO, active_camera='fisheye', action_mode='both', reason='servo on fisheye')
     assert 'servo [fisheye, both]' in describe(info, follow)
+
+
+def test_a_provisional_association_that_lasts_is_remembered_anyway():
+    """w/o torso with no face in view the appearance check cannot run: the memory must not freeze."""
+    c = FollowingController({'initial_camera': 'rgbd'})
+    t = 0.0
+    for k in range(40):                                  # 2.6 s provisional, walking +x
+        t = k / 15.0
+        p = tgt(t, camera='rgbd', pos=(3.0, 0.0, 0))
+        p.provisional = True
+        c.update(t, p, None, (0, 0, 0))
+    assert c._tgt_odom is not None and c._tgt_odom[0] >= 1.0

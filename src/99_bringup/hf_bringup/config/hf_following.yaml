@@ -45,3 +45,4 @@ servo_blocked_ratio: 0.5
 servo_blocked_min_v: 0.3
 servo_fallback_time: 1.5
 trust_provisional: false           # a provisional TRACKING (TargetState.provisional) is followed, not remembered
+provisional_trust_time: 1.0        # s: a provisional association that lasts this long is remembered anyway

@@ -862,7 +862,8 @@ class TargetTracker:
             info.bbox = tuple(float(v) for v in p.bbox)
             info.position = self._position(cam, p)
             info.seconds_since_seen = 0.0
-            info.provisional = bool(self.check_due) and self.cfg['use_reid']
+            # without the motion model every TRACKING frame is a re-id decision: nothing is provisional
+            info.provisional = bool(self.check_due) and self.cfg['use_reid'] and self.cfg['use_motion']
             info.message = self.status
             return info
         since = stamp - self.last_seen_active if self.last_seen_active is not None else (

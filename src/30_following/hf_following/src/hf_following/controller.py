@@ -103,6 +103,10 @@ SCHEMA = {
     'trust_provisional': Param(False, bool, 'remember (last-seen position, velocity, side) a TRACKING target '
                                'whose association the tracker still checks (TargetState.provisional); False: '
                                'follow it but search from where the confirmed target was last seen'),
+    'provisional_trust_time': Param(1.0, float, 's a provisional association may last before it is remembered '
+                                    'anyway (an impostor is rejected within a few embedding frames; a check '
+                                    'that cannot run, e.g. w/o torso and no face in view, must not freeze the '
+                                    'memory)', non_negative),
     'target_timeout': Param(0.5, float, 's after which tracking/target is stale: stop', positive),
     'servo_timeout': Param(0.3, float, 's after which visual_servo/cmd_request is stale: stop', positive),
     'fisheye_focal_px': Param(262.0, float, 'fisheye equidistant focal (robot.yaml), for bearings and the '
@@ -186,6 +190,7 @@ class FollowingController:
         self._search = None                  # ('rotate' | 'goto', since, goal) while searching
         self._servo_request_v = None         # forward speed of the last servo request (None: not in servo)
         self._blocked_since = None           # first planner feedback that cut the servo request
+        self._provisional_since = None       # first cycle of the current provisional association
         self._fallback_until = -math.inf     # servo replaced by a local goal until then
 
     @property
@@ -397,7 +402,13 @@ class FollowingController:
             bearing = self._bearing(target, xy)
             # a provisional association (the tracker still checks its appearance) is followed but not
             # remembered: if it was the interferer, the search must go to where the *target* was last seen
-            remember = c['trust_provisional'] or not target.provisional
+            if target.provisional:
+                if self._provisional_since is None:
+                    self._provisional_since = now
+            else:
+                self._provisional_since = None
+            remember = c['trust_provisional'] or not target.provisional or \
+                now - self._provisional_since >= c['provisional_trust_time']
             if bearing is not None and remember:
                 self._last_side = T.SIDE_LEFT if bearing > 0 else T.SIDE_RIGHT
             if target.last_seen_side != T.SIDE_UNKNOWN and remember:
