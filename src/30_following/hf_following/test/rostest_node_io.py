@@ -78,12 +78,13 @@ class NodeIO(unittest.TestCase):
         # 4. small centred box, 3 m away -> rgbd
         self.assertTrue(self.wait(lambda: self.camera == 'rgbd',
                                   feed=lambda: self.pub_t.publish(self.target(h=150.0, pos=(3.0, 0.0)))))
-        # 5. rgbd with depth -> local goal in odom, 1.2 m short of the target (robot at odom (1, 2))
+        # 5. rgbd with depth -> local goal in odom, follow_distance short of the target (robot at odom (1, 2))
         self.assertTrue(self.wait(lambda: self.state.mode == FollowingState.GOAL and self.goal is not None,
                                   feed=lambda: self.pub_t.publish(self.target('rgbd', 150.0, (3.0, 0.0)))),
                         self.state.reason)
         self.assertEqual(self.goal.header.frame_id, 'odom')
-        self.assertAlmostEqual(self.goal.pose.position.x, 1.0 + 1.8, places=3)
+        follow = rospy.get_param('/following_node/follow_distance')     # the yaml's, whatever it is
+        self.assertAlmostEqual(self.goal.pose.position.x, 1.0 + 3.0 - follow, places=3)
         self.assertAlmostEqual(self.goal.pose.position.y, 2.0, places=3)
         # 6. topics go silent -> stale -> stop
         self.cmd = None
