@@ -218,17 +218,7 @@ class LocalPlannerNode {
   void cloud_cb(const sensor_msgs::PointCloud2::ConstPtr& m) {
     const double now = ros::Time::now().toSec();
     const double stamp = m->header.stamp.isZero() ? now : m->header.stamp.toSec();
-    if (stamp < last_cloud_stamp_) {
-      reject("obstacle cloud older than the previous one (out of order): ignored");
-      return;
-    }
-    if (now - stamp > planner_.params().obstacle_timeout) {
-      char buf[128];
-      std::snprintf(buf, sizeof(buf), "obstacle cloud %.3f s old (obstacle_timeout %.3f s): ignored", now - stamp,
-                    planner_.params().obstacle_timeout);
-      reject(buf);
-      return;
-    }
+    if (!usable_stamp("obstacle cloud", stamp, last_cloud_stamp_, now)) return;
     bool has_x = false, has_y = false;
     for (const auto& f : m->fields) {
       if (f.name == "x") has_x = f.datatype == sensor_msgs::PointField::FLOAT32;
@@ -283,17 +273,7 @@ class LocalPlannerNode {
       return;
     }
     const double stamp = m->header.stamp.toSec();
-    if (stamp < last_lidar_stamp_) {
-      reject("lidar cloud older than the previous one (out of order): ignored");
-      return;
-    }
-    if (now - stamp > planner_.params().obstacle_timeout) {
-      char buf[128];
-      std::snprintf(buf, sizeof(buf), "lidar cloud %.3f s old (obstacle_timeout %.3f s): ignored", now - stamp,
-                    planner_.params().obstacle_timeout);
-      reject(buf);
-      return;
-    }
+    if (!usable_stamp("lidar cloud", stamp, last_lidar_stamp_, now)) return;
     bool has_x = false, has_y = false, has_zf = false;
     for (const auto& f : m->fields) {
       if (f.name == "x") has_x = f.datatype == sensor_msgs::PointField::FLOAT32;
@@ -396,6 +376,22 @@ class LocalPlannerNode {
       }
     }
     request_ = hf_local_planner::Request::goal(g.pose.position.x, g.pose.position.y, now, yaw_of(g.pose.orientation));
+  }
+
+  // A cloud older than the previous one (out of order) or than obstacle_timeout is rejected, with the reason.
+  bool usable_stamp(const char* what, double stamp, double last_stamp, double now) {
+    if (stamp < last_stamp) {
+      reject(std::string(what) + " older than the previous one (out of order): ignored");
+      return false;
+    }
+    if (now - stamp > planner_.params().obstacle_timeout) {
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "%s %.3f s old (obstacle_timeout %.3f s): ignored", what, now - stamp,
+                    planner_.params().obstacle_timeout);
+      reject(buf);
+      return false;
+    }
+    return true;
   }
 
   void reject(const std::string& why) {
