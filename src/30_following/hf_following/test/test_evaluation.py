@@ -11,7 +11,8 @@ from hf_common import types as T
 from hf_following.controller import FollowingController
 from hf_following.evaluation import metrics as M
 from hf_following.evaluation.cli import table_markdown
-from hf_following.evaluation.runner import Components, TrialSpec, _reid_delay, run_trial
+from hf_following.evaluation.runner import (Components, TrialSpec, _reid_delay, fresh_people, people_in_odom,
+                                            run_trial)
 
 
 def rows_rec(n=200, dt=0.05, dist=1.5, tracking=True, stack_on='target', behind_after=None, lidar_offset=0.0):
@@ -161,7 +162,7 @@ def fake_servo(info, camera, camera_to_base=None):
     return (max(0.0, min(1.6, 1.2 * (d - 1.3))), 1.5 * math.atan2(info.position[1], info.position[0]))
 
 
-def fake_planner(pose, vel, request, obstacles, now):
+def fake_planner(pose, vel, request, obstacles, now, people=None):
     kind, val = request
     if kind == 'velocity':
         return val[0], val[1], {'intervened': False}
@@ -238,3 +239,36 @@ def test_reid_latency_holds_embedding_frames_and_drops_the_camera_meanwhile():
     assert out['rgbd'].stamp == 0.0 and 'fisheye' not in out    # released with its own (old) stamp
     out = _reid_delay({'fisheye': fr(0.20, False), 'rgbd': fr(0.20, False)}, busy, 0.20, 0.125)
     assert out['fisheye'].stamp == 0.05 and out['rgbd'].stamp == 0.20 and not busy
+
+
+def test_people_for_the_planner_are_the_detections_in_odom():
+    """The planner's people: every finite detection of a fresh camera frame, camera -> base -> odom."""
+    c2b = np.eye(4)
+    c2b[:3, :3] = [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]       # optical (z forward, x right) -> base
+    c2b[:3, 3] = [0.2, 0.0, 0.9]
+    fr = T.PersonFrame(stamp=3.0, camera='rgbd', frame_id='rgbd_optical_frame', image_width=640,
+                       image_height=480, persons=[T.Person(bbox=(0, 0, 1, 1), position=(0.5, 0.0, 2.0)),
+                                                  T.Person(bbox=(0, 0, 1, 1))])   # NaN position: skipped
+    xy = people_in_odom(fr, c2b, (1.0, 2.0, math.pi / 2))
+    # base (2.2, -0.5) rotated by 90 deg -> (0.5, 2.2), + (1, 2)
+    assert xy.shape == (1, 2) and xy[0] == pytest.approx([1.5, 4.2])
+    assert fresh_people({'rgbd': (3.0, xy)}, 3.4)[1].shape == (1, 2)
+    assert fresh_people({'rgbd': (3.0, xy)}, 3.6) is None
+    both = fresh_people({'rgbd': (3.0, xy), 'fisheye': (3.2, np.zeros((0, 2)))}, 3.4)
+    assert both[0] == 3.0 and both[1].shape == (1, 2)
+
+    seen = []
+
+    def recording_planner(pose, vel, request, obstacles, now, people=None):
+        seen.append((tuple(pose), people))
+        return fake_planner(pose, vel, request, obstacles, now)
+
+    c = comps()
+    c = Components(c.sim, c.tracker, c.controller, c.servo, recording_planner, {})
+    r = run_trial(TrialSpec('ours', 'markers', 0, 0, 'fake', record_trace=True), c)
+    assert r['ok'], r.get('traceback')
+    with_people = [p for _, p in seen if p is not None and len(p[1])]
+    assert len(with_people) > 0.9 * len(seen)
+    # the fake sim's target (world = odom there) is among them
+    last = r['trace'][-1]
+    assert np.min(np.hypot(*(with_people[-1][1] - np.asarray(last['target'])).T)) < 0.3

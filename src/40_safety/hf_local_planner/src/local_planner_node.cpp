@@ -1,11 +1,13 @@
 // local_planner_node: thin ROS wrapper around hf_local_planner::Planner.
 // Subscribes following/cmd_request, following/local_goal, obstacles/points, lidar/points (the raw scan, see
-// lidar_obstacles), odom; publishes cmd_vel
+// lidar_obstacles), odom, perception/{fisheye,rgbd}/persons (people for the navigation function, when
+// nav_people_radius > 0); publishes cmd_vel
 // (the only publisher of it), local_planner/status, local_planner/interventions,
 // local_planner/trajectories (only when subscribed) and diagnostics.
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
+#include <hf_msgs/PersonArray.h>
 #include <hf_msgs/PlannerStatus.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
@@ -190,6 +192,15 @@ class LocalPlannerNode {
       lidar_sub_ = nh_.subscribe("lidar/points", 1, &LocalPlannerNode::lidar_cb, this, ros::TransportHints().tcpNoDelay());
     cmd_sub_ = nh_.subscribe("following/cmd_request", 5, &LocalPlannerNode::cmd_cb, this);
     goal_sub_ = nh_.subscribe("following/local_goal", 5, &LocalPlannerNode::goal_cb, this);
+    if (pp.nav_people_radius > 0) {
+      // one subscription per camera; people seen by both count twice (harmless: two circles)
+      for (const char* topic : {"perception/fisheye/persons", "perception/rgbd/persons"}) {
+        const size_t k = people_subs_.size();
+        people_.emplace_back();
+        people_subs_.push_back(nh_.subscribe<hf_msgs::PersonArray>(
+            topic, 2, [this, k](const hf_msgs::PersonArray::ConstPtr& m) { persons_cb(k, m); }));
+      }
+    }
     timer_ = nh_.createTimer(ros::Duration(pp.control_period), &LocalPlannerNode::cycle, this);
     diag_timer_ = nh_.createTimer(ros::Duration(np.diagnostics_period), &LocalPlannerNode::diagnostics, this);
     (void)pnh;
@@ -329,6 +340,58 @@ class LocalPlannerNode {
     commit_obstacles(now);
   }
 
+  // Detected people (torso centres in the camera frame) -> odom, for the navigation function only.
+  struct PeopleSet {
+    double stamp = hf_local_planner::kNever;
+    std::vector<hf_local_planner::Point2> centres;
+  };
+  void persons_cb(size_t k, const hf_msgs::PersonArray::ConstPtr& m) {
+    if (m->header.stamp.isZero() || m->header.frame_id.empty()) {
+      reject("persons without stamp or frame_id: ignored");
+      return;
+    }
+    std::vector<hf_local_planner::Point2> c;
+    bool any = false;
+    for (const auto& p : m->persons) any = any || (std::isfinite(p.position.x) && std::isfinite(p.position.z));
+    if (any) {
+      tf2::Transform T;
+      try {
+        tf2::fromMsg(tf_buffer_.lookupTransform(np_.odom_frame, m->header.frame_id, m->header.stamp,
+                                                ros::Duration(np_.tf_timeout)).transform, T);
+      } catch (const tf2::TransformException&) {
+        try {  // odometry not yet at the image stamp: the latest pose (people move slowly next to 0.1 s)
+          const auto ts = tf_buffer_.lookupTransform(np_.odom_frame, m->header.frame_id, ros::Time(0));
+          if (std::fabs((ts.header.stamp - m->header.stamp).toSec()) > kLidarTfSlack) throw;
+          tf2::fromMsg(ts.transform, T);
+        } catch (const tf2::TransformException& e2) {
+          reject("persons in frame '" + m->header.frame_id + "' cannot be transformed: " + e2.what());
+          return;
+        }
+      }
+      for (const auto& p : m->persons) {
+        if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(p.position.z)) continue;
+        const tf2::Vector3 o = T * tf2::Vector3(p.position.x, p.position.y, p.position.z);
+        c.push_back({o.x(), o.y()});
+      }
+    }
+    people_[k].stamp = m->header.stamp.toSec();
+    people_[k].centres.swap(c);
+  }
+
+  // The people of every camera whose last frame is fresh; the stamp is the oldest of those frames.
+  void commit_people(double now) {
+    if (people_.empty()) return;
+    std::vector<hf_local_planner::Point2> all;
+    double oldest = hf_local_planner::kNever;
+    for (const auto& ps : people_) {
+      if (!(now - ps.stamp <= planner_.params().obstacle_timeout)) continue;
+      all.insert(all.end(), ps.centres.begin(), ps.centres.end());
+      oldest = std::isfinite(oldest) ? std::min(oldest, ps.stamp) : ps.stamp;
+    }
+    if (all.empty()) planner_.clear_people();
+    else planner_.set_people(all, oldest);
+  }
+
   // The planner (and its e-stop) get the map's points plus the latest raw scan while that is fresh. The
   // stamp is the map's: stale or missing map data stop the robot exactly as before.
   void commit_obstacles(double now) {
@@ -406,6 +469,7 @@ class LocalPlannerNode {
     hf_local_planner::RobotState s = state_;
     if (!have_odom_) s.stamp = hf_local_planner::kNever;
     planner_.set_record_rollouts(traj_pub_.getNumSubscribers() > 0);
+    commit_people(now);
     const hf_local_planner::PlanOutput o = planner_.plan(s, request_, now);
     geometry_msgs::Twist cmd;
     cmd.linear.x = o.v;
@@ -520,6 +584,8 @@ class LocalPlannerNode {
     kv("lidar_clouds", std::to_string(lidar_clouds_));
     kv("lidar_points (raw scan cells in use)", std::to_string(committed_lidar_points_));
     kv("empty_clouds (free space)", std::to_string(empty_clouds_));
+    kv("people (detected, in use)", std::to_string(planner_.people_count()));
+    kv("people the path may pass (last cycle)", std::to_string(st.people));
     kv("dropped_non_finite_points", std::to_string(dropped_));
     kv("rejected_inputs", std::to_string(rejections_));
     kv("last_rejection", last_rejection_);
@@ -535,6 +601,8 @@ class LocalPlannerNode {
   tf2_ros::TransformListener tf_listener_;
   ros::Publisher cmd_pub_, status_pub_, interventions_pub_, traj_pub_, diag_pub_;
   ros::Subscriber odom_sub_, cloud_sub_, lidar_sub_, cmd_sub_, goal_sub_;
+  std::vector<ros::Subscriber> people_subs_;
+  std::vector<PeopleSet> people_;
   ros::Timer timer_, diag_timer_;
   hf_local_planner::RobotState state_;
   bool have_odom_ = false;

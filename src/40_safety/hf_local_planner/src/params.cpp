@@ -160,6 +160,15 @@ const std::vector<Entry>& entries() {
                     "m, a goal closer to an obstacle than the inflated footprint (a person behind a desk, beside a "
                     "wall) is reached at the free cells within this radius of it (0 = drive into the penalty zone)",
                     nonneg, N));
+    t.push_back(dbl("nav_people_radius", &PlannerParams::nav_people_radius,
+                    "m, obstacle points this close to a detected person (people topics) do not block the "
+                    "navigation function: a person in a doorway steps aside, the path need not go round the "
+                    "building; rollouts and the e-stop still keep the margin to them (0 = people block the path "
+                    "like furniture)",
+                    [](double x) { return std::isfinite(x) && x >= 0.0 && x <= 1.5; }, "must be in [0, 1.5]"));
+    t.push_back(dbl("nav_people_cost", &PlannerParams::nav_people_cost,
+                    "path cost factor of the cells that only people block (1 = free, 20 = an obstacle)",
+                    [](double x) { return std::isfinite(x) && x >= 1.0 && x <= 20.0; }, "must be in [1, 20]"));
     t.push_back(dbl("lookahead", &PlannerParams::lookahead,
                     "m, the goal controller steers toward the point this far along the planned path", pos, P));
     t.push_back(dbl("max_request", &PlannerParams::max_request,

@@ -92,6 +92,55 @@ void Planner::clear_obstacles() {
   ++obstacles_version_;
 }
 
+void Planner::set_people(const std::vector<Point2>& centres, double stamp) {
+  std::vector<Point2> next;
+  next.reserve(centres.size());
+  for (const auto& c : centres)
+    if (std::isfinite(c.x) && std::isfinite(c.y)) next.push_back(c);
+  const bool same = next.size() == people_.size() &&
+                    (next.empty() || std::memcmp(next.data(), people_.data(), next.size() * sizeof(Point2)) == 0);
+  if (!same) {
+    people_.swap(next);
+    ++people_version_;
+  }
+  people_stamp_ = std::isfinite(stamp) ? stamp : kNever;
+}
+
+void Planner::clear_people() {
+  if (!people_.empty()) ++people_version_;
+  people_.clear();
+  people_stamp_ = kNever;
+}
+
+bool Planner::prepare_static_grid(double now) {
+  if (!(p_.nav_people_radius > 0) || people_.empty() || !std::isfinite(now) ||
+      !(std::fabs(now - people_stamp_) <= p_.obstacle_timeout))
+    return false;
+  if (static_grid_for_ == grid_builds_ && static_people_for_ == people_version_) return static_people_ > 0;
+  static_grid_for_ = grid_builds_;
+  static_people_for_ = people_version_;
+  const double r2 = p_.nav_people_radius * p_.nav_people_radius;
+  std::vector<Point2> kept;
+  kept.reserve(obstacles_.size());
+  std::vector<unsigned char> near_someone(people_.size(), 0);
+  for (const auto& q : obstacles_) {
+    bool person = false;
+    for (size_t k = 0; k < people_.size(); ++k) {
+      const double dx = q.x - people_[k].x, dy = q.y - people_[k].y;
+      if (dx * dx + dy * dy <= r2) {
+        near_someone[k] = 1;
+        person = true;
+      }
+    }
+    if (!person) kept.push_back(q);
+  }
+  static_people_ = 0;
+  for (auto f : near_someone) static_people_ += f;
+  // the same anchor and size as grid_, so that both agree cell by cell
+  static_grid_.build(grid_ax_, grid_ay_, grid_half_, p_.grid_resolution, kept, false);
+  return static_people_ > 0;
+}
+
 Planner::Window Planner::dynamic_window(double v, double omega) const {
   const Limits& L = p_.limits;
   const double dt = p_.control_period;
@@ -325,8 +374,12 @@ void Planner::build_navigation(double gx, double gy, double cx, double cy) {
   // the goal moved by half a cell.
   (void)cx;
   (void)cy;
-  if (nav_builds_ == grid_builds_ && std::hypot(gx - nav_gx_, gy - nav_gy_) <= 0.5 * nav_res_) return;
+  const uint64_t people_key = nav_people_ ? people_version_ : ~0ull;
+  if (nav_builds_ == grid_builds_ && nav_people_version_ == people_key &&
+      std::hypot(gx - nav_gx_, gy - nav_gy_) <= 0.5 * nav_res_)
+    return;
   nav_builds_ = grid_builds_;
+  nav_people_version_ = people_key;
   nav_gx_ = gx;
   nav_gy_ = gy;
   const int n = std::max(4, static_cast<int>(std::ceil(2.0 * p_.nav_extent / nav_res_)));
@@ -343,11 +396,21 @@ void Planner::build_navigation(double gx, double gy, double cx, double cy) {
   for (int iy = 0; iy < n; ++iy)
     for (int ix = 0; ix < n; ++ix) {
       const size_t i = static_cast<size_t>(iy) * n + ix;
-      const double d = grid_.distance(nav_ox_ + (ix + 0.5) * nav_res_, nav_oy_ + (iy + 0.5) * nav_res_) + comp;
-      nav_blocked_[i] = d < R;
+      const double x = nav_ox_ + (ix + 0.5) * nav_res_, y = nav_oy_ + (iy + 0.5) * nav_res_;
+      const double d = grid_.distance(x, y) + comp;
+      // without people the static distance is the full one; with them, cells that only people block
+      // stay passable at nav_people_cost (they step aside) instead of the obstacle penalty
+      const double ds = nav_people_ ? static_grid_.distance(x, y) + comp : d;
+      nav_blocked_[i] = ds < R;
       // blocked cells are traversable only at a high penalty; cells near obstacles cost more so the
       // path keeps a buffer beyond the margin where there is room
-      nav_cost_[i] = d < R ? 20.0f : static_cast<float>(1.0 + p_.nav_near_cost * std::max(0.0, 1.0 - (d - R) / p_.nav_buffer));
+      const double near = 1.0 + p_.nav_near_cost * std::max(0.0, 1.0 - (ds - R) / p_.nav_buffer);
+      if (ds < R)
+        nav_cost_[i] = 20.0f;
+      else if (d < R)
+        nav_cost_[i] = static_cast<float>(std::max(near, p_.nav_people_cost));
+      else
+        nav_cost_[i] = static_cast<float>(near);
     }
   // Seeds: the goal cell, or the border cells when the goal is outside (free ones preferred).
   std::vector<std::pair<int, double>> seeds;
@@ -388,7 +451,7 @@ void Planner::build_navigation(double gx, double gy, double cx, double cy) {
   const double w = 0.02;
   double spread = 0;
   for (const auto& sd : seeds) spread = std::max(spread, sd.second - nav_offset_);
-  const double max_edge = 1.41421356 * nav_res_ * (1.0 + std::max(19.0, p_.nav_near_cost));
+  const double max_edge = 1.41421356 * nav_res_ * std::max({20.0, 1.0 + p_.nav_near_cost, p_.nav_people_cost});
   const size_t nb = static_cast<size_t>(std::ceil((spread + max_edge) / w)) + 4;
   if (nav_buckets_.size() < nb) nav_buckets_.resize(nb);
   for (auto& bk : nav_buckets_) bk.clear();
@@ -590,6 +653,8 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
   nav_active_ = false;
   if (p_.mode == PlannerMode::SAFER) {
     prepare_grid(s.x, s.y);
+    nav_people_ = prepare_static_grid(now);
+    if (nav_people_) st.people = static_people_;
     if (r.kind == Request::GOAL && std::hypot(r.x - s.x, r.y - s.y) > p_.goal_tolerance) {
       build_navigation(r.x, r.y, s.x, s.y);
       nav_active_ = true;

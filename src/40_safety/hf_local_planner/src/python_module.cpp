@@ -57,6 +57,7 @@ py::dict status_dict(const PlanStatus& st) {
   d["cycle_ms"] = st.cycle_ms;
   d["nominal"] = py::make_tuple(st.nominal_v, st.nominal_omega);
   d["reason"] = st.reason;
+  d["people"] = st.people;
   return d;
 }
 
@@ -132,12 +133,31 @@ class PyPlanner {
     planner_.set_obstacles(arr.data(), static_cast<size_t>(arr.shape(0)), static_cast<size_t>(arr.shape(1)), stamp);
   }
 
+  void set_people(const py::object& people, double stamp) {
+    if (people.is_none()) {
+      planner_.clear_people();
+      return;
+    }
+    auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(people);
+    if (!arr) throw py::value_error("people must be an Nx2 array-like of floats (centres in odom)");
+    std::vector<Point2> c;
+    if (!(arr.ndim() == 1 && arr.shape(0) == 0)) {
+      if (arr.ndim() != 2 || arr.shape(1) != 2)
+        throw py::value_error("people must have shape (N, 2), got ndim=" + std::to_string(arr.ndim()));
+      auto a = arr.unchecked<2>();
+      for (py::ssize_t i = 0; i < a.shape(0); ++i) c.push_back({a(i, 0), a(i, 1)});
+    }
+    planner_.set_people(c, stamp);
+  }
+
   py::tuple plan(const py::object& pose, const py::object& velocity, const py::object& request,
                  const py::object& obstacles, double now, const py::object& odom_stamp,
-                 const py::object& obstacles_stamp, const py::object& request_stamp, bool keep_obstacles) {
+                 const py::object& obstacles_stamp, const py::object& request_stamp, bool keep_obstacles,
+                 const py::object& people, const py::object& people_stamp) {
     RobotState s = parse_state(pose, velocity);
     s.stamp = odom_stamp.is_none() ? now : odom_stamp.cast<double>();
     if (!keep_obstacles) set_obstacles(obstacles, obstacles_stamp.is_none() ? now : obstacles_stamp.cast<double>());
+    if (!people.is_none()) set_people(people, people_stamp.is_none() ? now : people_stamp.cast<double>());
     const Request r = parse_request(request, request_stamp.is_none() ? now : request_stamp.cast<double>());
     PlanOutput o;
     {
@@ -198,15 +218,19 @@ PYBIND11_MODULE(planner_core, m) {
       .def("plan", &PyPlanner::plan, py::arg("pose"), py::arg("velocity"), py::arg("request"),
            py::arg("obstacles"), py::arg("now"), py::arg("odom_stamp") = py::none(),
            py::arg("obstacles_stamp") = py::none(), py::arg("request_stamp") = py::none(),
-           py::arg("keep_obstacles") = false,
+           py::arg("keep_obstacles") = false, py::arg("people") = py::none(), py::arg("people_stamp") = py::none(),
            "plan(pose (x, y, yaw) in odom, velocity (v, omega), request, obstacles Nx2 in odom or None, now) -> "
            "(v, omega, status dict). request: None, ('velocity', v, omega), ('goal', x, y[, yaw]) or a dict. "
            "Stamps default to `now`; obstacles=None means no obstacle data (emergency stop). "
-           "keep_obstacles=True reuses the obstacles set earlier (set_obstacles) and ignores `obstacles`.")
+           "keep_obstacles=True reuses the obstacles set earlier (set_obstacles) and ignores `obstacles`. "
+           "people: Nx2 centres of detected people in odom (nav_people_radius), None = keep the ones set before.")
       .def("evaluate", &PyPlanner::evaluate, py::arg("pose"), py::arg("velocity"), py::arg("v"), py::arg("omega"),
            py::arg("goal") = py::none(),
            "debugging: evaluate one command against the last plan()'s grid and navigation function (dict)")
       .def("set_obstacles", &PyPlanner::set_obstacles, py::arg("obstacles"), py::arg("stamp"))
+      .def("set_people", &PyPlanner::set_people, py::arg("people"), py::arg("stamp"),
+           "people: Nx2 centres in odom (None clears them); ignored after obstacle_timeout")
+      .def_property_readonly("people_count", [](const PyPlanner& p) { return p.planner_.people_count(); })
       .def_property_readonly("interventions", [](const PyPlanner& p) { return p.planner_.interventions(); })
       .def_property_readonly("dropped_points", [](const PyPlanner& p) { return p.planner_.dropped_points(); })
       .def_property_readonly("params", [](const PyPlanner& p) { return from_param_map(to_map(p.planner_.params())); })

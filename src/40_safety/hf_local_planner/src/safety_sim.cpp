@@ -206,6 +206,8 @@ Result run(const Scenario& sc, const PlannerParams& params, double control_perio
         pts.swap(noisy);
       }
       planner.set_obstacles(pts, t);
+      double px, py;
+      if (sc.person_detected && person_at(sc, t, &px, &py)) planner.set_people({{px, py}}, t);
       next_scan += lidar_period;
     }
     RobotState s;
@@ -253,7 +255,11 @@ Result run(const Scenario& sc, const PlannerParams& params, double control_perio
       if (clear < 0 && !in_contact) ++res.collisions;
       in_contact = clear < 0;
     }
-    if (sc.expect == Scenario::PASS && x >= sc.pass_x) res.passed = true;
+    if (sc.expect == Scenario::PASS && x >= sc.pass_x && !res.passed) {
+      res.passed = true;
+      res.y_at_pass = y;
+      res.pass_time = t + control_period;
+    }
   }
   res.cycles = cycles;
   res.final_x = x;

@@ -5,7 +5,8 @@ The test node integrates cmd_vel (under the robot's acceleration limits), publis
 obstacle clouds and the request (following/cmd_request or following/local_goal), and checks the
 planner's output: it stops before a wall, passes a doorway toward a goal, stops on stale obstacle
 data, rejects NaN requests and goals in unknown frames, and (without the map) stops before a wall that
-only the raw lidar scan shows (lidar/points beside an empty obstacles/points: the node's lidar_obstacles).
+only the raw lidar scan shows (lidar/points beside an empty obstacles/points: the node's lidar_obstacles)
+and heads for a doorway that a detected person stands in (perception/rgbd/persons: nav_people_radius).
 
 ~with_map:=true runs it through hf_obstacle_map instead: the node then publishes lidar scans in
 livox_frame plus the odom -> base_link -> livox_frame tfs, and the map node produces obstacles/points.
@@ -18,7 +19,7 @@ import rospy
 import rostest
 import tf2_ros
 from geometry_msgs.msg import PoseStamped, TransformStamped, Twist
-from hf_msgs.msg import PlannerStatus
+from hf_msgs.msg import Person, PersonArray, PlannerStatus
 from nav_msgs.msg import Odometry
 from sensor_msgs import point_cloud2
 from sensor_msgs.msg import PointCloud2
@@ -73,6 +74,7 @@ class Loop(object):
         rospy.Subscriber('local_planner/status', PlannerStatus, self._on_status, queue_size=20)
         rospy.Subscriber('local_planner/interventions', UInt32, self._on_interventions, queue_size=5)
         self.pub_raw = None if with_map else rospy.Publisher('lidar/points', PointCloud2, queue_size=2)
+        self.pub_persons = rospy.Publisher('perception/rgbd/persons', PersonArray, queue_size=2)
         self.tfb = tf2_ros.TransformBroadcaster()
         # tf odom -> base_link -> livox_frame (the map, and the planner's raw scan, need it)
         self.static = tf2_ros.StaticTransformBroadcaster()
@@ -94,6 +96,8 @@ class Loop(object):
             self.x = self.yaw = self.v = self.w = 0.0
             self.y = oy
             self.walls = [(x0, y0 + oy, x1, y1 + oy) for (x0, y0, x1, y1) in walls]
+            self.people = []            # (x, y) odom: 0.25 m circles in the clouds
+            self.people_detected = False  # and on perception/rgbd/persons (base_link)
             if request is not None and request[0] == 'goal':
                 request = (request[0], request[1], request[2] + oy, request[3])
             self.request = request
@@ -105,9 +109,8 @@ class Loop(object):
             self.statuses = []
 
     def clearance(self, x, y):
-        if not self.walls:
-            return float('inf')
-        return min(seg_dist(s, x, y) for s in self.walls) - FOOTPRINT
+        d = [seg_dist(s, x, y) for s in self.walls] + [math.hypot(x - px, y - py) - 0.25 for px, py in self.people]
+        return min(d) - FOOTPRINT if d else float('inf')
 
     def _on_cmd(self, m):
         with self.lock:
@@ -164,7 +167,20 @@ class Loop(object):
             walls = list(self.walls)
             in_map = self.walls_in_map
             x, y, yaw = self.x, self.y, self.yaw
+            people, detected = list(self.people), self.people_detected
         now = rospy.Time.now()
+        if detected:
+            arr = PersonArray(header=Header(frame_id='base_link', stamp=now), camera='rgbd')
+            for px, py in people:
+                dx, dy = px - x, py - y
+                p = Person(track_id=len(arr.persons))
+                p.position.x, p.position.y = math.cos(yaw) * dx + math.sin(yaw) * dy, -math.sin(yaw) * dx + math.cos(yaw) * dy
+                arr.persons.append(p)
+            self.pub_persons.publish(arr)
+        for px, py in people:     # a person's surface as 16 segments of its circle
+            a = [2 * math.pi * k / 16 for k in range(17)]
+            walls += [(px + 0.25 * math.cos(a[k]), py + 0.25 * math.sin(a[k]),
+                       px + 0.25 * math.cos(a[k + 1]), py + 0.25 * math.sin(a[k + 1])) for k in range(16)]
         if not self.with_map and not in_map:
             # the walls in the raw scan only (+ floor and ceiling hits and a point inside the footprint, which
             # the planner must ignore); the "map" reports free space
@@ -330,6 +346,35 @@ class TestPlannerNode(unittest.TestCase):
                            'as obstacles?' % L.x)
         self.assertGreaterEqual(L.min_clear, MARGIN - self.tolerance(), 'clearance %.3f below the margin' % L.min_clear)
         self.assertLess(abs(L.v), 0.05, 'still moving at %.2f m/s' % L.v)
+
+
+    def test_g_detected_person_does_not_close_the_doorway(self):
+        if self.with_map:
+            self.skipTest('the navigation function is the same with the map; covered without it')
+        oy = 48.0
+        # near door |y| < 0.75 with a person standing in it, far door at y 2.5..4.0
+        # (the goal inside the 8 m navigation grid: a goal outside it is reached through the grid's border)
+        walls = [wall(2.5, -8.0, -0.75), wall(2.5, 0.75, 2.5), wall(2.5, 4.0, 8.0)]
+        for detected in (False, True):
+            self.loop.reset(walls=walls, request=('goal', 3.8, 0.0, 'odom'), oy=oy)
+            with self.loop.lock:
+                self.loop.people = [(2.5, oy)]
+                self.loop.people_detected = detected
+            self.run_for(2.5)
+            L = self.loop
+            self.assertFalse(L.collided, 'collision')
+            # the goal controller approaches at goal_max_v (1.5 m/s) and brakes to stop at the margin: one 20 ms
+            # step of this loop's latency is 3 cm at that speed (test_a approaches at 0.8 m/s)
+            self.assertGreaterEqual(L.min_clear, MARGIN - 0.05, 'clearance %.3f (person detected: %s, '
+                                    'robot at %.2f, %.2f)' % (L.min_clear, detected, L.x, L.y - oy))
+            if detected:
+                self.assertLess(abs(L.y - oy), 0.3, 'a detected person in the doorway: the robot should wait '
+                                'in front of it, not go to the far door (y=%.2f)' % (L.y - oy))
+                self.assertGreater(L.x, 1.0, 'did not approach the doorway (x=%.2f)' % L.x)
+            else:
+                self.assertGreater(L.y - oy, 0.4, 'the person as furniture: the path goes to the far door '
+                                   '(y=%.2f)' % (L.y - oy))
+            oy += 12.0
 
 
 if __name__ == '__main__':

@@ -194,3 +194,50 @@ def test_goal_behind_walking_person_does_not_stall(px0, robot_v0):
     assert stall == 0
     assert min_clear >= 0.25 - 1e-3   # the person keeps the full margin (no soft treatment)
     assert x > 4.0                    # kept following (the person walked 7.2 m)
+
+
+def _two_door_wall(x=2.5, near=(-0.75, 0.75), far=(2.5, 4.0), step=0.05):
+    ys = np.arange(-6.0, 6.0 + 1e-9, step)
+    keep = ~(((ys > near[0]) & (ys < near[1])) | ((ys > far[0]) & (ys < far[1])))
+    return np.stack([np.full(keep.sum(), x), ys[keep]], axis=1)
+
+
+def _person(cx, cy, r=0.25, n=32):
+    a = np.linspace(0, 2 * math.pi, n, endpoint=False)
+    return np.stack([cx + r * np.cos(a), cy + r * np.sin(a)], axis=1)
+
+
+def _drive(planner, pts, people, t0=0.0, seconds=1.0, dt=0.05):
+    """Kinematic loop toward ('goal', 6, 0); returns the final (x, y, yaw) and the last status."""
+    x = y = yaw = v = w = 0.0
+    st = None
+    for k in range(int(round(seconds / dt))):
+        v, w, st = planner.plan((x, y, yaw), (v, w), ('goal', 6.0, 0.0), pts, now=t0 + k * dt, people=people)
+        x, y, yaw = x + v * math.cos(yaw) * dt, y + v * math.sin(yaw) * dt, yaw + w * dt
+    return (x, y, yaw), st
+
+
+def test_people_in_the_doorway_do_not_close_it_in_the_navigation_function():
+    """A person in the near door: as furniture the robot turns toward the far door (left); told it is a
+    person (nav_people_radius) it keeps heading for the near door. Stale people and radius 0 change
+    nothing; bad shapes raise."""
+    pts = np.concatenate([_two_door_wall(), _person(2.5, 0.0)])
+    (x, y, yaw), st = _drive(planner_core.Planner({'nav_people_radius': 0.5}), pts, None)
+    assert st['people'] == 0 and y > 0.15 and yaw > 0.4                # turning to the far door
+    aware = planner_core.Planner({'nav_people_radius': 0.5})
+    (x, y, yaw), st = _drive(aware, pts, [[2.5, 0.0]])
+    assert st['people'] == 1 and abs(y) < 0.05 and abs(yaw) < 0.1      # straight at the near door
+    assert aware.people_count == 1
+    # people given once and never again are stale after obstacle_timeout (0.5 s): furniture again
+    stale = planner_core.Planner({'nav_people_radius': 0.5})
+    stale.set_people([[2.5, 0.0]], 0.0)
+    (x, y, yaw), st = _drive(stale, pts, None, t0=1.0)
+    assert st['people'] == 0 and y > 0.15
+    (x, y, yaw), st = _drive(planner_core.Planner({'nav_people_radius': 0.0}), pts, [[2.5, 0.0]])
+    assert st['people'] == 0 and y > 0.15
+    with pytest.raises(ValueError, match='people'):
+        aware.set_people(np.zeros((2, 3)), 1.0)
+    aware.set_people(None, 1.0)
+    assert aware.people_count == 0
+    with pytest.raises(ValueError, match='nav_people_cost'):
+        planner_core.Planner({'nav_people_cost': 0.5})

@@ -181,3 +181,47 @@ TEST(GoalSnap, GoalBesideAWallIsReachedAtTheFreeCells) {
   EXPECT_EQ(r0.collisions, 0);
   EXPECT_GT(r.min_clearance, r0.min_clearance + 0.05) << "snapping kept no more room than pushing into the zone";
 }
+
+// A person stands in the near doorway for 4 s, then walks off behind the wall; the far door is 3.25 m to the
+// side. Told where the person is (set_people, nav_people_radius), the robot waits at the near door and
+// goes through it when the person has left; treating the person as furniture, the navigation function
+// sends it to the far door, which takes longer. Both keep the margin to the person.
+sim::Scenario doorway_person(bool detected) {
+  sim::Scenario s;
+  s.name = detected ? "doorway_person_detected" : "doorway_person_as_obstacle";
+  for (double dx : {-0.05, 0.05}) {
+    s.walls.push_back({2.5 + dx, -6.0, 2.5 + dx, -0.75});
+    s.walls.push_back({2.5 + dx, 0.75, 2.5 + dx, 2.5});
+    s.walls.push_back({2.5 + dx, 4.0, 2.5 + dx, 6.0});
+  }
+  s.person = {{0.0, 2.5, 0.0}, {4.0, 2.5, 0.0}, {6.0, 3.8, -2.4}};
+  s.person_detected = detected;
+  s.start_v = 0.0;
+  s.kind = Request::GOAL;
+  s.goal_x = 6.0;
+  s.goal_y = 0.0;
+  s.duration = 14.0;
+  s.expect = sim::Scenario::PASS;
+  s.pass_x = 4.0;
+  return s;
+}
+
+TEST(PeopleInNavigation, ADetectedPersonInTheDoorwayIsWaitedFor) {
+  PlannerParams p = sim::loop_params();
+  p.nav_people_radius = 0.5;
+  const sim::Result aware = sim::run(doorway_person(true), p);
+  EXPECT_EQ(aware.collisions, 0);
+  EXPECT_GE(aware.min_clearance, p.safety_margin - 0.02);
+  ASSERT_TRUE(aware.passed) << "ended at " << aware.final_x << "," << aware.final_y;
+  EXPECT_LT(std::fabs(aware.y_at_pass), 1.0) << "went through the far door";
+  const sim::Result furniture = sim::run(doorway_person(false), p);
+  EXPECT_EQ(furniture.collisions, 0);
+  const double t_furniture = furniture.passed ? furniture.pass_time : 1e9;
+  EXPECT_LT(aware.pass_time + 0.5, t_furniture) << "aware " << aware.pass_time << " s at y=" << aware.y_at_pass
+                                                << ", as furniture " << furniture.pass_time << " s at y="
+                                                << furniture.y_at_pass;
+  // without nav_people_radius the detections change nothing
+  p.nav_people_radius = 0.0;
+  const sim::Result off = sim::run(doorway_person(true), p);
+  EXPECT_NEAR(off.pass_time, furniture.pass_time, 1e-9);
+}

@@ -41,6 +41,8 @@ nav_recenter: 1.0             # m
 nav_buffer: 0.3               # m
 nav_near_cost: 3.0
 goal_snap_radius: 1.0          # m, a goal inside the inflated footprint is reached at the free cells this close
+nav_people_radius: 0.5        # m, lidar points this close to a detected person do not close the path (doorways)
+nav_people_cost: 2.0          # path cost factor where only people block it (1 free, 20 obstacle)
 lookahead: 1.0                # m
 max_request: 100.0
 intervention_tol_v: 0.05      # m/s

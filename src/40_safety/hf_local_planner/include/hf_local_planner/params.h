@@ -71,6 +71,9 @@ struct PlannerParams {
   double nav_buffer = 0.3;           // m, beyond the margin: cells closer than this cost more
   double nav_near_cost = 3.0;        // extra cost factor at the margin (linear to 0 at nav_buffer)
   double goal_snap_radius = 1.0;     // m, a goal inside the inflated footprint is reached at the free cells this close
+  double nav_people_radius = 0.0;    // m, obstacle points this close to a detected person do not block the
+                                     // navigation function (0 = people block it like furniture)
+  double nav_people_cost = 2.0;      // path cost factor of the cells only people block (they step aside)
   double lookahead = 1.0;            // m, carrot distance along the navigation function path
   double max_request = 100.0;        // |requested v|,|omega| above this (or non-finite) is rejected
   double intervention_tol_v = 0.05;      // m/s, output vs nominal difference counted as intervention

@@ -60,6 +60,7 @@ struct PlanStatus {
   double min_clearance = std::numeric_limits<double>::infinity();  // m, footprint -> nearest point now
   double cycle_ms = 0;
   double nominal_v = 0, nominal_omega = 0;  // the command without obstacles (request / goal controller)
+  uint32_t people = 0;                       // people the navigation function let the path through
   std::string reason;                        // empty when nominal
 };
 
@@ -84,6 +85,15 @@ class Planner {
   void set_obstacles(const std::vector<Point2>& pts, double stamp);
   void set_obstacles(const double* xy, size_t n, size_t stride, double stamp);
   void clear_obstacles();  // back to "no data" (stale)
+
+  // Detected people (centres in odom, `stamp` = time of the detections). With nav_people_radius > 0
+  // the obstacle points within that radius of a person do not block the navigation function (a person
+  // standing in a doorway steps aside; routing round the building is wrong), their cells cost
+  // nav_people_cost instead. The points still constrain every rollout and the emergency stop. People
+  // older than obstacle_timeout are ignored. Non-finite centres are dropped.
+  void set_people(const std::vector<Point2>& centres, double stamp);
+  void clear_people();
+  size_t people_count() const { return people_.size(); }
 
   // One control cycle at time `now`.
   PlanOutput plan(const RobotState& state, const Request& request, double now);
@@ -145,6 +155,8 @@ class Planner {
   bool estop_check(const RobotState& s, double v_out, std::string* why) const;
 
   void commit_obstacles(double stamp);
+  // The grid of the obstacle points away from people (navigation only); false when no fresh people.
+  bool prepare_static_grid(double now);
 
   PlannerParams p_;
   std::vector<Point2> obstacles_, incoming_;
@@ -174,6 +186,15 @@ class Planner {
   std::vector<std::vector<std::pair<int, double>>> nav_buckets_;
   std::vector<unsigned char> nav_blocked_;
   std::vector<float> nav_cost_;
+  // people (navigation function only)
+  std::vector<Point2> people_;
+  double people_stamp_ = kNever;
+  uint64_t people_version_ = 0;
+  DistanceGrid static_grid_;       // the obstacle points farther than nav_people_radius from every person
+  uint64_t static_grid_for_ = ~0ull, static_people_for_ = ~0ull;  // grid_builds_ / people_version_ it was built on
+  bool nav_people_ = false;        // this cycle's navigation function uses static_grid_
+  uint64_t nav_people_version_ = ~0ull;  // people_version_ of the navigation function (~0: built without)
+  uint32_t static_people_ = 0;     // people near whom points were set aside in static_grid_
 };
 
 double wrap_angle(double a);

@@ -28,6 +28,7 @@ struct Scenario {
   std::vector<Circle> pillars;
   std::vector<Waypoint> person;  // empty: no person
   double person_radius = 0.25;
+  bool person_detected = false;  // the person's centre goes to Planner::set_people with every scan
   double start_x = 0, start_y = 0, start_yaw = 0, start_v = 1.0;
   Request::Kind kind = Request::VELOCITY;
   double req_v = 1.0, req_omega = 0.0;  // VELOCITY
@@ -50,6 +51,8 @@ struct Result {
   double max_accel_ratio = 0;      // max over commands of the change vs the measured velocity / (limit * dt)
   unsigned interventions = 0, estops = 0, cycles = 0;
   double final_x = 0, final_y = 0, final_v = 0;
+  double y_at_pass = 0;             // y where the robot first crossed pass_x (PASS scenarios)
+  double pass_time = -1;            // s when it first crossed pass_x (-1: never)
   bool passed = false;              // reached pass_x (PASS scenarios)
   bool stopped = false;             // ends with |v| < 0.05
   bool success = false;             // the scenario's own criterion

@@ -1,5 +1,6 @@
 <!-- local_planner_node (hf_local_planner): following/cmd_request | following/local_goal + obstacles/points
      (+ the raw lidar scan, lidar_topic, beside the map: lidar_obstacles) + odom
+     (+ perception/{fisheye,rgbd}/persons for the navigation function, nav_people_radius > 0)
      -> cmd_vel (the only publisher), local_planner/status, local_planner/interventions,
      local_planner/trajectories (when subscribed), diagnostics. Relative topics.
      mode: safer | passthrough (ablation "w/o path planning"); emergency_stop:=false only for ablations. -->
@@ -14,6 +15,8 @@
   <arg name="lidar_topic" default="lidar/points"/>
   <arg name="cmd_request_topic" default="following/cmd_request"/>
   <arg name="local_goal_topic" default="following/local_goal"/>
+  <arg name="fisheye_persons_topic" default="perception/fisheye/persons"/>
+  <arg name="rgbd_persons_topic" default="perception/rgbd/persons"/>
   <node pkg="hf_local_planner" type="local_planner_node" name="local_planner" output="screen" required="true">
     <rosparam command="load" file="$(arg robot_config)"/>
     <rosparam command="load" file="$(arg config)"/>
@@ -25,5 +28,7 @@
     <remap from="lidar/points" to="$(arg lidar_topic)"/>
     <remap from="following/cmd_request" to="$(arg cmd_request_topic)"/>
     <remap from="following/local_goal" to="$(arg local_goal_topic)"/>
+    <remap from="perception/fisheye/persons" to="$(arg fisheye_persons_topic)"/>
+    <remap from="perception/rgbd/persons" to="$(arg rgbd_persons_topic)"/>
   </node>
 </launch>

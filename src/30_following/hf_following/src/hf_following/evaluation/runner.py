@@ -138,11 +138,14 @@ def make_components(spec: TrialSpec) -> Components:
     pcfg.update(spec.overrides.get('planner', {}))
     pl = planner_core.Planner(pcfg)
 
-    def planner(pose, vel, request, obstacles, now):
+    def planner(pose, vel, request, obstacles, now, people=None):
         kind, val = request
         req = ('goal',) + tuple(float(x) for x in val) if kind == 'goal' else \
             ('velocity', float(val[0]), float(val[1]))
-        return pl.plan(tuple(pose), tuple(vel), req, obstacles, now)
+        if people is None:
+            pl.set_people(None, now)
+            return pl.plan(tuple(pose), tuple(vel), req, obstacles, now)
+        return pl.plan(tuple(pose), tuple(vel), req, obstacles, now, people=people[1], people_stamp=people[0])
 
     perception = make_perception(intr) if spec.mode == 'rendered' else None
     return Components(sim, tracker, controller, servo, planner, intr, perception)
@@ -252,6 +255,28 @@ def run_trial(spec: TrialSpec, components: Optional[Components] = None):
     return out
 
 
+def people_in_odom(frame, camera_to_base, odom_pose):
+    """Nx2 odom positions of the people of one PersonFrame with a finite position (camera optical frame),
+    as local_planner_node does with perception/<camera>/persons through tf."""
+    pts = np.array([p.position for p in frame.persons if all(math.isfinite(c) for c in p.position)],
+                   float).reshape(-1, 3)
+    if not len(pts):
+        return np.zeros((0, 2))
+    T = np.asarray(camera_to_base, float)
+    base = pts @ T[:3, :3].T + T[:3, 3]
+    c, s = math.cos(odom_pose[2]), math.sin(odom_pose[2])
+    return np.column_stack([odom_pose[0] + c * base[:, 0] - s * base[:, 1],
+                            odom_pose[1] + s * base[:, 0] + c * base[:, 1]])
+
+
+def fresh_people(people, now, timeout=0.5):
+    """(oldest stamp, Nx2) of the cameras whose last frame is at most `timeout` old, or None."""
+    sets = [(st, xy) for st, xy in people.values() if now - st <= timeout]
+    if not sets:
+        return None
+    return min(st for st, _ in sets), np.concatenate([xy for _, xy in sets]).reshape(-1, 2)
+
+
 def _run(spec, comp):
     sim, tracker, ctrl = comp.sim, comp.tracker, comp.controller
     ry = _robot_yaml()
@@ -270,6 +295,7 @@ def _run(spec, comp):
     if not (sync_reid or spec.overrides.get('reid_latency_all', False)):
         reid_latency = 0.0
     in_reid = {}             # camera -> (time its frame leaves the re-id models, frame)
+    detected = {}            # camera -> (stamp, Nx2 detected people in odom) for the planner
     obs = sim.step(0.0, 0.0)
     while True:
         steps += 1
@@ -295,6 +321,12 @@ def _run(spec, comp):
                 if due:
                     last_emb = now
                 frames = comp.perception(images, c2b, due)
+        odom_now = _pose3(_get(obs, 'odom'))
+        for cam, fr in frames.items():
+            # the planner's people (perception/<camera>/persons in ROS), straight from perception: the
+            # re-id delay below is the tracker's
+            if fr is not None and cam in c2b and odom_now is not None:
+                detected[cam] = (float(fr.stamp), people_in_odom(fr, c2b[cam], odom_now))
         if reid_latency > 0:
             frames = _reid_delay(frames, in_reid, now, reid_latency)
         # every camera's frame goes to the tracker (the inactive camera keeps its tracks linked by bearing,
@@ -336,7 +368,7 @@ def _run(spec, comp):
                 c_, s_ = math.cos(odom[2]), math.sin(odom[2])
                 to = (odom[0] + c_ * txy[0] - s_ * txy[1], odom[1] + s_ * txy[0] + c_ * txy[1])
                 obstacles = obstacles[np.hypot(obstacles[:, 0] - to[0], obstacles[:, 1] - to[1]) > excl]
-        v_cmd, w_cmd, status = comp.planner(odom, odom_v, request, obstacles, now)
+        v_cmd, w_cmd, status = comp.planner(odom, odom_v, request, obstacles, now, fresh_people(detected, now))
         ctrl.planner_feedback(now, v_cmd)
         if _get(status, 'intervened', default=False):
             interventions += 1
