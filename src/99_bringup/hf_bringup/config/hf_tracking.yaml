@@ -22,6 +22,7 @@ core:
   reid_margin: 0.05              # best must beat the second best candidate by this
   reid_confirmations: 3          # consecutive embedding frames the same candidate must win
   reid_min_mean_excess: 0.02     # ... with this mean excess over the threshold
+  verify_min_excess: 0.02        # a provisional association (bearing hand-over, re-attach) must clear the threshold by as much (75+15 trials: a look-alike at +0.00 was kept for 2.4 s; 0.0 -> 0.02: lost 3->2/75, wrong 1->0/75 and 1->0/15)
   face_veto: 0.3                 # a visible face this far below its threshold rejects the candidate
   reid_grace: 2.0                # s REIDENTIFYING before SEARCHING
   swap_check_period: 1.0         # s between appearance checks of the tracked target
