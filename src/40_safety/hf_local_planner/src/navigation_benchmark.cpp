@@ -70,9 +70,14 @@ struct Series {
 // `cycles` planner cycles at 20 Hz, the robot jittering around (-1, 0) at ~1 m/s among `pts`;
 // goal: a target walking ahead (the goal moves 5 cm per cycle), velocity: a servo-like request.
 // New obstacle data every `obstacle_every` cycles (the obstacle map publishes at 10 Hz: 2).
-Series series(const std::vector<Point2>& pts, bool goal, int cycles, int obstacle_every, bool force_full) {
+// people > 0: that many detected people walk through the scene (their points join every scan and their
+// centres go to set_people), with nav_people_radius 0.5 m: the navigation function's extra grid.
+Series series(const std::vector<Point2>& pts, bool goal, int cycles, int obstacle_every, bool force_full,
+              int people = 0) {
   Series out;
-  Planner planner{PlannerParams()};
+  PlannerParams params;
+  if (people > 0) params.nav_people_radius = 0.5;
+  Planner planner{params};
   planner.set_force_full_window(force_full);
   std::mt19937 rng(goal ? 3 : 4);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -82,7 +87,15 @@ Series series(const std::vector<Point2>& pts, bool goal, int cycles, int obstacl
       std::vector<Point2> scan = pts;
       const double d = 1e-4 * ((i / obstacle_every) % 7);
       for (auto& q : scan) q.x += d;
+      std::vector<Point2> centres;
+      for (int k = 0; k < people; ++k) {  // 1 m/s along x, back and forth, in the corridor
+        const Point2 c{1.0 + 2.5 * std::sin(0.05 * i * 0.4 + k), 0.6 - 1.2 * k / std::max(1, people - 1)};
+        centres.push_back(c);
+        for (int a = 0; a < 24; ++a)
+          scan.push_back({c.x + 0.25 * std::cos(2 * M_PI * a / 24), c.y + 0.25 * std::sin(2 * M_PI * a / 24)});
+      }
       planner.set_obstacles(scan, t);
+      if (people > 0) planner.set_people(centres, t);
     }
     RobotState s;
     s.x = 0.25 * u(rng) - 1.0;
@@ -125,6 +138,10 @@ void cycle_benchmark(int cycles, int npoints, bool verbose) {
   full.append(series(pts, true, half, 1, true));
   std::printf("planner_cycle_ms_median_full_window: %.3f\n", median(full.ms));
   std::printf("planner_sampled_trajectories_full_window: %.0f\n", median(full.sampled));
+  // two detected people walking in the scene, goal requests (nav_people_radius: a second grid per scan)
+  const Series ppl = series(pts, true, half, 2, false, 2);
+  std::printf("planner_cycle_ms_median_goal_two_people: %.3f\n", median(ppl.ms));
+  std::printf("planner_cycle_ms_p95_goal_two_people: %.3f\n", pct(ppl.ms, 0.95));
   if (verbose) std::printf("# cycle benchmark: %d cycles per series, %zu points\n", half, pts.size());
 }
 

@@ -117,19 +117,23 @@ class PyPlanner {
  public:
   explicit PyPlanner(const py::dict& params) : planner_(parse_params(to_param_map(params), "Planner")) {}
 
+  // An (N, 2) -- or, with allow_z, (N, 3) -- float array from any array-like; an empty sequence gives N = 0.
+  static py::array_t<double, py::array::c_style> xy_array(const py::object& o, const char* what, bool allow_z) {
+    auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(o);
+    const std::string shapes = allow_z ? "(N, 2) or (N, 3)" : "(N, 2)";
+    if (!arr) throw py::value_error(std::string(what) + " must be an array-like of shape " + shapes + " of floats");
+    if (arr.ndim() == 1 && arr.shape(0) == 0) return py::array_t<double, py::array::c_style>(std::vector<py::ssize_t>{0, 2});
+    if (arr.ndim() != 2 || (arr.shape(1) != 2 && !(allow_z && arr.shape(1) == 3)))
+      throw py::value_error(std::string(what) + " must have shape " + shapes + ", got ndim=" + std::to_string(arr.ndim()));
+    return arr;
+  }
+
   void set_obstacles(const py::object& obstacles, double stamp) {
     if (obstacles.is_none()) {
       planner_.clear_obstacles();
       return;
     }
-    auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(obstacles);
-    if (!arr) throw py::value_error("obstacles must be an Nx2 (or Nx3) array-like of floats");
-    if (arr.ndim() == 1 && arr.shape(0) == 0) {
-      planner_.set_obstacles(nullptr, 0, 2, stamp);
-      return;
-    }
-    if (arr.ndim() != 2 || (arr.shape(1) != 2 && arr.shape(1) != 3))
-      throw py::value_error("obstacles must have shape (N, 2) or (N, 3), got ndim=" + std::to_string(arr.ndim()));
+    const auto arr = xy_array(obstacles, "obstacles", true);
     planner_.set_obstacles(arr.data(), static_cast<size_t>(arr.shape(0)), static_cast<size_t>(arr.shape(1)), stamp);
   }
 
@@ -138,15 +142,10 @@ class PyPlanner {
       planner_.clear_people();
       return;
     }
-    auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(people);
-    if (!arr) throw py::value_error("people must be an Nx2 array-like of floats (centres in odom)");
+    const auto arr = xy_array(people, "people (centres in odom)", false);
     std::vector<Point2> c;
-    if (!(arr.ndim() == 1 && arr.shape(0) == 0)) {
-      if (arr.ndim() != 2 || arr.shape(1) != 2)
-        throw py::value_error("people must have shape (N, 2), got ndim=" + std::to_string(arr.ndim()));
-      auto a = arr.unchecked<2>();
-      for (py::ssize_t i = 0; i < a.shape(0); ++i) c.push_back({a(i, 0), a(i, 1)});
-    }
+    auto a = arr.unchecked<2>();
+    for (py::ssize_t i = 0; i < a.shape(0); ++i) c.push_back({a(i, 0), a(i, 1)});
     planner_.set_people(c, stamp);
   }
 
