@@ -169,6 +169,10 @@ const std::vector<Entry>& entries() {
     t.push_back(dbl("nav_people_cost", &PlannerParams::nav_people_cost,
                     "path cost factor of the cells that only people block (1 = free, 20 = an obstacle)",
                     [](double x) { return std::isfinite(x) && x >= 1.0 && x <= 20.0; }, "must be in [1, 20]"));
+    t.push_back(dbl("nav_people_goal_radius", &PlannerParams::nav_people_goal_radius,
+                    "m, a detected person this close to the local goal (the followed target, whom the goal stands "
+                    "short of) still blocks the navigation function, so the robot stops short of them",
+                    nonneg, N));
     t.push_back(dbl("lookahead", &PlannerParams::lookahead,
                     "m, the goal controller steers toward the point this far along the planned path", pos, P));
     t.push_back(dbl("max_request", &PlannerParams::max_request,

@@ -112,21 +112,30 @@ void Planner::clear_people() {
   people_stamp_ = kNever;
 }
 
-bool Planner::prepare_static_grid(double now) {
+bool Planner::prepare_static_grid(double now, const Request& r) {
   if (!(p_.nav_people_radius > 0) || people_.empty() || !std::isfinite(now) ||
       !(std::fabs(now - people_stamp_) <= p_.obstacle_timeout))
     return false;
-  if (static_grid_for_ == grid_builds_ && static_people_for_ == people_version_) return static_people_ > 0;
+  // The person the goal stands short of (the followed target) keeps blocking the path: the robot stops
+  // short of them as without people, instead of planning into their body.
+  std::vector<Point2> discount;
+  for (const auto& c : people_)
+    if (r.kind != Request::GOAL || std::hypot(c.x - r.x, c.y - r.y) > p_.nav_people_goal_radius) discount.push_back(c);
+  if (discount.empty()) return false;
+  const bool same = discount.size() == discounted_.size() &&
+                    std::memcmp(discount.data(), discounted_.data(), discount.size() * sizeof(Point2)) == 0;
+  if (static_grid_for_ == grid_builds_ && same) return static_people_ > 0;
   static_grid_for_ = grid_builds_;
-  static_people_for_ = people_version_;
+  discounted_.swap(discount);
+  ++discount_version_;
   const double r2 = p_.nav_people_radius * p_.nav_people_radius;
   std::vector<Point2> kept;
   kept.reserve(obstacles_.size());
-  std::vector<unsigned char> near_someone(people_.size(), 0);
+  std::vector<unsigned char> near_someone(discounted_.size(), 0);
   for (const auto& q : obstacles_) {
     bool person = false;
-    for (size_t k = 0; k < people_.size(); ++k) {
-      const double dx = q.x - people_[k].x, dy = q.y - people_[k].y;
+    for (size_t k = 0; k < discounted_.size(); ++k) {
+      const double dx = q.x - discounted_[k].x, dy = q.y - discounted_[k].y;
       if (dx * dx + dy * dy <= r2) {
         near_someone[k] = 1;
         person = true;
@@ -374,7 +383,7 @@ void Planner::build_navigation(double gx, double gy, double cx, double cy) {
   // the goal moved by half a cell.
   (void)cx;
   (void)cy;
-  const uint64_t people_key = nav_people_ ? people_version_ : ~0ull;
+  const uint64_t people_key = nav_people_ ? discount_version_ : ~0ull;
   if (nav_builds_ == grid_builds_ && nav_people_version_ == people_key &&
       std::hypot(gx - nav_gx_, gy - nav_gy_) <= 0.5 * nav_res_)
     return;
@@ -653,7 +662,7 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
   nav_active_ = false;
   if (p_.mode == PlannerMode::SAFER) {
     prepare_grid(s.x, s.y);
-    nav_people_ = prepare_static_grid(now);
+    nav_people_ = prepare_static_grid(now, r);
     if (nav_people_) st.people = static_people_;
     if (r.kind == Request::GOAL && std::hypot(r.x - s.x, r.y - s.y) > p_.goal_tolerance) {
       build_navigation(r.x, r.y, s.x, s.y);

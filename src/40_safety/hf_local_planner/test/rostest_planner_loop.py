@@ -354,11 +354,11 @@ class TestPlannerNode(unittest.TestCase):
         oy = 48.0
         # near door |y| < 0.75 with a person standing in it, far door at y 2.5..4.0
         # (the goal inside the 8 m navigation grid: a goal outside it is reached through the grid's border)
-        walls = [wall(2.5, -8.0, -0.75), wall(2.5, 0.75, 2.5), wall(2.5, 4.0, 8.0)]
+        walls = [wall(2.0, -8.0, -0.75), wall(2.0, 0.75, 2.5), wall(2.0, 4.0, 8.0)]
         for detected in (False, True):
             self.loop.reset(walls=walls, request=('goal', 3.8, 0.0, 'odom'), oy=oy)
             with self.loop.lock:
-                self.loop.people = [(2.5, oy)]
+                self.loop.people = [(2.0, oy)]   # 1.8 m from the goal: not the followed target
                 self.loop.people_detected = detected
             self.run_for(2.5)
             L = self.loop
@@ -370,7 +370,7 @@ class TestPlannerNode(unittest.TestCase):
             if detected:
                 self.assertLess(abs(L.y - oy), 0.3, 'a detected person in the doorway: the robot should wait '
                                 'in front of it, not go to the far door (y=%.2f)' % (L.y - oy))
-                self.assertGreater(L.x, 1.0, 'did not approach the doorway (x=%.2f)' % L.x)
+                self.assertGreater(L.x, 0.7, 'did not approach the doorway (x=%.2f)' % L.x)
             else:
                 self.assertGreater(L.y - oy, 0.4, 'the person as furniture: the path goes to the far door '
                                    '(y=%.2f)' % (L.y - oy))

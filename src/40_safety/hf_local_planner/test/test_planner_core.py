@@ -235,6 +235,10 @@ def test_people_in_the_doorway_do_not_close_it_in_the_navigation_function():
     assert st['people'] == 0 and y > 0.15
     (x, y, yaw), st = _drive(planner_core.Planner({'nav_people_radius': 0.0}), pts, [[2.5, 0.0]])
     assert st['people'] == 0 and y > 0.15
+    # a person at the goal is the followed target: not set aside, the robot stops short of them
+    at_goal = planner_core.Planner({'nav_people_radius': 0.5})
+    _, _, st = at_goal.plan((0, 0, 0), (0.0, 0.0), ('goal', 3.0, 0.0), pts, now=1.0, people=[[2.5, 0.0]])
+    assert st['people'] == 0
     with pytest.raises(ValueError, match='people'):
         aware.set_people(np.zeros((2, 3)), 1.0)
     aware.set_people(None, 1.0)

@@ -74,6 +74,7 @@ struct PlannerParams {
   double nav_people_radius = 0.0;    // m, obstacle points this close to a detected person do not block the
                                      // navigation function (0 = people block it like furniture)
   double nav_people_cost = 2.0;      // path cost factor of the cells only people block (they step aside)
+  double nav_people_goal_radius = 1.5;  // m, a person this close to the goal (the followed target) is not set aside
   double lookahead = 1.0;            // m, carrot distance along the navigation function path
   double max_request = 100.0;        // |requested v|,|omega| above this (or non-finite) is rejected
   double intervention_tol_v = 0.05;      // m/s, output vs nominal difference counted as intervention
