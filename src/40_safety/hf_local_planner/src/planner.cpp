@@ -93,21 +93,14 @@ void Planner::clear_obstacles() {
 }
 
 void Planner::set_people(const std::vector<Point2>& centres, double stamp) {
-  std::vector<Point2> next;
-  next.reserve(centres.size());
+  // prepare_static_grid compares the people it sets aside with the last ones: no version needed here
+  people_.clear();
   for (const auto& c : centres)
-    if (std::isfinite(c.x) && std::isfinite(c.y)) next.push_back(c);
-  const bool same = next.size() == people_.size() &&
-                    (next.empty() || std::memcmp(next.data(), people_.data(), next.size() * sizeof(Point2)) == 0);
-  if (!same) {
-    people_.swap(next);
-    ++people_version_;
-  }
+    if (std::isfinite(c.x) && std::isfinite(c.y)) people_.push_back(c);
   people_stamp_ = std::isfinite(stamp) ? stamp : kNever;
 }
 
 void Planner::clear_people() {
-  if (!people_.empty()) ++people_version_;
   people_.clear();
   people_stamp_ = kNever;
 }

@@ -189,13 +189,12 @@ class Planner {
   // people (navigation function only)
   std::vector<Point2> people_;
   double people_stamp_ = kNever;
-  uint64_t people_version_ = 0;
   DistanceGrid static_grid_;       // the obstacle points farther than nav_people_radius from every person
   uint64_t static_grid_for_ = ~0ull;  // grid_builds_ it was built on
   std::vector<Point2> discounted_;  // the people it set aside (all but the one at the goal)
   uint64_t discount_version_ = 0;
   bool nav_people_ = false;        // this cycle's navigation function uses static_grid_
-  uint64_t nav_people_version_ = ~0ull;  // people_version_ of the navigation function (~0: built without)
+  uint64_t nav_people_version_ = ~0ull;  // discount_version_ of the navigation function (~0: built without)
   uint32_t static_people_ = 0;     // people near whom points were set aside in static_grid_
 };
 
