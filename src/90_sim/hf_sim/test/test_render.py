@@ -75,3 +75,24 @@ def test_rendered_frames(sim):
     clr = np.abs(geometry.clearance(sim.world, pw[low, :2], people))
     assert np.median(clr) < 0.03
     assert pw[:, 2].min() < 0.05 and pw[:, 2].max() > 2.0          # sees the floor and the ceiling
+    # the people are lidar obstacles too (their hidden cylinders), not only camera images
+    tgt = [p for p in sim.people if p.role == 'target'][0]
+    on_target = np.hypot(pw[:, 0] - tgt.pos[0], pw[:, 1] - tgt.pos[1]) < tgt.radius + 0.05
+    assert (on_target & low).sum() > 100
+
+
+def test_lidar_sees_people_where_they_are_now(sim):
+    # the lidar runs between camera frames: a person who moved since the last image is hit at the new place
+    import copy
+    T = sim.T_map_base() @ sim.T_base_lidar
+    moved = copy.deepcopy(sim.people)
+    tgt = [p for p in moved if p.role == 'target'][0]
+    ahead = T[:2, :2] @ np.array([1.0, 0.0])                       # 1 m ahead (it stood at 1.5 m)
+    tgt.pos = np.array([T[0, 3] + ahead[0], T[1, 3] + ahead[1]])
+    hits = 0
+    for _ in range(4):                                             # the pattern's scans cover different rays
+        pts = sim.renderer.render_lidar(T, moved)
+        pw = pts[:, :3] @ T[:3, :3].T + T[:3, 3]
+        d = np.hypot(pw[:, 0] - tgt.pos[0], pw[:, 1] - tgt.pos[1])
+        hits += ((d < tgt.radius + 0.05) & (pw[:, 2] > 0.1) & (pw[:, 2] < 1.5)).sum()
+    assert hits > 100

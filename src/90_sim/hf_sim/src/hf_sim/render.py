@@ -160,8 +160,9 @@ class Renderer:
                               'material="p%d_%s" contype="0" conaffinity="0" group="1"/></body>'
                               % (bname, mname, t, 'side' if view in ('left', 'right') else view))
                 views[view] = bname
+            # opaque on purpose: mj_ray skips geoms with alpha 0; group 3 is not drawn by the cameras
             bodies.append('<body name="person%d_col" mocap="true" pos="0 0 -20"><geom type="cylinder" size="%g %g" '
-                          'pos="0 0 %g" rgba="0 0 0 0" contype="0" conaffinity="0" group="3"/></body>'
+                          'pos="0 0 %g" rgba=".5 .5 .5 1" contype="0" conaffinity="0" group="3"/></body>'
                           % (k, p.radius, p.height / 2, p.height / 2))
             views['col'] = 'person%d_col' % k
             person_bodies[k] = views
@@ -282,6 +283,10 @@ class Renderer:
         idx = (self.lidar_idx + np.arange(n)) % len(self.lidar_dirs)
         self.lidar_idx = int((self.lidar_idx + n) % len(self.lidar_dirs))
         local = self.lidar_dirs[idx]
+        # the people move between camera frames: place their lidar cylinders where they are now
+        for k, p in enumerate(people):
+            self.data.mocap_pos[self._mocap[k]['col']] = (p.pos[0], p.pos[1], 0.0)
+        self.mj.mj_kinematics(self.model, self.data)
         R = T_map_lidar[:3, :3]
         vec = np.ascontiguousarray((local @ R.T).ravel())
         pnt = np.ascontiguousarray(T_map_lidar[:3, 3], np.float64)
