@@ -5,7 +5,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-find_package(catkin REQUIRED COMPONENTS hf_param_check roscpp sensor_msgs geometry_msgs visualization_msgs diagnostic_msgs
+find_package(catkin REQUIRED COMPONENTS hf_msgs hf_param_check roscpp sensor_msgs geometry_msgs visualization_msgs diagnostic_msgs
   tf2 tf2_ros tf2_eigen pcl_conversions)
 find_package(octomap REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common filters)
@@ -14,7 +14,7 @@ find_package(Eigen3 REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS hf_param_check roscpp sensor_msgs geometry_msgs visualization_msgs diagnostic_msgs tf2 tf2_ros tf2_eigen pcl_conversions
+  CATKIN_DEPENDS hf_msgs hf_param_check roscpp sensor_msgs geometry_msgs visualization_msgs diagnostic_msgs tf2 tf2_ros tf2_eigen pcl_conversions
   DEPENDS OCTOMAP)
 include_directories(include ${catkin_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 add_definitions(${PCL_DEFINITIONS})

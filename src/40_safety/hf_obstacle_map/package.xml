@@ -6,6 +6,7 @@
   <maintainer email="dev@example.com">hf developers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>hf_msgs</depend>
   <depend>hf_param_check</depend>
   <depend>roscpp</depend>
   <depend>sensor_msgs</depend>

@@ -64,6 +64,8 @@ void MapParams::validate() const {
   require(prune_every >= 1, "prune_every must be >= 1");
   require(std::isfinite(min_obstacle_z) && std::isfinite(max_obstacle_z) && min_obstacle_z < max_obstacle_z,
           "need finite min_obstacle_z < max_obstacle_z");
+  require(std::isfinite(people_radius) && people_radius >= 0.0, "people_radius must be finite and >= 0");
+  require(std::isfinite(dynamic_decay_time) && dynamic_decay_time > 0.0, "dynamic_decay_time must be finite and > 0");
 }
 
 ObstacleMap::ObstacleMap(const MapParams& params) : params_(params) {
@@ -84,10 +86,12 @@ void ObstacleMap::clear() {
   tree_ = makeTree(params_);
   updates_ = 0;
   std::fill(ring_.begin(), ring_.end(), RingCell{});
+  dynamic_.clear();
 }
 
 UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, const Eigen::Vector3f& sensor_origin,
-                                const Eigen::Vector2f& robot_xy) {
+                                const Eigen::Vector2f& robot_xy, double cloud_stamp,
+                                const std::vector<Eigen::Vector2f>* people) {
   UpdateStats st;
   const auto t0 = std::chrono::steady_clock::now();
   const octomap::point3d origin(sensor_origin.x(), sensor_origin.y(), sensor_origin.z());
@@ -173,6 +177,8 @@ UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, c
     tree_->updateInnerOccupancy();
     tree_->prune();
   }
+  if (params_.people_radius > 0.0 && std::isfinite(cloud_stamp)) decayDynamic(occupied_cells, cloud_stamp, people, st);
+  st.dynamic_voxels = dynamic_.size();
   st.free_cells = n_free;
   st.free_cells_cached = n_cached;
   st.occupied_cells = occupied_cells.size();
@@ -185,6 +191,37 @@ UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, c
     st.prune_ms = msSince(t1);
   }
   return st;
+}
+
+void ObstacleMap::decayDynamic(const octomap::KeySet& hits, double stamp, const std::vector<Eigen::Vector2f>* people,
+                               UpdateStats& st) {
+  const float r2 = static_cast<float>(params_.people_radius * params_.people_radius);
+  for (const auto& k : hits) {
+    const octomap::point3d c = tree_->keyToCoord(k);
+    bool near_person = false;
+    if (people)
+      for (const auto& p : *people)
+        if ((Eigen::Vector2f(c.x(), c.y()) - p).squaredNorm() <= r2) {
+          near_person = true;
+          break;
+        }
+    if (near_person) dynamic_[k] = stamp;
+    else dynamic_.erase(k);  // hit where nobody is: furniture, keep it until rays clear it
+  }
+  const float free_log = tree_->getClampingThresMinLog();
+  for (auto it = dynamic_.begin(); it != dynamic_.end();) {
+    // a stamp far behind the last hit is a clock jump (a bag replayed again): decay too
+    const double age = stamp - it->second;
+    if (age <= params_.dynamic_decay_time && age >= -1.0) {
+      ++it;
+      continue;
+    }
+    if (tree_->search(it->first) != nullptr) {
+      tree_->setNodeValue(it->first, free_log);
+      ++st.decayed;
+    }
+    it = dynamic_.erase(it);
+  }
 }
 
 std::size_t ObstacleMap::pruneOutside(const Eigen::Vector2f& center, double radius) {

@@ -1,6 +1,8 @@
 // obstacle_map_node: thin ROS wrapper around hf_obstacle_map::CloudFilter + ObstacleMap.
 //   lidar/points (PointCloud2, sensor frame) -> obstacles/points (PointCloud2 odom, z = 0),
 //   obstacles/markers (MarkerArray), obstacles/filtered_points (base_link, only when subscribed), diagnostics.
+//   perception/{fisheye,rgbd}/persons (hf_msgs/PersonArray, when people_radius > 0): voxels hit near a detected
+//   person decay when no longer hit (ObstacleMap).
 #include <cmath>
 #include <map>
 #include <memory>
@@ -8,6 +10,7 @@
 #include <string>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
+#include <hf_msgs/PersonArray.h>
 #include <pcl/common/transforms.h>
 #include <pcl_conversions/pcl_conversions.h>
 #include <ros/ros.h>
@@ -49,6 +52,9 @@ class ObstacleMapNode {
     mp.clamp_max = p.getDouble("clamp_max", mp.clamp_max);
     mp.occupancy_threshold = p.getDouble("occupancy_threshold", mp.occupancy_threshold);
     mp.prune_every = p.getInt("prune_every", mp.prune_every);
+    mp.people_radius = p.getDouble("people_radius", mp.people_radius);
+    mp.dynamic_decay_time = p.getDouble("dynamic_decay_time", mp.dynamic_decay_time);
+    people_max_age_ = p.getDouble("people_max_age", people_max_age_);
     // The published band is the filter's band (odom z = base_link z on a flat floor) padded by one voxel.
     mp.min_obstacle_z = fp.ground_z - mp.resolution;
     mp.max_obstacle_z = fp.ceiling_z + mp.resolution;
@@ -57,6 +63,8 @@ class ObstacleMapNode {
     tf_timeout_ = p.getDouble("tf_timeout", 0.1);
     marker_rate_ = p.getDouble("marker_rate", 2.0);
     p.finish();
+    if (!(people_max_age_ > 0) || !std::isfinite(people_max_age_))
+      throw std::invalid_argument("people_max_age must be finite and > 0");
     if (!(max_cloud_age_ > 0) || !(tf_timeout_ >= 0) || !(marker_rate_ >= 0) || !std::isfinite(max_cloud_age_) ||
         !std::isfinite(tf_timeout_) || !std::isfinite(marker_rate_))
       throw std::invalid_argument("max_cloud_age must be > 0, tf_timeout and marker_rate >= 0 (all finite)");
@@ -69,6 +77,14 @@ class ObstacleMapNode {
     pub_filtered_ = nh.advertise<sensor_msgs::PointCloud2>("obstacles/filtered_points", 1);
     pub_diag_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("diagnostics", 5);
     sub_ = nh.subscribe("lidar/points", 1, &ObstacleMapNode::onCloud, this);
+    if (mp.people_radius > 0) {
+      for (const char* topic : {"perception/fisheye/persons", "perception/rgbd/persons"}) {
+        const std::size_t k = people_.size();
+        people_.emplace_back();
+        people_subs_.push_back(nh.subscribe<hf_msgs::PersonArray>(
+            topic, 2, [this, k](const hf_msgs::PersonArray::ConstPtr& m) { onPersons(k, m); }));
+      }
+    }
     diag_timer_ = nh.createTimer(ros::Duration(1.0), &ObstacleMapNode::publishDiagnostics, this);
     ROS_INFO("hf_obstacle_map: resolution %.2f m, radius %.1f m, body r %.2f+%.2f m h %.2f m, z band [%.2f, %.2f] m",
              mp.resolution, mp.map_radius, fp.footprint_radius, fp.body_margin, fp.body_height, fp.ground_z,
@@ -148,7 +164,10 @@ class ObstacleMapNode {
     if (clear_with_filtered_rays_) pcl::transformPointCloud(clearing, clearing, T);
     const Eigen::Vector3f origin = (odom_T_base * base_T_sensor).translation().cast<float>();
     const Eigen::Vector2f robot_xy = odom_T_base.translation().head<2>().cast<float>();
-    last_update_ = map_->update(obstacles, clear_with_filtered_rays_ ? &clearing : nullptr, origin, robot_xy);
+    const std::vector<Eigen::Vector2f> people = freshPeople(msg->header.stamp);
+    last_people_ = people.size();
+    last_update_ = map_->update(obstacles, clear_with_filtered_rays_ ? &clearing : nullptr, origin, robot_xy,
+                                msg->header.stamp.toSec(), &people);
     ++accepted_;
     last_accepted_ = now.isZero() ? msg->header.stamp : now;
     last_problem_.clear();
@@ -159,6 +178,49 @@ class ObstacleMapNode {
       publishMarkers(msg->header.stamp);
       last_markers_ = now;
     }
+  }
+
+  // Detected people (torso centres, camera frame) -> odom xy at the image stamp.
+  struct PeopleSet {
+    ros::Time stamp;
+    std::vector<Eigen::Vector2f> centres;
+  };
+  void onPersons(std::size_t k, const hf_msgs::PersonArray::ConstPtr& m) {
+    if (m->header.stamp.isZero() || m->header.frame_id.empty()) {
+      ++people_rejected_;
+      return;
+    }
+    std::vector<Eigen::Vector2f> c;
+    bool any = false;
+    for (const auto& p : m->persons)
+      any = any || (std::isfinite(p.position.x) && std::isfinite(p.position.y) && std::isfinite(p.position.z));
+    if (any) {
+      Eigen::Isometry3d T;
+      try {
+        T = tf2::transformToEigen(tf_buffer_.lookupTransform(odom_frame_, m->header.frame_id, m->header.stamp,
+                                                             ros::Duration(tf_timeout_)));
+      } catch (const tf2::TransformException& e) {
+        ++people_rejected_;
+        ROS_WARN_THROTTLE(5.0, "hf_obstacle_map: persons in '%s' not transformed: %s", m->header.frame_id.c_str(),
+                          e.what());
+        return;
+      }
+      for (const auto& p : m->persons) {
+        if (!std::isfinite(p.position.x) || !std::isfinite(p.position.y) || !std::isfinite(p.position.z)) continue;
+        const Eigen::Vector3d o = T * Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+        c.emplace_back(static_cast<float>(o.x()), static_cast<float>(o.y()));
+      }
+    }
+    people_[k].stamp = m->header.stamp;
+    people_[k].centres.swap(c);
+  }
+  // The people of every camera whose last frame is within people_max_age of the cloud.
+  std::vector<Eigen::Vector2f> freshPeople(const ros::Time& cloud_stamp) const {
+    std::vector<Eigen::Vector2f> all;
+    for (const auto& ps : people_)
+      if (!ps.stamp.isZero() && std::fabs((cloud_stamp - ps.stamp).toSec()) <= people_max_age_)
+        all.insert(all.end(), ps.centres.begin(), ps.centres.end());
+    return all;
   }
 
   void publishObstacles(const ros::Time& stamp) {
@@ -241,6 +303,12 @@ class ObstacleMapNode {
     kv("last insert ms", std::to_string(last_update_.insert_ms));
     kv("obstacle cells (2D)", std::to_string(last_obstacles_));
     kv("octree leaves", std::to_string(map_->numLeaves()));
+    if (!people_.empty()) {
+      kv("people (last cloud)", std::to_string(last_people_));
+      kv("dynamic voxels", std::to_string(map_->numDynamic()));
+      kv("decayed voxels (last cloud)", std::to_string(last_update_.decayed));
+      kv("persons messages rejected", std::to_string(people_rejected_));
+    }
     arr.status.push_back(st);
     pub_diag_.publish(arr);
   }
@@ -251,7 +319,10 @@ class ObstacleMapNode {
   std::unique_ptr<ObstacleMap> map_;
   std::string odom_frame_, base_frame_;
   bool clear_with_filtered_rays_ = true;
-  double max_cloud_age_ = 0.5, tf_timeout_ = 0.1, marker_rate_ = 2.0;
+  double max_cloud_age_ = 0.5, tf_timeout_ = 0.1, marker_rate_ = 2.0, people_max_age_ = 0.5;
+  std::vector<ros::Subscriber> people_subs_;
+  std::vector<PeopleSet> people_;
+  std::size_t last_people_ = 0, people_rejected_ = 0;
   ros::Publisher pub_points_, pub_markers_, pub_filtered_, pub_diag_;
   ros::Subscriber sub_;
   ros::Timer diag_timer_;

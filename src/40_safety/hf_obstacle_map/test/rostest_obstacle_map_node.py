@@ -133,6 +133,63 @@ class TestObstacleMapNode(unittest.TestCase):
         self.assertTrue(self.wait_for(wall_cleared, 20.0, pts_fn=far_scene),
                         'moved-away wall did not clear')
 
+    def test_people_voxels_decay_furniture_stays(self):
+        # Two low columns 1.4 m away, left and right (base z 0.15..0.45, the height of legs), and far floor
+        # points whose rays never pass the columns (|y/x| <= 0.33): nothing can clear them by ray casting. A
+        # person is detected at the right column only. Once the columns are gone from the clouds, the right
+        # one (a person who walked off) decays after dynamic_decay_time, the left one (furniture) stays.
+        from hf_msgs.msg import Person, PersonArray
+        pub_p = rospy.Publisher('perception/rgbd/persons', PersonArray, queue_size=2)
+        self.assertTrue(self.wait_for(lambda: self.pub.get_num_connections() > 0 and
+                                      pub_p.get_num_connections() > 0, 20.0), 'node not subscribed')
+        legs = {'left': (1.0, 1.0), 'right': (1.0, -1.0)}
+
+        def column(x, y):
+            return [(x + 0.05 * i, y + 0.05 * j, z - LIDAR_Z) for i in range(3) for j in range(3)
+                    for z in (0.15, 0.25, 0.35, 0.45)]
+
+        floor = [(4.5 + 0.1 * i, -1.5 + 0.1 * j, -LIDAR_Z) for i in range(30) for j in range(30)]
+
+        def person_msg():
+            m = PersonArray()
+            m.header.stamp = rospy.Time.now()
+            m.header.frame_id = 'base_link'
+            m.camera = 'rgbd'
+            p = Person()
+            p.position.x, p.position.y, p.position.z = legs['right'][0] + 0.05, legs['right'][1] + 0.05, 0.9
+            m.persons.append(p)
+            return m
+
+        def near(cloud, xy):
+            pts = list(point_cloud2.read_points(cloud, field_names=('x', 'y')))
+            return sum(1 for x, y in pts if math.hypot(x - ROBOT_XY[0] - xy[0] - 0.05,
+                                                       y - ROBOT_XY[1] - xy[1] - 0.05) < 0.2)
+
+        def with_person():
+            pub_p.publish(person_msg())
+            return column(*legs['left']) + column(*legs['right']) + floor
+        with self.lock:
+            self.clouds = []
+        self.assertTrue(self.wait_for(lambda: len(self.clouds) >= 5 and near(self.clouds[-1], legs['left']) > 0
+                                      and near(self.clouds[-1], legs['right']) > 0, 15.0, pts_fn=with_person),
+                        'the two columns did not show up')
+        # the person walks off (still detected, elsewhere); the columns are in no cloud any more
+        def person_gone():
+            m = person_msg()
+            m.persons[0].position.x, m.persons[0].position.y = 3.0, -2.5
+            pub_p.publish(m)
+            return floor
+        t0 = rospy.Time.now()
+        self.assertTrue(self.wait_for(lambda: near(self.clouds[-1], legs['right']) == 0, 10.0, pts_fn=person_gone),
+                        'the voxels the person left did not decay')
+        decay_s = (rospy.Time.now() - t0).to_sec()
+        self.assertGreater(decay_s, 0.5, 'decayed before dynamic_decay_time (1 s)')
+        for _ in range(20):   # 2 more seconds: the furniture stays
+            self.publish(person_gone())
+            rospy.sleep(0.1)
+        with self.lock:
+            self.assertGreater(near(self.clouds[-1], legs['left']), 0, 'furniture decayed')
+
 
 if __name__ == '__main__':
     rospy.init_node('test_obstacle_map_node')

@@ -204,3 +204,76 @@ int main(int argc, char** argv) {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
+
+namespace {
+Cloud columnAt(float x, float y, float z0, float z1) {
+  Cloud c;
+  for (float z = z0; z <= z1 + 1e-3f; z += 0.1f) c.points.emplace_back(x, y, z);
+  return c;
+}
+}  // namespace
+
+TEST(ObstacleMap, VoxelsHitNearAPersonDecayWhenNoLongerHitFurnitureStays) {
+  MapParams mp;
+  mp.people_radius = 0.4;
+  mp.dynamic_decay_time = 1.0;
+  ObstacleMap map(mp);
+  const Eigen::Vector3f origin(0.f, 0.f, 0.55f);
+  const std::vector<Eigen::Vector2f> person{Eigen::Vector2f(2.f, 0.f)};
+  Cloud hits = columnAt(2.05f, 0.05f, 0.15f, 1.65f);       // the person's legs to head
+  const Cloud box = columnAt(3.05f, 1.05f, 0.15f, 0.35f);  // a low box, not near anybody
+  hits.points.insert(hits.points.end(), box.points.begin(), box.points.end());
+  for (int i = 0; i < 3; ++i) map.update(hits, nullptr, origin, Eigen::Vector2f::Zero(), 0.1 * i, &person);
+  ASSERT_GT(cellsNear(map, 2.05f, 0.05f, 0.1f), 0u);
+  ASSERT_GT(cellsNear(map, 3.05f, 1.05f, 0.1f), 0u);
+  EXPECT_GE(map.numDynamic(), 10u);
+  // The person walks off; no ray passes their old place again (the robot's blind zone): nothing hits, nothing
+  // clears. Within the decay time the voxels stay, after it they are free; the box stays.
+  const Cloud none;
+  map.update(none, nullptr, origin, Eigen::Vector2f::Zero(), 1.0, nullptr);
+  EXPECT_GT(cellsNear(map, 2.05f, 0.05f, 0.1f), 0u) << "0.8 s after the last hit: still there";
+  const UpdateStats st = map.update(none, nullptr, origin, Eigen::Vector2f::Zero(), 1.3, nullptr);
+  EXPECT_GE(st.decayed, 10u);
+  EXPECT_EQ(cellsNear(map, 2.05f, 0.05f, 0.1f), 0u) << "1.1 s after the last hit: decayed";
+  EXPECT_GT(cellsNear(map, 3.05f, 1.05f, 0.1f), 0u) << "furniture never decays";
+  EXPECT_EQ(map.numDynamic(), 0u);
+  for (int i = 0; i < 10; ++i) map.update(none, nullptr, origin, Eigen::Vector2f::Zero(), 2.0 + i, nullptr);
+  EXPECT_GT(cellsNear(map, 3.05f, 1.05f, 0.1f), 0u);
+}
+
+TEST(ObstacleMap, AVoxelHitWhereNobodyIsBecomesStaticAgain) {
+  MapParams mp;
+  mp.people_radius = 0.4;
+  ObstacleMap map(mp);
+  const Eigen::Vector3f origin(0.f, 0.f, 0.55f);
+  const std::vector<Eigen::Vector2f> person{Eigen::Vector2f(2.f, 0.f)};
+  const Cloud pillar = columnAt(2.25f, 0.05f, 0.15f, 1.05f);  // a pillar the person stood next to
+  for (int i = 0; i < 3; ++i) map.update(pillar, nullptr, origin, Eigen::Vector2f::Zero(), 0.1 * i, &person);
+  EXPECT_GT(map.numDynamic(), 0u);
+  map.update(pillar, nullptr, origin, Eigen::Vector2f::Zero(), 0.5, nullptr);  // the person has gone
+  EXPECT_EQ(map.numDynamic(), 0u);
+  const Cloud none;
+  for (int i = 0; i < 5; ++i) map.update(none, nullptr, origin, Eigen::Vector2f::Zero(), 1.0 + i, nullptr);
+  EXPECT_GT(cellsNear(map, 2.25f, 0.05f, 0.1f), 0u);
+}
+
+TEST(ObstacleMap, NoDecayWithoutPeopleRadiusOrStamp) {
+  const Eigen::Vector3f origin(0.f, 0.f, 0.55f);
+  const std::vector<Eigen::Vector2f> person{Eigen::Vector2f(2.f, 0.f)};
+  const Cloud legs = columnAt(2.05f, 0.05f, 0.15f, 0.45f), none;
+  for (double radius : {0.0, 0.4}) {
+    MapParams mp;
+    mp.people_radius = radius;
+    ObstacleMap map(mp);
+    const double t0 = radius > 0 ? std::numeric_limits<double>::quiet_NaN() : 0.0;
+    for (int i = 0; i < 3; ++i) map.update(legs, nullptr, origin, Eigen::Vector2f::Zero(), t0, &person);
+    for (int i = 0; i < 5; ++i) map.update(none, nullptr, origin, Eigen::Vector2f::Zero(), radius > 0 ? t0 : 2.0 + i, nullptr);
+    EXPECT_GT(cellsNear(map, 2.05f, 0.05f, 0.1f), 0u) << "radius " << radius;
+  }
+  MapParams bad;
+  bad.people_radius = -0.1;
+  EXPECT_THROW(ObstacleMap{bad}, std::invalid_argument);
+  bad.people_radius = 0.4;
+  bad.dynamic_decay_time = 0.0;
+  EXPECT_THROW(ObstacleMap{bad}, std::invalid_argument);
+}

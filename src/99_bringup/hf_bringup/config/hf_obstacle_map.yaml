@@ -23,6 +23,12 @@ prob_miss: 0.35
 clamp_min: 0.12
 clamp_max: 0.90               # a voxel a person left clears after ~4 rays through it
 occupancy_threshold: 0.50
+# people (perception/{fisheye,rgbd}/persons): voxels hit within people_radius of a detected person decay
+# dynamic_decay_time after their last hit; the spot a person left is often never swept by a ray again (the
+# lidar's blind zone near the robot) and its ghost stopped the demo robot behind the target
+people_radius: 0.45           # m (xy) around the torso centre; 0 = off (plain OctoMap)
+dynamic_decay_time: 1.0       # s
+people_max_age: 0.5           # s between a persons frame and the cloud it is used with
 # input checks / output
 max_cloud_age: 0.5            # s; older clouds are rejected (diagnostics + warning)
 tf_timeout: 0.1               # s to wait for odom -> base_link at the cloud stamp

@@ -1,8 +1,13 @@
 // ROS-free rolling OctoMap around the robot: ray-cast insertion (free space along every ray, so moving people
 // clear), pruning of voxels beyond a radius from the robot and a 2D projection of the occupied voxels.
+// Voxels hit near a detected person decay once they are no longer hit: the rays that would clear them often
+// never come, because the spot a person left falls into the lidar's blind zone as the robot follows (a
+// Mid-360 0.55 m up sees nothing below 0.48 m within 0.56 m), and ghost legs stop the robot.
 #pragma once
 
 #include <cstddef>
+#include <limits>
+#include <unordered_map>
 #include <memory>
 #include <vector>
 
@@ -25,6 +30,8 @@ struct MapParams {
   double min_obstacle_z = 0.0;        // m in the map frame: occupied voxels outside [min, max] are not published
   double max_obstacle_z = 2.0;
   int prune_every = 50;               // rebuild the rolling window every N updates (5 s at 10 Hz)
+  double people_radius = 0.0;         // m (xy): hits this close to a detected person are dynamic (0 = off)
+  double dynamic_decay_time = 1.0;    // s: a dynamic voxel not hit for this long is set free
   void validate() const;              // throws std::invalid_argument
 };
 
@@ -35,6 +42,8 @@ struct UpdateStats {
   std::size_t free_cells_cached = 0;  // free cells skipped: already clamped free (no change possible)
   std::size_t occupied_cells = 0;   // cells updated as occupied
   std::size_t pruned = 0;           // leaves deleted by the rolling window
+  std::size_t dynamic_voxels = 0;   // occupied voxels last hit near a person (after this update)
+  std::size_t decayed = 0;          // dynamic voxels set free by this update
   double insert_ms = 0.0;           // ray casting + tree update
   double prune_ms = 0.0;
 };
@@ -46,8 +55,13 @@ class ObstacleMap {
 
   // All clouds and points in the map (odom) frame. `clearing` points only free the cells along their ray
   // (their endpoint is not marked). Then deletes the leaves outside map_radius around robot_xy.
+  // `stamp` (s, the cloud's) and `people` (detected person centres, odom xy, fresh at `stamp`) drive the decay
+  // of dynamic voxels when people_radius > 0: a hit within people_radius of a person marks its voxel dynamic,
+  // a hit elsewhere makes it static again (never decays), and dynamic voxels not hit for dynamic_decay_time
+  // are set free. Without a finite stamp nothing decays.
   UpdateStats update(const Cloud& obstacles, const Cloud* clearing, const Eigen::Vector3f& sensor_origin,
-                     const Eigen::Vector2f& robot_xy);
+                     const Eigen::Vector2f& robot_xy, double stamp = std::numeric_limits<double>::quiet_NaN(),
+                     const std::vector<Eigen::Vector2f>* people = nullptr);
 
   // Drops leaves lying entirely farther than `radius` (xy) from `center`; returns how many.
   std::size_t pruneOutside(const Eigen::Vector2f& center, double radius);
@@ -60,6 +74,7 @@ class ObstacleMap {
   std::vector<Eigen::Vector3f> occupiedVoxels() const;
   bool isOccupied(const Eigen::Vector3f& p) const;  // false when unknown or free
   std::size_t numLeaves() const { return tree_->getNumLeafNodes(); }
+  std::size_t numDynamic() const { return dynamic_.size(); }
   void clear();
   const octomap::OcTree& tree() const { return *tree_; }
 
@@ -80,6 +95,9 @@ class ObstacleMap {
   uint16_t scan_stamp_ = 0;
   std::vector<RingCell> ring_;                 // world-aligned ring buffer (x, y mod ring_n_, z in the band)
   std::vector<octomap::OcTreeKey> free_keys_;  // scratch: free cells of one update that may change
+  std::unordered_map<octomap::OcTreeKey, double, octomap::OcTreeKey::KeyHash> dynamic_;  // key -> last hit (s)
+  void decayDynamic(const octomap::KeySet& hits, double stamp, const std::vector<Eigen::Vector2f>* people,
+                    UpdateStats& st);
 };
 
 }  // namespace hf_obstacle_map
