@@ -311,17 +311,3 @@ def test_a_provisional_association_that_lasts_is_remembered_anyway():
         p.provisional = True
         c.update(t, p, None, (0, 0, 0))
     assert c._tgt_odom is not None and c._tgt_odom[0] >= 1.0
-
-
-def test_first_frames_after_switch_to_rgbd_keep_the_last_command():
-    # the tracker has no rgbd frame yet: the fisheye target that caused the switch comes once more; the
-    # controller must neither search nor switch straight back (even without a dwell time)
-    c = FollowingController({'min_dwell_time': 0.0})
-    d = c.update(-0.05, tgt(-0.05, box=(300, 100, 60, 300)), (0.5, 0.05, -0.05), (0, 0, 0))
-    assert d.mode == T.F_SERVO and d.cmd_request == (0.5, 0.05)
-    d = c.update(0.0, tgt(0.0, box=(300, 200, 30, 90)), (0.5, 0.05, 0.0), (0, 0, 0))
-    assert d.camera_switched and d.active_camera == 'rgbd'
-    d = c.update(0.05, tgt(0.05, box=(300, 200, 30, 90)), (0.5, 0.05, 0.05), (0, 0, 0))
-    assert d.active_camera == 'rgbd' and d.mode == T.F_SEARCH and d.cmd_request == (0.5, 0.05), d.reason
-    d = c.update(0.1, tgt(0.1, camera='rgbd', pos=(3.0, 0.0, 0.0)), None, (0, 0, 0))
-    assert d.mode == T.F_GOAL and d.active_camera == 'rgbd'

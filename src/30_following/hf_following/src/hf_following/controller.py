@@ -66,9 +66,8 @@ SCHEMA = {
                                 non_negative),
     'hold_goal_time': Param(2.0, float, 's the last goal is kept when the target is lost on rgbd (paper: 2 s)',
                             non_negative),
-    'lost_grace_time': Param(0.3, float, 's the last command is kept before searching when there is no goal '
-                             'to hold (bridges missed frames and the first frames after a camera switch)',
-                             non_negative),
+    'lost_grace_time': Param(0.3, float, 's the last command is kept on fisheye before searching '
+                             '(bridges single missed frames)', non_negative),
     'search_omega': Param(0.8, float, 'rad/s rotation while searching', positive),
     'search_camera': Param('fisheye', str, 'camera used while searching (the fisheye sees ~180 deg)',
                            one_of(*CAMERAS)),
@@ -492,8 +491,7 @@ class FollowingController:
             return Decision(T.F_HOLD_GOAL, cam, None, goal,
                             'target lost %.1f s: keeping the last goal' % lost_for, self._last_distance,
                             camera_switched=switched)
-        # either camera: right after a switch to rgbd the tracker has no frame of it yet (no goal to hold)
-        if lost_for <= c['lost_grace_time']:
+        if cam == 'fisheye' and lost_for <= c['lost_grace_time']:
             return Decision(T.F_SEARCH, cam, self._last_cmd, None,
                             'target lost %.2f s: keeping the last command' % lost_for, self._last_distance)
         if cam != c['search_camera'] and self._dwell_ok(now):
