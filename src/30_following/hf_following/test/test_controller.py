@@ -311,3 +311,15 @@ def test_a_provisional_association_that_lasts_is_remembered_anyway():
         p.provisional = True
         c.update(t, p, None, (0, 0, 0))
     assert c._tgt_odom is not None and c._tgt_odom[0] >= 1.0
+
+
+def test_min_dwell_keeps_rgbd_while_its_first_frame_is_awaited():
+    # after the switch the tracker has no rgbd frame yet: the fisheye target comes once more; the dwell time
+    # keeps the rgbd camera (the search command of that cycle is one frame long)
+    c = FollowingController({'min_dwell_time': 0.5})
+    d = c.update(0.0, tgt(0.0, box=(300, 200, 30, 90)), (0.5, 0.05, 0.0), (0, 0, 0))
+    assert d.camera_switched and d.active_camera == 'rgbd'
+    d = c.update(0.05, tgt(0.05, box=(300, 200, 30, 90)), (0.5, 0.05, 0.05), (0, 0, 0))
+    assert d.active_camera == 'rgbd'
+    d = c.update(0.1, tgt(0.1, camera='rgbd', pos=(3.0, 0.0, 0.0)), None, (0, 0, 0))
+    assert d.mode == T.F_GOAL and d.active_camera == 'rgbd'
