@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
   std::string kitti;
   FilterParams fp;  // defaults = config/hf_obstacle_map.yaml
   MapParams mp;
+  mp.people_radius = 0.45;  // as hf_obstacle_map.yaml: the office scene's person is "detected" every scan
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--scans" && i + 1 < argc) scans = std::max(5, std::atoi(argv[++i]));
@@ -86,9 +87,10 @@ int main(int argc, char** argv) {
     else if (a == "--resolution" && i + 1 < argc) mp.resolution = std::atof(argv[++i]);
     else if (a == "--max-ray-range" && i + 1 < argc) mp.max_ray_range = std::atof(argv[++i]);
     else if (a == "--map-radius" && i + 1 < argc) mp.map_radius = std::atof(argv[++i]);
+    else if (a == "--people-radius" && i + 1 < argc) mp.people_radius = std::atof(argv[++i]);
     else {
       std::cerr << "usage: octomap_benchmark [--scans N] [--points N] [--kitti DIR_OR_BIN] [--resolution M]"
-                   " [--max-ray-range M] [--map-radius M]\n";
+                   " [--max-ray-range M] [--map-radius M] [--people-radius M]\n";
       return 2;
     }
   }
@@ -103,6 +105,8 @@ int main(int argc, char** argv) {
   Eigen::Isometry3f base_T_sensor = Eigen::Isometry3f::Identity();
   base_T_sensor.translation() = Eigen::Vector3f(0.f, 0.f, 0.55f);
 
+  const std::vector<Eigen::Vector2f> people{Eigen::Vector2f(1.8f, -1.0f)};  // Scene::office()'s person
+  std::size_t max_dynamic = 0;
   std::vector<double> n_cached, c_insert, c_filter, n_free, t_filter, t_insert, t_prune, t_project, t_total, n_obst, n_clear, n_raw;
   std::size_t offset = 0;
   const int warmup = 3;
@@ -120,7 +124,9 @@ int main(int argc, char** argv) {
     for (auto& p : clear.points) { p.x += base.x(); p.y += base.y(); }
     const double f_ms = ms(t0);
     const double c1 = cpuMs();
-    const UpdateStats st = map.update(obst, &clear, base + base_T_sensor.translation(), base.head<2>());
+    const UpdateStats st =
+        map.update(obst, &clear, base + base_T_sensor.translation(), base.head<2>(), 0.1 * s, &people);
+    max_dynamic = std::max(max_dynamic, st.dynamic_voxels);
     const double c2 = cpuMs();
     const auto t2 = std::chrono::steady_clock::now();
     const auto obstacles = map.obstacles2d();
@@ -171,6 +177,8 @@ int main(int argc, char** argv) {
   std::printf("octomap_prune_ms_max: %.3f\n", prune_max);
   std::printf("octomap_projection_ms_median: %.3f\n", median(t_project));
   std::printf("octomap_total_ms_median: %.3f\n", median(t_total));
+  std::printf("octomap_people_radius_m: %.2f\n", mp.people_radius);
+  std::printf("octomap_dynamic_voxels_max: %zu\n", max_dynamic);
   std::printf("octomap_leaves: %zu\n", map.numLeaves());
   std::printf("octomap_obstacle_cells_2d: %zu\n", map.obstacles2d().size());
 
