@@ -195,16 +195,19 @@ UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, c
 
 void ObstacleMap::decayDynamic(const octomap::KeySet& hits, double stamp, const std::vector<Eigen::Vector2f>* people,
                                UpdateStats& st) {
+  const bool anyone = people != nullptr && !people->empty();
+  if (!anyone && dynamic_.empty()) return;  // the usual scan with nobody in view: nothing to tag or decay
   const float r2 = static_cast<float>(params_.people_radius * params_.people_radius);
   for (const auto& k : hits) {
-    const octomap::point3d c = tree_->keyToCoord(k);
     bool near_person = false;
-    if (people)
+    if (anyone) {
+      const octomap::point3d c = tree_->keyToCoord(k);
       for (const auto& p : *people)
         if ((Eigen::Vector2f(c.x(), c.y()) - p).squaredNorm() <= r2) {
           near_person = true;
           break;
         }
+    }
     if (near_person) dynamic_[k] = stamp;
     else dynamic_.erase(k);  // hit where nobody is: furniture, keep it until rays clear it
   }
