@@ -1,7 +1,7 @@
 // local_planner_node: thin ROS wrapper around hf_local_planner::Planner.
 // Subscribes following/cmd_request, following/local_goal, obstacles/points, lidar/points (the raw scan, see
 // lidar_obstacles), odom, perception/{fisheye,rgbd}/persons (people for the navigation function, when
-// nav_people_radius > 0); publishes cmd_vel
+// nav_people_radius > 0, and walking people in the rollouts, when people_predict_decel > 0); publishes cmd_vel
 // (the only publisher of it), local_planner/status, local_planner/interventions,
 // local_planner/trajectories (only when subscribed) and diagnostics.
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -192,8 +192,9 @@ class LocalPlannerNode {
       lidar_sub_ = nh_.subscribe("lidar/points", 1, &LocalPlannerNode::lidar_cb, this, ros::TransportHints().tcpNoDelay());
     cmd_sub_ = nh_.subscribe("following/cmd_request", 5, &LocalPlannerNode::cmd_cb, this);
     goal_sub_ = nh_.subscribe("following/local_goal", 5, &LocalPlannerNode::goal_cb, this);
-    if (pp.nav_people_radius > 0) {
-      // one subscription per camera; people seen by both count twice (harmless: two circles)
+    if (pp.nav_people_radius > 0 || pp.people_predict_decel > 0) {
+      // one subscription per camera; people seen by both count twice in the navigation function
+      // (harmless: two circles) and once in the people tracks (merged)
       for (const char* topic : {"perception/fisheye/persons", "perception/rgbd/persons"}) {
         const size_t k = people_subs_.size();
         people_.emplace_back();
@@ -340,7 +341,8 @@ class LocalPlannerNode {
     commit_obstacles(now);
   }
 
-  // Detected people (torso centres in the camera frame) -> odom, for the navigation function only.
+  // Detected people (torso centres in the camera frame) -> odom, for the navigation function and the
+  // walking people in the rollouts.
   struct PeopleSet {
     double stamp = hf_local_planner::kNever;
     std::vector<hf_local_planner::Point2> centres;
@@ -388,7 +390,8 @@ class LocalPlannerNode {
       all.insert(all.end(), ps.centres.begin(), ps.centres.end());
       oldest = std::isfinite(oldest) ? std::min(oldest, ps.stamp) : ps.stamp;
     }
-    if (all.empty()) planner_.clear_people();
+    // fresh frames with nobody in them are news too (the people tracks drop whoever left)
+    if (!std::isfinite(oldest)) planner_.clear_people();
     else planner_.set_people(all, oldest);
   }
 

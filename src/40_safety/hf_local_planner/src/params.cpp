@@ -173,6 +173,23 @@ const std::vector<Entry>& entries() {
                     "m, a detected person this close to the local goal (the followed target, whom the goal stands "
                     "short of) still blocks the navigation function, so the robot stops short of them",
                     nonneg, N));
+    t.push_back(dbl("people_predict_decel", &PlannerParams::people_predict_decel,
+                    "m/s^2, walking people in the rollouts: the obstacle points of a detected person moving faster "
+                    "than people_min_speed move with them, braking at this rate (the worst case of the person "
+                    "stopping now); the e-stop credits them the same braking distance (0 = people are static "
+                    "obstacles)",
+                    [](double x) { return std::isfinite(x) && (x == 0.0 || (x >= 0.5 && x <= 20.0)); },
+                    "must be 0 (off) or in [0.5, 20]"));
+    t.push_back(dbl("people_motion_radius", &PlannerParams::people_motion_radius,
+                    "m, obstacle points this close to a walking person's centre belong to them",
+                    [](double x) { return std::isfinite(x) && x >= 0.1 && x <= 1.0; }, "must be in [0.1, 1]"));
+    t.push_back(dbl("people_min_speed", &PlannerParams::people_min_speed,
+                    "m/s, slower people stay static obstacles", nonneg, N));
+    t.push_back(dbl("people_velocity_window", &PlannerParams::people_velocity_window,
+                    "s of detections a person's velocity is fitted over (least squares)",
+                    [](double x) { return std::isfinite(x) && x >= 0.1 && x <= 3.0; }, "must be in [0.1, 3]"));
+    t.push_back(dbl("people_max_speed", &PlannerParams::people_max_speed,
+                    "m/s, a faster velocity estimate is an association error: the person stays static", pos, P));
     t.push_back(dbl("lookahead", &PlannerParams::lookahead,
                     "m, the goal controller steers toward the point this far along the planned path", pos, P));
     t.push_back(dbl("max_request", &PlannerParams::max_request,

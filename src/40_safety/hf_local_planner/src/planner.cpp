@@ -11,6 +11,7 @@ namespace hf_local_planner {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kModelSlack = 0.01;  // m, base ramp vs the rollout model
+constexpr double kCoast = 0.3;  // s a person the detector missed keeps their track (and their motion)
 constexpr double kRecoveryEndTol = 0.002;  // m, recovery: rollout end vs now (ripple of 5 cm sampled surfaces)
 
 double clamp(double x, double lo, double hi) { return std::min(std::max(x, lo), hi); }
@@ -98,11 +99,180 @@ void Planner::set_people(const std::vector<Point2>& centres, double stamp) {
   for (const auto& c : centres)
     if (std::isfinite(c.x) && std::isfinite(c.y)) people_.push_back(c);
   people_stamp_ = std::isfinite(stamp) ? stamp : kNever;
+  update_tracks(people_stamp_);
 }
 
 void Planner::clear_people() {
   people_.clear();
   people_stamp_ = kNever;
+  tracks_.clear();
+  tracks_stamp_ = kNever;
+  ++tracks_version_;
+}
+
+void Planner::update_tracks(double stamp) {
+  if (!(p_.people_predict_decel > 0) || !std::isfinite(stamp)) {
+    if (!tracks_.empty()) ++tracks_version_;
+    tracks_.clear();
+    tracks_stamp_ = kNever;
+    return;
+  }
+  if (std::isfinite(tracks_stamp_) && stamp <= tracks_stamp_ + 1e-6) return;  // the same frame again
+  const double window = p_.people_velocity_window;
+  const double dt = std::isfinite(tracks_stamp_) ? stamp - tracks_stamp_ : kInf;
+  if (!(dt <= window)) tracks_.clear();  // a gap: the old tracks say nothing about now
+  // one person seen by two cameras (or twice by one) is one detection
+  constexpr double kMerge = 0.4;
+  std::vector<Point2> det;
+  std::vector<int> count;
+  for (const auto& c : people_) {
+    size_t j = 0;
+    while (j < det.size() && std::hypot(c.x - det[j].x, c.y - det[j].y) > kMerge) ++j;
+    if (j == det.size()) {
+      det.push_back(c);
+      count.push_back(1);
+    } else {
+      const int n = ++count[j];
+      det[j].x += (c.x - det[j].x) / n;
+      det[j].y += (c.y - det[j].y) / n;
+    }
+  }
+  // greedy nearest-neighbour association within what a person can walk since the last stamp
+  const double gate = 0.3 + p_.people_max_speed * (std::isfinite(dt) ? dt : 0.0);
+  std::vector<std::array<double, 3>> pairs;  // (distance, detection, track)
+  for (size_t i = 0; i < det.size(); ++i)
+    for (size_t k = 0; k < tracks_.size(); ++k) {
+      const double d = std::hypot(det[i].x - tracks_[k].x, det[i].y - tracks_[k].y);
+      if (d <= gate) pairs.push_back({d, static_cast<double>(i), static_cast<double>(k)});
+    }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<int> track_of(det.size(), -1);
+  std::vector<unsigned char> used(tracks_.size(), 0);
+  for (const auto& pr : pairs) {
+    const int i = static_cast<int>(pr[1]), k = static_cast<int>(pr[2]);
+    if (track_of[i] >= 0 || used[k]) continue;
+    track_of[i] = k;
+    used[k] = 1;
+  }
+  std::vector<PersonTrack> next(det.size());
+  for (size_t i = 0; i < det.size(); ++i) {
+    PersonTrack& t = next[i];
+    if (track_of[i] >= 0) t.history.swap(tracks_[track_of[i]].history);
+    t.history.push_back({stamp, det[i].x, det[i].y});
+    while (!t.history.empty() && t.history.front()[0] < stamp - window - 1e-9) t.history.pop_front();
+    t.x = det[i].x;
+    t.y = det[i].y;
+    // least-squares line through the window (a detection's noise over one frame would be m/s)
+    const size_t n = t.history.size();
+    if (n >= 3 && t.history.back()[0] - t.history.front()[0] >= 0.4 * window) {
+      double mt = 0, mx = 0, my = 0;
+      for (const auto& h : t.history) {
+        mt += h[0];
+        mx += h[1];
+        my += h[2];
+      }
+      mt /= n;
+      mx /= n;
+      my /= n;
+      double stt = 0, stx = 0, sty = 0;
+      for (const auto& h : t.history) {
+        stt += (h[0] - mt) * (h[0] - mt);
+        stx += (h[0] - mt) * (h[1] - mx);
+        sty += (h[0] - mt) * (h[2] - my);
+      }
+      if (stt > 0) {
+        t.vx = stx / stt;
+        t.vy = sty / stt;
+        if (!(std::hypot(t.vx, t.vy) <= p_.people_max_speed)) t.vx = t.vy = 0;
+      }
+    }
+  }
+  // a person the detector missed in this frame keeps their history for a moment (not predicted meanwhile)
+  for (size_t k = 0; k < tracks_.size(); ++k)
+    if (!used[k] && !tracks_[k].history.empty() && tracks_[k].history.back()[0] >= stamp - kCoast)
+      next.push_back(std::move(tracks_[k]));
+  tracks_.swap(next);
+  tracks_stamp_ = stamp;
+  ++tracks_version_;
+}
+
+bool Planner::prepare_motion(double now) {
+  const bool fresh = p_.people_predict_decel > 0 && !tracks_.empty() && std::isfinite(now) &&
+                     std::fabs(now - people_stamp_) <= p_.obstacle_timeout;
+  if (!fresh) {
+    moving_.clear();
+    motion_grid_for_ = ~0ull;  // rebuild when people come back
+    return false;
+  }
+  // the same tracks, points and grid anchor as last cycle: the same discs and grid
+  if (motion_grid_for_ == grid_builds_ && motion_tracks_for_ == tracks_version_) return !moving_.empty();
+  motion_grid_for_ = grid_builds_;
+  motion_tracks_for_ = tracks_version_;
+  moving_.clear();
+  for (const auto& t : tracks_) {
+    const double speed = std::hypot(t.vx, t.vy);
+    if (t.history.empty() || !(speed >= p_.people_min_speed) || !(speed > 0)) continue;
+    // the person where the obstacle data saw them (cameras and lidar are not in sync; a person the
+    // detector missed in the last frames walks on from their last detection)
+    const double lag = clamp(obstacles_stamp_ - t.history.back()[0], -p_.obstacle_timeout, p_.obstacle_timeout);
+    moving_.push_back({t.x + t.vx * lag, t.y + t.vy * lag, t.vx / speed, t.vy / speed, speed, 0.0});
+  }
+  if (moving_.empty()) return false;
+  std::vector<Point2> kept;
+  kept.reserve(obstacles_.size());
+  const double r2 = p_.people_motion_radius * p_.people_motion_radius;
+  std::vector<double> rad2(moving_.size(), -1.0);
+  for (const auto& q : obstacles_) {
+    int owner = -1;
+    double best = r2;
+    for (size_t k = 0; k < moving_.size(); ++k) {
+      const double dx = q.x - moving_[k].x, dy = q.y - moving_[k].y, d2 = dx * dx + dy * dy;
+      if (d2 <= best) {
+        best = d2;
+        owner = static_cast<int>(k);
+      }
+    }
+    if (owner < 0) kept.push_back(q);
+    else rad2[owner] = std::max(rad2[owner], best);
+  }
+  size_t w = 0;
+  for (size_t k = 0; k < moving_.size(); ++k)
+    if (rad2[k] >= 0) {  // a person without obstacle points has nothing to carry
+      moving_[w] = moving_[k];
+      moving_[w].radius = std::sqrt(rad2[k]);
+      ++w;
+    }
+  moving_.resize(w);
+  if (moving_.empty()) return false;
+  motion_grid_.build(grid_ax_, grid_ay_, grid_half_, p_.grid_resolution, kept);
+  return true;
+}
+
+double Planner::moving_distance(double x, double y, double t) const {
+  double best = kInf;
+  const double b = p_.people_predict_decel;
+  for (const auto& m : moving_) {
+    const double tau = std::max(0.0, motion_tau0_ + t);
+    const double t_stop = m.speed / b;
+    const double s = tau < t_stop ? m.speed * tau - 0.5 * b * tau * tau : 0.5 * m.speed * t_stop;
+    best = std::min(best, std::hypot(x - (m.x + m.ux * s), y - (m.y + m.uy * s)) - m.radius);
+  }
+  return best;
+}
+
+double Planner::moving_segment_distance(double ax, double ay, double bx, double by, double t) const {
+  double best = kInf;
+  const double b = p_.people_predict_decel;
+  const double sx = bx - ax, sy = by - ay, l2 = sx * sx + sy * sy;
+  for (const auto& m : moving_) {
+    const double tau = std::max(0.0, motion_tau0_ + t);
+    const double t_stop = m.speed / b;
+    const double s = tau < t_stop ? m.speed * tau - 0.5 * b * tau * tau : 0.5 * m.speed * t_stop;
+    const double cx = m.x + m.ux * s, cy = m.y + m.uy * s;
+    const double u = l2 > 0 ? clamp(((cx - ax) * sx + (cy - ay) * sy) / l2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::hypot(ax + u * sx - cx, ay + u * sy - cy) - m.radius);
+  }
+  return best;
 }
 
 bool Planner::prepare_static_grid(double now, const Request& r) {
@@ -243,7 +413,11 @@ Planner::Evaluation Planner::evaluate(const RobotState& s, double v, double omeg
   const double R = p_.inflated_radius();
   const double Rc = R + kModelSlack;  // checked radius (slack for the base's ramp vs the model)
   const double T1 = p_.control_period;
-  const double D0 = grid_.segment_distance(s.x, s.y, s.x, s.y, Rc + 0.5);
+  // walking people (prepare_motion) are discs moving along the rollout's time; the rest is static
+  const DistanceGrid& rg = rollout_grid();
+  const bool people_move = motion_active_ && !moving_.empty();
+  const double D0 = std::min(rg.segment_distance(s.x, s.y, s.x, s.y, Rc + 0.5),
+                             people_move ? moving_distance(s.x, s.y, 0.0) : kInf);
   // Never plan to get closer than the margin. Already inside it (recovery): never closer than
   // min(margin, now - recovery_eps) and never below the hard floor recovery_min_clearance; below the
   // floor itself, never closer than now. The eps lets the robot move along an obstacle (the distance
@@ -259,20 +433,26 @@ Planner::Evaluation Planner::evaluate(const RobotState& s, double v, double omeg
   e.min_goal_dist = want_goal ? (nav_active_ ? nav_value(s.x, s.y) : std::hypot(goal->x - s.x, goal->y - s.y)) : 0.0;
 
   double x = s.x, y = s.y, th_yaw = s.yaw, arc = 0, t = 0;
-  double px = x, py = y, d_prev = grid_.distance(x, y);
+  double px = x, py = y, d_prev = rg.distance(x, y);
   bool contact = false;
   if (points) points->push_back({x, y});
   // Check the arc just travelled from (px, py) to (x, y): a Lipschitz lower bound from the distance
   // transform first, the exact point-to-chord distance (minus the arc's sagitta) when that is not
   // conclusive.
   auto check = [&](double step, double dtheta, double h) {
-    const double dk = grid_.distance(x, y);
+    const double dk = rg.distance(x, y);
     if (!contact) {
       double dseg = std::min(dk, d_prev) - 0.5 * step;
       double dclear = dk;
       if (dseg < th) {
-        dseg = grid_.segment_distance(px, py, x, y, th + 0.05) - 0.125 * step * std::fabs(dtheta);
+        dseg = rg.segment_distance(px, py, x, y, th + 0.05) - 0.125 * step * std::fabs(dtheta);
         dclear = dseg;
+      }
+      if (people_move) {  // the chord against the discs where they are at both ends of the step
+        const double dm = std::min(moving_segment_distance(px, py, x, y, t - h),
+                                   moving_segment_distance(px, py, x, y, t)) - 0.125 * step * std::fabs(dtheta);
+        dseg = std::min(dseg, dm);
+        dclear = std::min(dclear, dm);
       }
       e.min_clearance = std::min(e.min_clearance, dclear - R);
       if (dseg < th) {
@@ -352,17 +532,32 @@ Planner::Evaluation Planner::evaluate(const RobotState& s, double v, double omeg
   e.end_x = x;
   e.end_y = y;
   e.end_yaw = wrap_angle(th_yaw);
-  if (!std::isfinite(e.min_clearance)) e.min_clearance = std::max(d_prev, std::min(D0, Rc + 0.5)) - R;  // not moving
+  if (!std::isfinite(e.min_clearance)) {  // not moving
+    e.min_clearance = std::max(d_prev, std::min(D0, Rc + 0.5)) - R;
+    if (people_move) {  // standing still while someone walks at the robot is no escape
+      for (double tt = 0.1; tt <= p_.horizon + 1e-9; tt += 0.1) {
+        const double dm = moving_distance(x, y, tt);
+        e.min_clearance = std::min(e.min_clearance, dm - R);
+        if (dm < th && !contact) {
+          contact = true;
+          e.contact_arc = 0;
+          e.time_to_contact = tt;
+        }
+      }
+    }
+  }
   e.admissible = e.contact_arc >= e.stop_arc;
   if (want_goal && (!contact || e.time_to_contact >= p_.horizon - 1e-9))
     e.min_goal_dist = std::min(e.min_goal_dist, nav_active_ ? nav_value(e.horizon_x, e.horizon_y)
                                                             : std::hypot(goal->x - e.horizon_x, goal->y - e.horizon_y));
   if (e.recovering)
-    e.horizon_gain = grid_.segment_distance(e.horizon_x, e.horizon_y, e.horizon_x, e.horizon_y, Rc + 0.5) - D0;
+    e.horizon_gain = std::min(rg.segment_distance(e.horizon_x, e.horizon_y, e.horizon_x, e.horizon_y, Rc + 0.5),
+                              people_move ? moving_distance(e.horizon_x, e.horizon_y, p_.horizon) : kInf) - D0;
   if (e.recovering && arc > 0) {
     // Recovery: the dip of recovery_eps is for moving along an obstacle, not toward it: the rollout
     // must end no closer than now (prevents creeping into the obstacle cycle by cycle).
-    const double d_end = grid_.segment_distance(x, y, x, y, Rc + 0.5);
+    const double d_end = std::min(rg.segment_distance(x, y, x, y, Rc + 0.5),
+                                  people_move ? moving_distance(x, y, t) : kInf);
     e.clearance_gain = d_end - D0;
     if (e.clearance_gain < -kRecoveryEndTol) e.admissible = false;
   }
@@ -544,34 +739,63 @@ void Planner::brake(const RobotState& s, double desired_omega, bool allow_rotate
     *omega = clamp(toward(s.omega, 0.0, L.max_alpha * dt), -L.max_omega, L.max_omega);
 }
 
-bool Planner::estop_check(const RobotState& s, double v_out, std::string* why) const {
-  double dir = 0;
-  if (std::fabs(v_out) > 1e-6) dir = v_out > 0 ? 1 : -1;
-  else if (std::fabs(s.v) > 1e-3) dir = s.v > 0 ? 1 : -1;
+bool Planner::estop_check(const RobotState& s, double v_out, double omega_out, std::string* why) const {
+  double dir = 0, v = 0, w = 0;
+  if (std::fabs(v_out) > 1e-6) {
+    dir = v_out > 0 ? 1 : -1;
+    v = v_out;
+    w = omega_out;
+  } else if (std::fabs(s.v) > 1e-3) {
+    dir = s.v > 0 ? 1 : -1;
+    v = s.v;
+    w = s.omega;
+  }
   if (dir == 0) return false;  // rotating in place: a circular footprint sweeps nothing new
   const double hx = dir * std::cos(s.yaw), hy = dir * std::sin(s.yaw);
   const double cos_half = std::cos(p_.estop_half_angle);
   const double rf = p_.footprint_radius;
   const double ring = rf + p_.stop_distance;
   // (a) any obstacle within stop_distance of the footprint in the sector around the motion direction;
-  // (b) with estop_braking, also any obstacle in the straight corridor of the footprint's width ahead
-  //     closer than stop_distance + one period of travel + the braking distance at the current speed.
+  // (b) with estop_braking, also any obstacle in the corridor of the footprint's width along the path of
+  //     the command (its arc: braking keeps the curvature, as the planner's rollouts assume; a wall
+  //     straight ahead that the arc turns away from is no reason to stop), closer along it than
+  //     stop_distance + one period of travel + the braking distance at the current speed.
   double ahead = ring;
   if (p_.estop_braking) {
     const double speed = std::max(std::fabs(s.v), std::fabs(v_out));
     ahead += speed * p_.control_period + 0.5 * speed * speed / p_.limits.max_dec;
   }
+  // curvature in the frame of the direction of motion (left positive)
+  const double kappa = w / std::fabs(v);
+  const bool arc = std::fabs(kappa) > 1e-3;
+  const double R = arc ? 1.0 / std::fabs(kappa) : kInf;
   for (const auto& q : obstacles_) {
     const double rx = q.x - s.x, ry = q.y - s.y;
     const double fwd = rx * hx + ry * hy;
     if (fwd <= 0 || fwd > ahead) continue;
     const double d2 = rx * rx + ry * ry;
-    const double lat = std::fabs(rx * hy - ry * hx);
+    const double left = -rx * hy + ry * hx;
     const bool in_ring = d2 < ring * ring && fwd >= std::sqrt(d2) * cos_half - 1e-12;
-    const bool in_corridor = lat < rf && fwd < ahead;
+    double lat = std::fabs(left), along_path = fwd;
+    if (arc) {
+      const double b = kappa > 0 ? left : -left;  // toward the centre of the turn
+      lat = std::fabs(std::hypot(fwd, b - R) - R);
+      along_path = R * std::atan2(fwd, R - b);   // arc length to the point's foot on the path
+      if (along_path < 0) continue;
+    }
+    // a walking person's point (prepare_motion) ahead is credited the distance they cover while braking
+    // at people_predict_decel in the direction of motion; the ring (stop_distance) is never credited
+    double credit = 0;
+    for (const auto& m : moving_) {
+      if (!motion_active_ || std::hypot(q.x - m.x, q.y - m.y) > m.radius + 1e-9) continue;
+      const double along = m.speed * (m.ux * hx + m.uy * hy);
+      if (along > 0) credit = std::max(credit, 0.5 * along * along / p_.people_predict_decel);
+    }
+    const bool in_corridor = lat < rf && along_path + credit < ahead;
     if (in_ring || in_corridor) {
       *why = fmt("emergency stop: obstacle %.3f m from the footprint in the direction of motion",
                  std::sqrt(d2) - rf);
+      if (credit > 0) *why += fmt(" (a walking person's: %.2f m credited)", credit);
       return true;
     }
   }
@@ -643,7 +867,7 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
     st.nominal_omega = out.omega;
     st.reason = r.kind == Request::NONE ? "no request: braking to stop" : why;
     std::string e;
-    if (p_.emergency_stop && estop_check(s, out.v, &e)) {
+    if (p_.emergency_stop && estop_check(s, out.v, out.omega, &e)) {
       out.v = out.omega = 0;
       st.emergency_stop = st.intervened = true;
       st.reason = e;
@@ -653,8 +877,11 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
 
   // 3. Goal mode with path planning: steer toward a carrot on the navigation function's path.
   nav_active_ = false;
+  motion_active_ = false;
   if (p_.mode == PlannerMode::SAFER) {
     prepare_grid(s.x, s.y);
+    motion_active_ = prepare_motion(now);
+    motion_tau0_ = std::isfinite(obstacles_stamp_) ? clamp(now - obstacles_stamp_, 0.0, p_.obstacle_timeout) : 0.0;
     nav_people_ = prepare_static_grid(now, r);
     if (nav_people_) st.people = static_people_;
     if (r.kind == Request::GOAL && std::hypot(r.x - s.x, r.y - s.y) > p_.goal_tolerance) {
@@ -684,7 +911,7 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
     out.omega = nw;
     st.admissible = true;  // not checked: that is the ablation
     std::string e;
-    if (p_.emergency_stop && estop_check(s, out.v, &e)) {
+    if (p_.emergency_stop && estop_check(s, out.v, out.omega, &e)) {
       out.v = out.omega = 0;
       st.emergency_stop = st.intervened = true;
       st.reason = e;
@@ -709,8 +936,8 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
     const double Rc = p_.inflated_radius() + kModelSlack;
     if (grid_.segment_distance(s.x, s.y, s.x, s.y, Rc + 0.5) < Rc) {
       std::string unused;
-      block_fwd = W.v_hi > 1e-6 && estop_check(s, W.v_hi, &unused);
-      block_rev = W.v_lo < -1e-6 && estop_check(s, W.v_lo, &unused);
+      block_fwd = W.v_hi > 1e-6 && estop_check(s, W.v_hi, s.omega, &unused);
+      block_rev = W.v_lo < -1e-6 && estop_check(s, W.v_lo, s.omega, &unused);
     }
   }
 
@@ -798,7 +1025,7 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
 
   // 5. Independent emergency stop on the final command.
   std::string e;
-  if (p_.emergency_stop && estop_check(s, out.v, &e)) {
+  if (p_.emergency_stop && estop_check(s, out.v, out.omega, &e)) {
     out.v = out.omega = 0;
     st.emergency_stop = st.intervened = true;
     st.reason = e;

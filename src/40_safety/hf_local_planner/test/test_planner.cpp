@@ -347,6 +347,25 @@ TEST(EStop, BrakingAwareCorridor) {
   EXPECT_FALSE(o.status.emergency_stop);
 }
 
+TEST(EStop, CorridorFollowsTheArcOfTheCommand) {
+  PlannerParams p;
+  p.mode = PlannerMode::PASSTHROUGH;  // the e-stop alone
+  // 1.2 m/s turning left on a 1 m radius: braking corridor 0.82 m along the arc
+  Planner pl(p);
+  pl.set_obstacles({{0.8, -0.15}}, 0.0);  // ahead and right: in the straight corridor, 0.4 m off the arc
+  PlanOutput o = pl.plan(state(0, 0, 0, 1.2, 1.2, 0.0), Request::velocity(1.2, 1.2, 0.0), 0.0);
+  EXPECT_FALSE(o.status.emergency_stop) << o.status.reason;
+  o = pl.plan(state(0, 0, 0, 1.2, 0.0, 0.0), Request::velocity(1.2, 0.0, 0.0), 0.0);  // driving straight at it
+  EXPECT_TRUE(o.status.emergency_stop);
+  // 1.0 m/s on a 0.5 m radius: a point on the arc 0.61 m along it (70 deg), outside the straight corridor
+  const double a = 70.0 * M_PI / 180.0;
+  pl.set_obstacles({{0.5 * std::sin(a), 0.5 * (1 - std::cos(a))}}, 0.0);
+  o = pl.plan(state(0, 0, 0, 1.0, 2.0, 0.0), Request::velocity(1.0, 2.0, 0.0), 0.0);
+  EXPECT_TRUE(o.status.emergency_stop) << o.status.reason;
+  o = pl.plan(state(0, 0, 0, 1.0, -2.0, 0.0), Request::velocity(1.0, -2.0, 0.0), 0.0);  // turning away from it
+  EXPECT_FALSE(o.status.emergency_stop) << o.status.reason;
+}
+
 TEST(EStop, CanBeDisabledForAblation) {
   PlannerParams p;
   p.mode = PlannerMode::PASSTHROUGH;
@@ -464,4 +483,127 @@ TEST(Passthrough, ClampsToWindowWithoutPlanning) {
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
+}
+
+// ---------------------------------------------------------------- walking people in the rollouts
+namespace {
+
+std::vector<Point2> person_points(double cx, double cy, double r = 0.2) {
+  std::vector<Point2> p;
+  for (int k = 0; k < 24; ++k) p.push_back({cx + r * std::cos(k * M_PI / 12), cy + r * std::sin(k * M_PI / 12)});
+  return p;
+}
+
+// The robot drives +x at `v` for 1 s at 20 Hz with a person walking at `vp` along +x who is `gap` m ahead
+// (centre to centre) at the end; returns the last cycle's output for a request of `request_v`.
+PlanOutput follow_walker(double decel, double v, double gap, double vp, double request_v, Planner* out_planner = nullptr) {
+  PlannerParams p;
+  p.people_predict_decel = decel;
+  Planner pl(p);
+  PlanOutput o;
+  for (int i = 0; i <= 20; ++i) {
+    const double t = 0.05 * i, rx = v * t, px = rx + gap + (vp - v) * (t - 1.0);
+    pl.set_obstacles(person_points(px, 0.0), t);
+    pl.set_people({{px, 0.0}}, t);
+    o = pl.plan(state(rx, 0, 0, v, 0, t), Request::velocity(request_v, 0.0, t), t);
+  }
+  if (out_planner) *out_planner = pl;
+  return o;
+}
+
+}  // namespace
+
+TEST(PeopleMotion, ParametersValidated) {
+  EXPECT_NO_THROW(parse_params({{"people_predict_decel", 2.5}}));
+  EXPECT_THROW(parse_params({{"people_predict_decel", 0.2}}), ParamError);  // 0 = off, else a real deceleration
+  EXPECT_THROW(parse_params({{"people_motion_radius", 2.0}}), ParamError);
+  EXPECT_THROW(parse_params({{"people_velocty_window", 0.5}}), ParamError);
+}
+
+TEST(PeopleMotion, TracksTheVelocityOfAWalkingPersonSeenByTwoCameras) {
+  PlannerParams p;
+  p.people_predict_decel = 2.5;
+  Planner pl(p);
+  for (int i = 0; i <= 15; ++i) {
+    const double t = i / 15.0, x = 2.0 + 1.2 * t, y = 1.0 - 0.4 * t;
+    // the same person from two cameras, 5 cm apart, and a bystander standing still
+    pl.set_people({{x, y}, {x + 0.05, y}, {-1.0, 3.0}}, t);
+    pl.set_people({{x, y}, {x + 0.05, y}, {-1.0, 3.0}}, t);  // the same frame again changes nothing
+  }
+  ASSERT_EQ(pl.people_tracks().size(), 2u);
+  const auto& a = pl.people_tracks()[0].x > 0 ? pl.people_tracks()[0] : pl.people_tracks()[1];
+  const auto& b = pl.people_tracks()[0].x > 0 ? pl.people_tracks()[1] : pl.people_tracks()[0];
+  EXPECT_NEAR(a.vx, 1.2, 0.05);
+  EXPECT_NEAR(a.vy, -0.4, 0.05);
+  EXPECT_NEAR(std::hypot(b.vx, b.vy), 0.0, 1e-6);
+  // one frame the detector misses the walker: the track keeps its history and is found again
+  pl.set_people({{-1.0, 3.0}}, 16.0 / 15.0);
+  EXPECT_EQ(pl.people_tracks().size(), 2u);
+  pl.set_people({{2.0 + 1.2 * 17.0 / 15.0, 1.0 - 0.4 * 17.0 / 15.0}, {-1.0, 3.0}}, 17.0 / 15.0);
+  ASSERT_EQ(pl.people_tracks().size(), 2u);
+  for (const auto& t : pl.people_tracks())
+    if (t.x > 0) EXPECT_NEAR(t.vx, 1.2, 0.05);
+  // a person gone for longer is dropped
+  pl.set_people({{-1.0, 3.0}}, 2.0);
+  EXPECT_EQ(pl.people_tracks().size(), 1u);
+  pl.clear_people();
+  EXPECT_TRUE(pl.people_tracks().empty());
+}
+
+TEST(PeopleMotion, FollowsAWalkingPersonCloserThanAStandingOne) {
+  // 1.3 m/s behind a person 1.1 m ahead walking at 1.3 m/s: as a static obstacle the person's back is
+  // 0.34 m beyond the inflated footprint, less than the 0.49 m the robot needs to stop, so the planner
+  // brakes; predicted (braking at 2.5 m/s^2 at worst) the person frees 0.34 m more and 1.3 m/s is safe.
+  Planner moving;
+  const PlanOutput predicted = follow_walker(2.5, 1.3, 1.1, 1.3, 1.3, &moving);
+  const PlanOutput as_static = follow_walker(0.0, 1.3, 1.1, 1.3, 1.3);
+  ASSERT_EQ(moving.moving_people().size(), 1u);
+  EXPECT_NEAR(moving.moving_people()[0].speed, 1.3, 0.05);
+  EXPECT_NEAR(moving.moving_people()[0].radius, 0.2, 0.01);
+  EXPECT_NEAR(predicted.v, 1.3, 0.02) << predicted.status.reason;
+  EXPECT_FALSE(predicted.status.emergency_stop);
+  EXPECT_LT(as_static.v, 1.25) << as_static.status.reason;  // braking from 1.3 m/s
+  // a person standing still (not predicted) is a static obstacle
+  const PlanOutput standing = follow_walker(2.5, 1.3, 1.1, 0.0, 1.3);
+  EXPECT_LT(standing.v, 1.25) << standing.status.reason;
+}
+
+TEST(PeopleMotion, APersonWalkingAtTheRobotSlowsItEarlier) {
+  // a person 1.5 m ahead walking at the robot at 1.5 m/s: static, 1.2 m/s is admissible (0.74 m of room,
+  // 0.42 m to stop); predicted, the person covers 0.45 m even if they stop now, and it is not
+  const PlanOutput predicted = follow_walker(2.5, 1.2, 1.5, -1.5, 1.2);
+  const PlanOutput as_static = follow_walker(0.0, 1.2, 1.5, -1.5, 1.2);
+  EXPECT_NEAR(as_static.v, 1.2, 0.02) << as_static.status.reason;
+  EXPECT_LT(predicted.v, as_static.v - 0.05) << predicted.status.reason;
+}
+
+TEST(PeopleMotion, TheEStopCreditsAWalkingPersonsBrakingDistance) {
+  // 1.4 m/s with a person's back 0.88 m ahead of the centre: the braking corridor (0.96 m) holds them;
+  // walking away at 1.4 m/s they need 0.39 m to stop, so the e-stop lets the robot follow
+  const PlanOutput as_static = follow_walker(0.0, 1.4, 1.08, 1.4, 1.4);
+  const PlanOutput predicted = follow_walker(2.5, 1.4, 1.08, 1.4, 1.4);
+  EXPECT_TRUE(as_static.status.emergency_stop) << as_static.status.reason;
+  EXPECT_FALSE(predicted.status.emergency_stop) << predicted.status.reason;
+  EXPECT_GT(predicted.v, 1.3);
+  // within stop_distance of the footprint nothing is credited
+  const PlanOutput touching = follow_walker(2.5, 0.5, 0.3 + 0.2 + 0.05, 0.5, 0.5);
+  EXPECT_TRUE(touching.status.emergency_stop) << touching.status.reason;
+}
+
+TEST(PeopleMotion, StandingPeopleChangeNothing) {
+  PlannerParams off, on;
+  on.people_predict_decel = 2.5;
+  Planner a(off), b(on);
+  for (int i = 0; i <= 20; ++i) {
+    const double t = 0.05 * i;
+    for (Planner* pl : {&a, &b}) {
+      pl->set_obstacles(person_points(1.0, 0.1), t);
+      pl->set_people({{1.0 + 0.01 * std::sin(7.0 * i), 0.1}}, t);  // detection noise, no walking
+    }
+    const PlanOutput oa = a.plan(state(0, 0, 0, 0.6, 0, t), Request::velocity(0.8, 0.2, t), t);
+    const PlanOutput ob = b.plan(state(0, 0, 0, 0.6, 0, t), Request::velocity(0.8, 0.2, t), t);
+    EXPECT_DOUBLE_EQ(oa.v, ob.v);
+    EXPECT_DOUBLE_EQ(oa.omega, ob.omega);
+  }
+  EXPECT_TRUE(b.moving_people().empty());
 }

@@ -75,6 +75,14 @@ struct PlannerParams {
                                      // navigation function (0 = people block it like furniture)
   double nav_people_cost = 2.0;      // path cost factor of the cells only people block (they step aside)
   double nav_people_goal_radius = 1.5;  // m, a person this close to the goal (the followed target) is not set aside
+  // Walking people in the rollouts (0 = off: every obstacle point is static). A detected person moving
+  // faster than people_min_speed carries the obstacle points within people_motion_radius of them along
+  // their velocity in the rollouts, braking at people_predict_decel (the worst case of them stopping now).
+  double people_predict_decel = 0.0;   // m/s^2
+  double people_motion_radius = 0.35;  // m
+  double people_min_speed = 0.3;       // m/s
+  double people_velocity_window = 0.5; // s of detections the velocity is fitted over
+  double people_max_speed = 2.0;       // m/s, a faster estimate is an association error: static
   double lookahead = 1.0;            // m, carrot distance along the navigation function path
   double max_request = 100.0;        // |requested v|,|omega| above this (or non-finite) is rejected
   double intervention_tol_v = 0.05;      // m/s, output vs nominal difference counted as intervention

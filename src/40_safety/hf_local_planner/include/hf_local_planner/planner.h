@@ -2,7 +2,9 @@
 // emergency stop (ROS-free; used by local_planner_node and by the Python module planner_core).
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <deque>
 #include <limits>
 #include <string>
 #include <vector>
@@ -91,9 +93,26 @@ class Planner {
   // standing in a doorway steps aside; routing round the building is wrong), their cells cost
   // nav_people_cost instead. The points still constrain every rollout and the emergency stop. People
   // older than obstacle_timeout are ignored. Non-finite centres are dropped.
+  // With people_predict_decel > 0 the people of successive stamps are also associated (nearest
+  // neighbour; detections closer than 0.4 m merged, e.g. one person seen by two cameras) and their
+  // velocities fitted over people_velocity_window: see MovingPerson.
   void set_people(const std::vector<Point2>& centres, double stamp);
   void clear_people();
   size_t people_count() const { return people_.size(); }
+
+  // A tracked person (odom, at the stamp of their last detection).
+  struct PersonTrack {
+    double x = 0, y = 0, vx = 0, vy = 0;
+    std::deque<std::array<double, 3>> history;  // (stamp, x, y)
+  };
+  const std::vector<PersonTrack>& people_tracks() const { return tracks_; }
+  // A walking person as the rollouts see them this cycle: the disc (centre at the obstacle data's
+  // stamp, radius covering their obstacle points) moves along (ux, uy) by speed * tau - decel * tau^2 / 2
+  // until it stops, tau counted from that stamp.
+  struct MovingPerson {
+    double x, y, ux, uy, speed, radius;
+  };
+  const std::vector<MovingPerson>& moving_people() const { return moving_; }
 
   // One control cycle at time `now`.
   PlanOutput plan(const RobotState& state, const Request& request, double now);
@@ -152,9 +171,18 @@ class Planner {
  private:
   PlanOutput finish(PlanOutput out, const RobotState& s, double now, double t0_ms);
   void brake(const RobotState& s, double desired_omega, bool allow_rotate, double* v, double* omega) const;
-  bool estop_check(const RobotState& s, double v_out, std::string* why) const;
+  // Independent e-stop for the command (v_out, omega_out) from s: true (with why) if it must be zeroed.
+  bool estop_check(const RobotState& s, double v_out, double omega_out, std::string* why) const;
 
   void commit_obstacles(double stamp);
+  void update_tracks(double stamp);
+  // Split the walking people's points off into discs (moving_) and build motion_grid_ from the rest;
+  // false (rollouts use grid_) when nobody walks.
+  bool prepare_motion(double now);
+  // Distance from (x, y) to the nearest walking person's disc at `t` s after now (inf: nobody walks).
+  double moving_distance(double x, double y, double t) const;
+  double moving_segment_distance(double ax, double ay, double bx, double by, double t) const;
+  const DistanceGrid& rollout_grid() const { return motion_active_ ? motion_grid_ : grid_; }
   // The grid of the obstacle points away from people (navigation only); false when no fresh people.
   bool prepare_static_grid(double now, const Request& r);
 
@@ -196,6 +224,15 @@ class Planner {
   bool nav_people_ = false;        // this cycle's navigation function uses static_grid_
   uint64_t nav_people_version_ = ~0ull;  // discount_version_ of the navigation function (~0: built without)
   uint32_t static_people_ = 0;     // people near whom points were set aside in static_grid_
+  // people tracks and their motion in the rollouts
+  std::vector<PersonTrack> tracks_;
+  double tracks_stamp_ = kNever;
+  uint64_t tracks_version_ = 0;
+  std::vector<MovingPerson> moving_;
+  DistanceGrid motion_grid_;       // the obstacle points not carried by a walking person
+  uint64_t motion_grid_for_ = ~0ull, motion_tracks_for_ = ~0ull;
+  bool motion_active_ = false;
+  double motion_tau0_ = 0;         // s from the obstacle stamp to now
 };
 
 double wrap_angle(double a);
