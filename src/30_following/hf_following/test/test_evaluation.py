@@ -162,7 +162,7 @@ def fake_servo(info, camera, camera_to_base=None):
     return (max(0.0, min(1.6, 1.2 * (d - 1.3))), 1.5 * math.atan2(info.position[1], info.position[0]))
 
 
-def fake_planner(pose, vel, request, obstacles, now, people=None):
+def fake_planner(pose, vel, request, obstacles, now, people=None, obstacles_stamp=None):
     kind, val = request
     if kind == 'velocity':
         return val[0], val[1], {'intervened': False}
@@ -259,7 +259,7 @@ def test_people_for_the_planner_are_the_detections_in_odom():
 
     seen = []
 
-    def recording_planner(pose, vel, request, obstacles, now, people=None):
+    def recording_planner(pose, vel, request, obstacles, now, people=None, obstacles_stamp=None):
         seen.append((tuple(pose), people))
         return fake_planner(pose, vel, request, obstacles, now)
 

@@ -44,8 +44,8 @@ def test_people_stay_out_of_obstacles_and_walk_at_human_speed(world):
     assert min_clr > 0.1, min_clr                 # body radius 0.22: never inside an obstacle
     assert min_sep > 0.3, min_sep                 # people avoid each other
     moving = np.array([s for s in speeds['target'] if s > 0.5])
-    assert 0.8 < np.median(moving) < 1.3, np.median(moving)     # preferred 0.9-1.2 m/s
-    assert max(speeds['target']) < 1.9
+    assert 1.1 < np.median(moving) < 1.6, np.median(moving)     # preferred 1.2-1.5 m/s
+    assert max(speeds["target"]) < 2.0                         # 1.3 x the preferred speed at most
 
 
 def test_registration_turn_in_front_of_the_robot():

@@ -31,7 +31,7 @@ hold_extrapolation: 1.0
 hold_goal_distance: 0.5
 lost_switch_immediately: false
 servo_feedforward: 1.0             # beyond the paper: + the target's speed away from the robot (servo mode)
-servo_feedforward_max_v: 1.5
+servo_feedforward_max_v: 1.6        # m/s: the robot's max_v (was 1.5)
 search_goto_last_seen: true        # beyond the paper: drive to where the target was last seen (planner)
 search_rotate_time: 4.0
 search_goto_time: 8.0

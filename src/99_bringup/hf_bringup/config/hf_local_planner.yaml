@@ -43,6 +43,11 @@ nav_near_cost: 3.0
 goal_snap_radius: 1.0          # m, a goal inside the inflated footprint is reached at the free cells this close
 nav_people_radius: 0.5        # m, lidar points this close to a detected person do not close the path (doorways)
 nav_people_cost: 2.0          # path cost factor where only people block it (1 free, 20 obstacle)
+people_predict_decel: 2.5     # m/s^2: walking people move in the rollouts, braking at this rate at worst (0 = static)
+people_motion_radius: 0.35    # m
+people_min_speed: 0.3         # m/s
+people_velocity_window: 0.5   # s
+people_max_speed: 2.0         # m/s
 lookahead: 1.0                # m
 max_request: 100.0
 intervention_tol_v: 0.05      # m/s

@@ -9,7 +9,7 @@ desired_height_fraction: 0.87          # fisheye: box 87 % of the image height ~
 desired_height_fraction_pinhole: 0.85  # rgbd (servo_only ablation): 85 % ~ 1.9 m (the whole person cannot fit at 1.2 m)
 desired_bearing: 0.0                   # rad (+ = right in the image)
 person_height: 1.75                    # m, range estimate in the interaction matrix only
-max_v: 1.5                             # m/s (robot.yaml max_v 1.6; the planner enforces the robot limits)
+max_v: 1.6                             # m/s (robot.yaml max_v 1.6; was 1.5, which left 0.15 m/s to catch up with a 1.35 m/s walker)
 max_reverse: 0.25                      # m/s (robot.yaml min_v -0.3)
 max_omega: 1.8                         # rad/s (robot.yaml max_omega 2.0)
 deadband_bearing: 0.02                 # rad

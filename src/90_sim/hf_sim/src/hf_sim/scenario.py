@@ -10,7 +10,8 @@ SCENARIO_SCHEMA = {
     'condition': Param('markers', str, 'target behaviour after registration: markers | courses',
                        one_of('markers', 'courses')),
     'course': Param('', str, "course name for condition 'courses' ('' = chosen by the seed)"),
-    'n_markers': Param(5, int, 'markers visited in condition markers', lambda x: x >= 1),
+    'n_markers': Param(1, int, 'markers visited in condition markers (the paper: one trial = one walk to a '
+                       'random marker, 5 participants x 15 markers = 75 trials)', lambda x: x >= 1),
     'pause_min': Param(1.0, float, 's, shortest pause at a marker', non_negative),
     'pause_max': Param(3.0, float, 's, longest pause at a marker', non_negative),
     'registration_distance': Param(1.5, float, 'm in front of the robot where the target registers', positive),
@@ -19,8 +20,9 @@ SCENARIO_SCHEMA = {
     'registration_tail': Param(1.0, float, 's standing still after the turn', non_negative),
     'time_limit': Param(240.0, float, 's of sim time after which the trial is done', positive),
     'done_hold': Param(3.0, float, 's the trial continues after the target finished', non_negative),
-    'target_speed_min': Param(0.9, float, 'm/s, slowest preferred walking speed of the target', positive),
-    'target_speed_max': Param(1.2, float, 'm/s, fastest preferred walking speed of the target', positive),
+    'target_speed_min': Param(1.2, float, 'm/s, slowest preferred walking speed of the target (adults\' '
+                              'comfortable pace 1.2-1.5 m/s; the paper\'s robot averaged 1.24 m/s on courses)', positive),
+    'target_speed_max': Param(1.5, float, 'm/s, fastest preferred walking speed of the target', positive),
     'target_adapt': Param(True, bool, 'the target adapts to the robot like a study participant: slows down '
                           'when the robot falls behind, waits when it is far behind or out of sight'),
     'adapt_slow_distance': Param(2.0, float, 'm, robot-target distance above which the target slows down', positive),

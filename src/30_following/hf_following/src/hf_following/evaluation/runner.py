@@ -87,7 +87,7 @@ class Components:
     tracker: object
     controller: FollowingController
     servo: object               # callable(target: TargetInfo, camera) -> (v, omega) or None
-    planner: object             # callable(pose, vel, request, obstacles, now) -> (v, omega, status)
+    planner: object             # callable(pose, vel, request, obstacles, now, people, obstacles_stamp) -> (v, omega, status)
     intrinsics: dict
     perception: object = None   # rendered mode: callable(images dict, camera_to_base, need_embeddings) -> frames
 
@@ -138,14 +138,15 @@ def make_components(spec: TrialSpec) -> Components:
     pcfg.update(spec.overrides.get('planner', {}))
     pl = planner_core.Planner(pcfg)
 
-    def planner(pose, vel, request, obstacles, now, people=None):
+    def planner(pose, vel, request, obstacles, now, people=None, obstacles_stamp=None):
         kind, val = request
         req = ('goal',) + tuple(float(x) for x in val) if kind == 'goal' else \
             ('velocity', float(val[0]), float(val[1]))
         if people is None:
             pl.set_people(None, now)
-            return pl.plan(tuple(pose), tuple(vel), req, obstacles, now)
-        return pl.plan(tuple(pose), tuple(vel), req, obstacles, now, people=people[1], people_stamp=people[0])
+            return pl.plan(tuple(pose), tuple(vel), req, obstacles, now, obstacles_stamp=obstacles_stamp)
+        return pl.plan(tuple(pose), tuple(vel), req, obstacles, now, people=people[1], people_stamp=people[0],
+                       obstacles_stamp=obstacles_stamp)
 
     perception = make_perception(intr) if spec.mode == 'rendered' else None
     return Components(sim, tracker, controller, servo, planner, intr, perception)
@@ -198,6 +199,13 @@ def _pose3(p):
         return float(p.x), float(p.y), float(p.yaw)
     a = np.asarray(p, float).ravel()
     return float(a[0]), float(a[1]), float(a[2]) if a.size > 2 else 0.0
+
+
+def _odom_to_base(odom, xy_odom):
+    """odom (x, y) -> base_link through the odometry pose (x, y, yaw)."""
+    dx, dy = xy_odom[0] - odom[0], xy_odom[1] - odom[1]
+    c, s = math.cos(odom[2]), math.sin(odom[2])
+    return c * dx + s * dy, -s * dx + c * dy
 
 
 def _to_map(robot_map, robot_odom, xy_base):
@@ -296,6 +304,7 @@ def _run(spec, comp):
         reid_latency = 0.0
     in_reid = {}             # camera -> (time its frame leaves the re-id models, frame)
     detected = {}            # camera -> (stamp, Nx2 detected people in odom) for the planner
+    scan_stamp = 0.0         # time of the latest obstacle scan
     obs = sim.step(0.0, 0.0)
     while True:
         steps += 1
@@ -368,7 +377,10 @@ def _run(spec, comp):
                 c_, s_ = math.cos(odom[2]), math.sin(odom[2])
                 to = (odom[0] + c_ * txy[0] - s_ * txy[1], odom[1] + s_ * txy[0] + c_ * txy[1])
                 obstacles = obstacles[np.hypot(obstacles[:, 0] - to[0], obstacles[:, 1] - to[1]) > excl]
-        v_cmd, w_cmd, status = comp.planner(odom, odom_v, request, obstacles, now, fresh_people(detected, now))
+        if _get(obs, 'obstacle_points_new', default=True):
+            scan_stamp = now     # the scan's time, as the lidar cloud's header says in ROS
+        v_cmd, w_cmd, status = comp.planner(odom, odom_v, request, obstacles, now, fresh_people(detected, now),
+                                            obstacles_stamp=scan_stamp)
         ctrl.planner_feedback(now, v_cmd)
         if _get(status, 'intervened', default=False):
             interventions += 1
@@ -403,6 +415,8 @@ def _run(spec, comp):
                                   torso=info.torso_similarity if info else math.nan, v=v_cmd, w=w_cmd,
                                   planner=_get(status, 'reason', default=''),
                                   request=request[1] if request[0] == 'velocity' else None,
+                                  goal=_to_map(rp, odom, _odom_to_base(odom, request[1]))
+                                  if request[0] == 'goal' and odom is not None else None,
                                   nominal=tuple(_get(status, 'nominal', default=(math.nan, math.nan))),
                                   clearance=_get(status, 'min_clearance', default=math.nan),
                                   why=d.reason, tracker=info.message if info else ''))
