@@ -93,11 +93,12 @@ class TestServoNode(unittest.TestCase):
         # Far (small box) and to the right of the image centre: forward, turn right (omega < 0).
         cmds = self.commands_for(self.target((400.0, 180.0, 30.0, 100.0)))
         self.assertGreaterEqual(len(cmds), 3, 'no command for a TRACKING target')
+        max_v, max_omega = rospy.get_param('/visual_servo/max_v'), rospy.get_param('/visual_servo/max_omega')
         for c in cmds:
             self.assertGreater(c.linear.x, 0.0)
             self.assertLess(c.angular.z, 0.0)
-            self.assertLessEqual(c.linear.x, 1.5 + 1e-9)
-            self.assertLessEqual(abs(c.angular.z), 1.8 + 1e-9)
+            self.assertLessEqual(c.linear.x, max_v + 1e-9)   # the limits of the yaml the node loaded
+            self.assertLessEqual(abs(c.angular.z), max_omega + 1e-9)
         # Too close (box 95 % of the height) and left: reverse (bounded), turn left.
         cmds = self.commands_for(self.target((150.0, 12.0, 150.0, 0.95 * H)))
         self.assertGreaterEqual(len(cmds), 3)
