@@ -757,9 +757,10 @@ bool Planner::estop_check(const RobotState& s, double v_out, double omega_out, s
   const double ring = rf + p_.stop_distance;
   // (a) any obstacle within stop_distance of the footprint in the sector around the motion direction;
   // (b) with estop_braking, also any obstacle in the corridor of the footprint's width along the path of
-  //     the command (its arc: braking keeps the curvature, as the planner's rollouts assume; a wall
-  //     straight ahead that the arc turns away from is no reason to stop), closer along it than
-  //     stop_distance + one period of travel + the braking distance at the current speed.
+  //     the command (its arc: braking keeps the curvature, as the planner's rollouts assume, and the
+  //     planner only chooses arcs it can brake on; a wall straight ahead that the arc turns away from is
+  //     no reason to stop), closer along it than stop_distance + one period of travel + the braking
+  //     distance at the current speed.
   double ahead = ring;
   if (p_.estop_braking) {
     const double speed = std::max(std::fabs(s.v), std::fabs(v_out));
@@ -791,7 +792,10 @@ bool Planner::estop_check(const RobotState& s, double v_out, double omega_out, s
       const double along = m.speed * (m.ux * hx + m.uy * hy);
       if (along > 0) credit = std::max(credit, 0.5 * along * along / p_.people_predict_decel);
     }
-    const bool in_corridor = lat < rf && along_path + credit < ahead;
+    // Without the planner (passthrough: the "w/o path planning" ablation) nothing guarantees that the
+    // next command keeps turning away from what lies straight ahead, so the straight corridor counts too.
+    const bool straight = arc && p_.mode == PlannerMode::PASSTHROUGH && std::fabs(left) < rf && fwd + credit < ahead;
+    const bool in_corridor = (lat < rf && along_path + credit < ahead) || straight;
     if (in_ring || in_corridor) {
       *why = fmt("emergency stop: obstacle %.3f m from the footprint in the direction of motion",
                  std::sqrt(d2) - rf);

@@ -349,7 +349,7 @@ TEST(EStop, BrakingAwareCorridor) {
 
 TEST(EStop, CorridorFollowsTheArcOfTheCommand) {
   PlannerParams p;
-  p.mode = PlannerMode::PASSTHROUGH;  // the e-stop alone
+  p.safety_margin = 0.11;  // the planner itself lets the robot pass 0.15 m from the point
   // 1.2 m/s turning left on a 1 m radius: braking corridor 0.82 m along the arc
   Planner pl(p);
   pl.set_obstacles({{0.8, -0.15}}, 0.0);  // ahead and right: in the straight corridor, 0.4 m off the arc
@@ -364,6 +364,12 @@ TEST(EStop, CorridorFollowsTheArcOfTheCommand) {
   EXPECT_TRUE(o.status.emergency_stop) << o.status.reason;
   o = pl.plan(state(0, 0, 0, 1.0, -2.0, 0.0), Request::velocity(1.0, -2.0, 0.0), 0.0);  // turning away from it
   EXPECT_FALSE(o.status.emergency_stop) << o.status.reason;
+  // without the planner (passthrough) the straight corridor counts as well
+  p.mode = PlannerMode::PASSTHROUGH;
+  Planner bare(p);
+  bare.set_obstacles({{0.8, -0.15}}, 0.0);
+  o = bare.plan(state(0, 0, 0, 1.2, 1.2, 0.0), Request::velocity(1.2, 1.2, 0.0), 0.0);
+  EXPECT_TRUE(o.status.emergency_stop) << o.status.reason;
 }
 
 TEST(EStop, CanBeDisabledForAblation) {
