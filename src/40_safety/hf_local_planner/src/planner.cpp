@@ -248,27 +248,29 @@ bool Planner::prepare_motion(double now) {
   return true;
 }
 
+Point2 Planner::disc_centre(const MovingPerson& m, double t) const {
+  // braking at people_predict_decel from the obstacle data's stamp: distance covered until it stops
+  const double b = p_.people_predict_decel;
+  const double tau = std::max(0.0, motion_tau0_ + t), t_stop = m.speed / b;
+  const double s = tau < t_stop ? m.speed * tau - 0.5 * b * tau * tau : 0.5 * m.speed * t_stop;
+  return {m.x + m.ux * s, m.y + m.uy * s};
+}
+
 double Planner::moving_distance(double x, double y, double t) const {
   double best = kInf;
-  const double b = p_.people_predict_decel;
   for (const auto& m : moving_) {
-    const double tau = std::max(0.0, motion_tau0_ + t);
-    const double t_stop = m.speed / b;
-    const double s = tau < t_stop ? m.speed * tau - 0.5 * b * tau * tau : 0.5 * m.speed * t_stop;
-    best = std::min(best, std::hypot(x - (m.x + m.ux * s), y - (m.y + m.uy * s)) - m.radius);
+    const Point2 c = disc_centre(m, t);
+    best = std::min(best, std::hypot(x - c.x, y - c.y) - m.radius);
   }
   return best;
 }
 
 double Planner::moving_segment_distance(double ax, double ay, double bx, double by, double t) const {
   double best = kInf;
-  const double b = p_.people_predict_decel;
   const double sx = bx - ax, sy = by - ay, l2 = sx * sx + sy * sy;
   for (const auto& m : moving_) {
-    const double tau = std::max(0.0, motion_tau0_ + t);
-    const double t_stop = m.speed / b;
-    const double s = tau < t_stop ? m.speed * tau - 0.5 * b * tau * tau : 0.5 * m.speed * t_stop;
-    const double cx = m.x + m.ux * s, cy = m.y + m.uy * s;
+    const Point2 c = disc_centre(m, t);
+    const double cx = c.x, cy = c.y;
     const double u = l2 > 0 ? clamp(((cx - ax) * sx + (cy - ay) * sy) / l2, 0.0, 1.0) : 0.0;
     best = std::min(best, std::hypot(ax + u * sx - cx, ay + u * sy - cy) - m.radius);
   }
@@ -781,8 +783,7 @@ bool Planner::estop_check(const RobotState& s, double v_out, double omega_out, s
     if (arc) {
       const double b = kappa > 0 ? left : -left;  // toward the centre of the turn
       lat = std::fabs(std::hypot(fwd, b - R) - R);
-      along_path = R * std::atan2(fwd, R - b);   // arc length to the point's foot on the path
-      if (along_path < 0) continue;
+      along_path = R * std::atan2(fwd, R - b);   // arc length to the point's foot on the path (fwd > 0)
     }
     // a walking person's point (prepare_motion) ahead is credited the distance they cover while braking
     // at people_predict_decel in the direction of motion; the ring (stop_distance) is never credited

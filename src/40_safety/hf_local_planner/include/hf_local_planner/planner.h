@@ -180,6 +180,7 @@ class Planner {
   // false (rollouts use grid_) when nobody walks.
   bool prepare_motion(double now);
   // Distance from (x, y) to the nearest walking person's disc at `t` s after now (inf: nobody walks).
+  Point2 disc_centre(const MovingPerson& m, double t) const;  // where the disc is `t` s after now
   double moving_distance(double x, double y, double t) const;
   double moving_segment_distance(double ax, double ay, double bx, double by, double t) const;
   const DistanceGrid& rollout_grid() const { return motion_active_ ? motion_grid_ : grid_; }
