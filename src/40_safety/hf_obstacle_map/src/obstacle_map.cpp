@@ -286,7 +286,9 @@ std::vector<Eigen::Vector2f> ObstacleMap::obstacles2d() const {
   const double res = tree_->getResolution();
   std::unordered_set<std::pair<int, int>, CellHash> seen;
   std::vector<Eigen::Vector2f> out;
+  const bool skip_dynamic = !params_.publish_dynamic && !dynamic_.empty();
   forEachOccupiedCell([&](const Eigen::Vector3f& c) {
+    if (skip_dynamic && dynamic_.count(tree_->coordToKey(c.x(), c.y(), c.z()))) return;
     const std::pair<int, int> cell(static_cast<int>(std::floor(c.x() / res)), static_cast<int>(std::floor(c.y() / res)));
     if (seen.insert(cell).second) out.emplace_back(c.x(), c.y());
   });

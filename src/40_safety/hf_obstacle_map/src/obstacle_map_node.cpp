@@ -54,6 +54,7 @@ class ObstacleMapNode {
     mp.prune_every = p.getInt("prune_every", mp.prune_every);
     mp.people_radius = p.getDouble("people_radius", mp.people_radius);
     mp.dynamic_decay_time = p.getDouble("dynamic_decay_time", mp.dynamic_decay_time);
+    mp.publish_dynamic = p.getBool("publish_dynamic", mp.publish_dynamic);
     people_max_age_ = p.getDouble("people_max_age", people_max_age_);
     // The published band is the filter's band (odom z = base_link z on a flat floor) padded by one voxel.
     mp.min_obstacle_z = fp.ground_z - mp.resolution;

@@ -277,3 +277,25 @@ TEST(ObstacleMap, NoDecayWithoutPeopleRadiusOrStamp) {
   bad.dynamic_decay_time = 0.0;
   EXPECT_THROW(ObstacleMap{bad}, std::invalid_argument);
 }
+
+TEST(ObstacleMap, WithoutPublishDynamicPeopleAreLeftOutOfTheObstacles) {
+  const Eigen::Vector3f origin(0.f, 0.f, 0.55f);
+  const std::vector<Eigen::Vector2f> person{Eigen::Vector2f(2.f, 0.f)};
+  Cloud hits = columnAt(2.05f, 0.05f, 0.15f, 1.65f);
+  const Cloud box = columnAt(3.05f, 1.05f, 0.15f, 0.35f);
+  hits.points.insert(hits.points.end(), box.points.begin(), box.points.end());
+  for (bool publish : {true, false}) {
+    MapParams mp;
+    mp.people_radius = 0.4;
+    mp.publish_dynamic = publish;
+    ObstacleMap map(mp);
+    for (int i = 0; i < 3; ++i) map.update(hits, nullptr, origin, Eigen::Vector2f::Zero(), 0.1 * i, &person);
+    EXPECT_GE(map.numDynamic(), 10u);
+    EXPECT_EQ(cellsNear(map, 2.05f, 0.05f, 0.1f) > 0u, publish) << "publish_dynamic " << publish;
+    EXPECT_GT(cellsNear(map, 3.05f, 1.05f, 0.1f), 0u) << "furniture is always published";
+    EXPECT_GT(map.occupiedVoxels().size(), 10u);  // the map itself (and its markers) keeps the person
+    // the person left: once the voxel is hit where nobody is it is static again and published either way
+    for (int i = 0; i < 3; ++i) map.update(hits, nullptr, origin, Eigen::Vector2f::Zero(), 0.5 + 0.1 * i, nullptr);
+    EXPECT_GT(cellsNear(map, 2.05f, 0.05f, 0.1f), 0u);
+  }
+}

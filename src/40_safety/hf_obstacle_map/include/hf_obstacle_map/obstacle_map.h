@@ -32,6 +32,8 @@ struct MapParams {
   int prune_every = 50;               // rebuild the rolling window every N updates (5 s at 10 Hz)
   double people_radius = 0.0;         // m (xy): hits this close to a detected person are dynamic (0 = off)
   double dynamic_decay_time = 1.0;    // s: a dynamic voxel not hit for this long is set free
+  bool publish_dynamic = true;        // false: obstacles2d() leaves the dynamic voxels (people) out, for a
+                                      // consumer that takes people from the live scan (the planner)
   void validate() const;              // throws std::invalid_argument
 };
 
@@ -68,7 +70,7 @@ class ObstacleMap {
 
   // Occupied voxels projected to the floor: unique xy cells (resolution grid) of occupied voxels whose z is
   // within [min_obstacle_z, max_obstacle_z] and within map_radius of the last robot position; big (pruned)
-  // occupied nodes are expanded to leaf cells.
+  // occupied nodes are expanded to leaf cells. Without publish_dynamic, dynamic voxels are left out.
   std::vector<Eigen::Vector2f> obstacles2d() const;
   // Centres of occupied leaf voxels (expanded) within the z band, for markers.
   std::vector<Eigen::Vector3f> occupiedVoxels() const;
