@@ -184,7 +184,12 @@ class PerceptionNode:
         out = frame_to_msg(frame)
         out.header.stamp = msg.header.stamp
         out.header.frame_id = frame_id
-        self.pub.publish(out)
+        try:
+            self.pub.publish(out)
+        except rospy.ROSException:
+            if rospy.is_shutdown():   # a frame that finished while the node shuts down: nothing to report
+                return
+            raise
         self.stats['published'] += 1
         dt = time.perf_counter() - t0
         self.stats['latency'] = 0.9 * self.stats['latency'] + 0.1 * dt if self.stats['latency'] else dt
