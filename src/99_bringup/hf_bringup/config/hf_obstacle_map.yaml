@@ -29,7 +29,7 @@ occupancy_threshold: 0.50
 people_radius: 0.45           # m (xy) around the torso centre; 0 = off (plain OctoMap)
 dynamic_decay_time: 1.0       # s
 people_max_age: 0.5           # s between a persons frame and the cloud it is used with
-publish_dynamic: false        # people's voxels stay out of obstacles/points: the planner sees them in the live scan
+publish_dynamic: true         # false leaves people out of obstacles/points (live scan only): closed_loop.test collided 2 of 5 runs (docs)
 # input checks / output
 max_cloud_age: 0.5            # s; older clouds are rejected (diagnostics + warning)
 tf_timeout: 0.1               # s to wait for odom -> base_link at the cloud stamp
