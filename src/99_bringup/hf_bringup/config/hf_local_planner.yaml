@@ -43,7 +43,7 @@ nav_near_cost: 3.0
 goal_snap_radius: 1.0          # m, a goal inside the inflated footprint is reached at the free cells this close
 nav_people_radius: 0.5        # m, lidar points this close to a detected person do not close the path (doorways)
 nav_people_cost: 2.0          # path cost factor where only people block it (1 free, 20 obstacle)
-people_predict_decel: 2.5     # m/s^2: walking people move in the rollouts, braking at this rate at worst (0 = static)
+people_predict_decel: 0.0     # m/s^2 (0 = people static). 2.5 gave round 6's table; through ROS closed_loop.test lost the target in 3 of 8 runs with it (0 of 3 without) and needs the map's trail to stay clear of a person who stops (docs/evaluation.md)
 people_motion_radius: 0.35    # m
 people_min_speed: 0.3         # m/s
 people_velocity_window: 0.5   # s

@@ -33,6 +33,8 @@ NODE_SCHEMA = {
     'registration_duration': Param(20.0, float, 's of the target\'s 360-degree turn', positive),
     'target_adapt': Param(True, bool, 'the target slows down / waits when the robot falls > 3 m behind or loses '
                           'sight of it (scenario target_adapt)'),
+    'target_speed_min': Param(1.2, float, 'm/s, slowest preferred walking speed of the target (scenario)', positive),
+    'target_speed_max': Param(1.5, float, 'm/s, fastest preferred walking speed of the target (scenario)', positive),
     'torso_similarity': Param(0.80, float, 'cosine between interferer and target clothing (sensor mode)',
                               lambda x: -1 <= x <= 1),
     'slip': Param(0.0, float, 'wheel-slip noise of the base (0 = odom exact)', non_negative),
@@ -134,7 +136,8 @@ class SimNode:
             raise rospy.ROSInitException(str(err))
         scenario = {'condition': p['condition'], 'course': p['course'], 'n_markers': p['n_markers'],
                     'time_limit': p['time_limit'], 'registration_duration': p['registration_duration'],
-                    'target_adapt': p['target_adapt']}
+                    'target_adapt': p['target_adapt'], 'target_speed_min': p['target_speed_min'],
+                    'target_speed_max': p['target_speed_max']}
         try:
             self.sim = Simulation(world, seed=p['seed'], mode=p['mode'], scenario=scenario,
                                   robot_yaml=p['robot_yaml'] or None,
