@@ -17,6 +17,7 @@ from std_msgs.msg import Bool, Header, String
 from hf_common import convert
 from hf_common.params import Param, non_negative, one_of, positive
 from hf_common.ros_params import load_private_params
+from hf_sim.scenario import SCENARIO_SCHEMA
 from hf_sim.simulation import Simulation
 from hf_sim.world import WorldError, load_world
 
@@ -33,8 +34,11 @@ NODE_SCHEMA = {
     'registration_duration': Param(20.0, float, 's of the target\'s 360-degree turn', positive),
     'target_adapt': Param(True, bool, 'the target slows down / waits when the robot falls > 3 m behind or loses '
                           'sight of it (scenario target_adapt)'),
-    'target_speed_min': Param(1.2, float, 'm/s, slowest preferred walking speed of the target (scenario)', positive),
-    'target_speed_max': Param(1.5, float, 'm/s, fastest preferred walking speed of the target (scenario)', positive),
+    # the walker's pace: the scenario's defaults (one source of truth with the evaluation)
+    'target_speed_min': Param(SCENARIO_SCHEMA['target_speed_min'].default, float,
+                              'm/s, slowest preferred walking speed of the target (scenario)', positive),
+    'target_speed_max': Param(SCENARIO_SCHEMA['target_speed_max'].default, float,
+                              'm/s, fastest preferred walking speed of the target (scenario)', positive),
     'torso_similarity': Param(0.80, float, 'cosine between interferer and target clothing (sensor mode)',
                               lambda x: -1 <= x <= 1),
     'slip': Param(0.0, float, 'wheel-slip noise of the base (0 = odom exact)', non_negative),
