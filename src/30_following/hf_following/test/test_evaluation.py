@@ -54,6 +54,29 @@ def test_obstacle_distance_is_the_lidar_range_and_clearance_is_kept():
     assert a['min_obstacle_dist'] == pytest.approx(0.7, abs=0.02)
 
 
+def test_target_walking_figures_leave_out_the_standing():
+    """The target walks 1.2 m/s for 5 s with the robot 1.5 m behind at its speed, then both stand 5 s,
+    the robot 1.0 m from it: the paper's averages count the standing, the *_target_walking ones do not."""
+    rec = M.TrialRecorder()
+    dt = 0.05
+    for i in range(200):
+        t = i * dt
+        tx = 1.2 * min(t, 5.0)
+        rx = tx - 1.5 if t <= 5.0 else tx - 1.0
+        v = 1.2 if t <= 5.0 else 0.0
+        rec.add(t, (rx, 0.0), 0.0, v, (tx, 0.0), [(0.0, 5.0)], True, (tx, 0.0), 1.0)
+    m = M.trial_metrics(rec)
+    assert m['avg_speed'] == pytest.approx(0.6, abs=0.02)
+    assert m['avg_follow_dist'] == pytest.approx(1.25, abs=0.02)
+    assert m['avg_speed_target_walking'] == pytest.approx(1.2, abs=1e-6)
+    assert m['avg_follow_dist_target_walking'] == pytest.approx(1.5, abs=1e-6)
+    assert m['target_avg_speed'] == pytest.approx(1.2, abs=0.02)
+    a = M.aggregate([m, m])
+    assert a['avg_speed_target_walking'] == pytest.approx(1.2, abs=1e-6)
+    row = table_markdown({'ours': {'markers': a}}, ['ours'], ['markers']).strip().splitlines()[-1]
+    assert row.endswith('| 1.20 / %.2f, 1.50 |' % a['target_avg_speed'])
+
+
 def test_metrics_lost_and_wrong():
     m = M.trial_metrics(rows_rec(n=400, behind_after=8.0))    # 12 s far behind
     assert m['lost']
@@ -66,7 +89,7 @@ def test_metrics_lost_and_wrong():
 def test_aggregate_and_table():
     a = M.aggregate([M.trial_metrics(rows_rec()), M.trial_metrics(rows_rec(stack_on='interferer'))])
     assert a['trials'] == 2 and a['wrong_person'] == 1 and a['lost'] == 0
-    assert set(a) == set(M.METRIC_KEYS) | set(M.CLEARANCE_KEYS)
+    assert set(a) == set(M.METRIC_KEYS) | set(M.CLEARANCE_KEYS) | set(M.WALKING_KEYS)
     md = table_markdown({'ours': {'markers': a}}, ['ours'], ['markers'])
     assert '| Ours |' in md and '/ 0.92' in md
     json.dumps(a)
@@ -220,7 +243,7 @@ def test_report_files(tmp_path):
     from hf_following.evaluation import report
     r = run_trial(TrialSpec('ours', 'courses', 0, 0, 'fake', record_trace=True), comps())
     out = report.write_metrics(str(tmp_path / 'metrics.json'), r)
-    assert set(out['ours']['courses']) == set(M.METRIC_KEYS) | set(M.CLEARANCE_KEYS)
+    assert set(out['ours']['courses']) == set(M.METRIC_KEYS) | set(M.CLEARANCE_KEYS) | set(M.WALKING_KEYS)
     report.plot_paths(str(tmp_path / 'p.png'), r['trace'])
     report.plot_timeline(str(tmp_path / 't.png'), r['trace'])
     assert (tmp_path / 'p.png').stat().st_size > 1000 and (tmp_path / 't.png').stat().st_size > 1000

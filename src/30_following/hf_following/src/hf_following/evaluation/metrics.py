@@ -20,6 +20,11 @@ Definitions (constants below):
   the lidar's horizontal offset from the base centre; 0.30 m on our robot, whose lidar sits on the centre).
 * avg_obstacle_clearance / min_obstacle_clearance: the same from the robot footprint (0 = contact), the
   stricter figure, reported beside the paper's.
+* avg_speed_target_walking / avg_follow_dist_target_walking: the same two averages over the steps where
+  the target itself walks (ground-truth speed > TARGET_WALKING_SPEED), beside the paper's figures: they leave
+  out the standing before the target sets off and after it arrives, where a good follower is still, so they
+  show how well the robot keeps up; target_avg_speed is the walker's own mean speed over those steps, the
+  ceiling of the robot's.
 * collisions: new contacts of the robot with a static obstacle, or with a person while the robot moves
   (|v| > MOVING_SPEED); a person walking into the stopped robot is counted apart
   (person_contacts_robot_stopped, per trial in trials.jsonl), not as a robot collision.
@@ -34,10 +39,12 @@ LOST_TIME = 5.0            # s
 WRONG_MATCH_DISTANCE = 1.0  # m
 WRONG_TIME = 2.0           # s
 MOVING_SPEED = 0.05        # m/s: a contact with a person counts as a robot collision above this speed
+TARGET_WALKING_SPEED = 0.3  # m/s: the target walks (for the *_target_walking figures)
 
 METRIC_KEYS = ('trials', 'avg_speed', 'avg_follow_dist', 'avg_obstacle_dist', 'min_obstacle_dist',
                'collisions', 'lost', 'wrong_person')
 CLEARANCE_KEYS = ('avg_obstacle_clearance', 'min_obstacle_clearance')   # beside the schema
+WALKING_KEYS = ('avg_speed_target_walking', 'avg_follow_dist_target_walking', 'target_avg_speed')  # likewise
 
 
 def _wrap(a):
@@ -116,12 +123,22 @@ def trial_metrics(rec: TrialRecorder):
     od = np.array([r['od'] for r in rows])
     od = od[np.isfinite(od)]        # footprint clearance
     rng = od + rec.lidar_range_offset
+    txy = np.array([(r['tx'], r['ty']) for r in rows])
+    if len(rows) > 1:
+        tv = np.hypot(np.gradient(txy[:, 0], t), np.gradient(txy[:, 1], t))
+    else:
+        tv = np.zeros(1)
+    walking = tv > TARGET_WALKING_SPEED
+    okw = ok & walking
     lost_run = _longest_run(~followed, dt)
     wrong_run = _longest_run(wrong, dt)
     return {
         'duration': float(t[-1] - t[0]),
         'avg_speed': float(v[ok].mean()) if ok.any() else math.nan,
         'avg_follow_dist': float(fd[ok].mean()) if ok.any() else math.nan,
+        'avg_speed_target_walking': float(v[okw].mean()) if okw.any() else math.nan,
+        'avg_follow_dist_target_walking': float(fd[okw].mean()) if okw.any() else math.nan,
+        'target_avg_speed': float(tv[walking].mean()) if walking.any() else math.nan,
         'avg_obstacle_dist': float(rng.mean()) if od.size else math.nan,
         'min_obstacle_dist': float(rng.min()) if od.size else math.nan,
         'avg_obstacle_clearance': float(od.mean()) if od.size else math.nan,
@@ -158,6 +175,9 @@ def aggregate(trials):
         'min_obstacle_dist': minimum('min_obstacle_dist'),
         'avg_obstacle_clearance': mean('avg_obstacle_clearance'),
         'min_obstacle_clearance': minimum('min_obstacle_clearance'),
+        'avg_speed_target_walking': mean('avg_speed_target_walking'),
+        'avg_follow_dist_target_walking': mean('avg_follow_dist_target_walking'),
+        'target_avg_speed': mean('target_avg_speed'),
         'collisions': int(sum(x['collisions'] for x in trials)),
         'lost': int(sum(bool(x['lost']) for x in trials)),
         'wrong_person': int(sum(bool(x['wrong_person']) for x in trials)),
