@@ -40,7 +40,7 @@ nav_extent: 4.0               # m
 nav_recenter: 1.0             # m
 nav_buffer: 0.3               # m
 nav_near_cost: 3.0
-goal_snap_radius: 1.0          # m, a goal inside the inflated footprint is reached at the free cells this close
+goal_snap_radius: 1.6          # m, a goal inside the inflated footprint is reached at the free cells this close (was 1.0: a goal held 0.3 m beyond a standing target had all its free cells beside or beyond them, and the path went round the desk; docs/evaluation.md round 7)
 nav_people_radius: 0.5        # m, lidar points this close to a detected person do not close the path (doorways)
 nav_people_cost: 2.0          # path cost factor where only people block it (1 free, 20 obstacle)
 people_predict_decel: 0.0     # m/s^2 (0 = people static). 2.5 gave round 6's table; through ROS closed_loop.test lost the target in 3 of 8 runs with it (0 of 3 without) and needs the map's trail to stay clear of a person who stops (docs/evaluation.md)
