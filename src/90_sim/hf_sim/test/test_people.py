@@ -24,6 +24,37 @@ def test_route_goes_around_walls_through_the_door():
     assert 1.8 < crossing[1] < 3.2 or crossing[1] > 6.2
 
 
+def test_route_takes_the_door_rather_than_a_long_detour_at_a_wider_clearance():
+    # office_a's doorway (y 1.8..3.2 in the partition x = 7) has 0.575 m of clearance, less than the
+    # preferred 0.65 m; at 0.65 m the only way from (6, 2.5) to (8.5, 2.5) is 11 m round the partition's end
+    # (y > 6.2). A person walks the 2.5 m through the door (course loop_door).
+    w = load_world('office_a')
+    pl = RoutePlanner(w)
+    s, g = np.array([6.0, 2.5]), np.array([8.5, 2.5])
+    assert pl._route_at(s, g, 0.65), 'the wide detour exists'
+    route = pl.route(s, g)
+    pts = np.array([s] + [list(p) for p in route])
+    length = np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()
+    assert length < 3.0, (length, route)
+    assert pl.route_clearance == 0.5
+    dense = np.concatenate([np.linspace(a, b, 20) for a, b in zip(pts[:-1], pts[1:])])
+    assert geometry.clearance(w, dense).min() > 0.45
+    # a detour that is only somewhat longer keeps the wider clearance (left room -> right room, 4.5 m up)
+    pl.route(np.array([5.0, 4.5]), np.array([9.0, 4.5]))
+    assert pl.route_clearance == 0.65
+    # ... also when the narrower route would be within detour_ratio of the straight line (office_b, round
+    # the pillar at (6.5, 4.8): 3.97 m at 0.65 m, 3.72 m at 0.5 m, 2.6 m straight)
+    pb = RoutePlanner(load_world('office_b'))
+    pb.route(np.array([6.5, 3.0]), np.array([6.5, 5.6]))
+    assert pb.route_clearance == 0.65
+    # and the rule never trades clearance below detour_floor: without it, the 0.5 m level is not used
+    strict = RoutePlanner(w, detour_floor=0.65)
+    strict.route(s, g)
+    assert strict.route_clearance == 0.65
+    with pytest.raises(ValueError):
+        RoutePlanner(w, detour_ratio=0.9)
+
+
 @pytest.mark.parametrize('world', list_worlds())
 def test_people_stay_out_of_obstacles_and_walk_at_human_speed(world):
     # the robot stands still: the target must not wait for it here (target_adapt off)

@@ -21,6 +21,11 @@ PERSON_RADIUS = 0.22      # body radius for collisions / avoidance
 ROBOT_RADIUS = 0.30
 
 
+def _path_length(start, route):
+    pts = [np.asarray(start, float)] + [np.asarray(p, float) for p in route]
+    return float(sum(_norm(b - a) for a, b in zip(pts[:-1], pts[1:])))
+
+
 def wrap(a):
     return (a + math.pi) % (2 * math.pi) - math.pi
 
@@ -30,12 +35,22 @@ class RoutePlanner:
 
     Routes keep a clearance of at least `clearances[0]` (default 0.65 m: the robot, r = 0.30 m plus its
     0.25 m safety margin, can follow a person along it) from obstacles: the grid is inflated by that
-    radius; where no route exists at that clearance (a narrow door, a marker beside a desk) the next,
-    smaller inflation of `clearances` is tried, down to the body radius + 5 cm."""
+    radius; where no route exists at that clearance (a marker beside a desk) the next, smaller inflation
+    of `clearances` is tried, down to the body radius + 5 cm.
+
+    People do not walk round a building to avoid a door: a route at a smaller clearance, down to
+    `detour_floor` (0.5 m: a 1.0 m gap, which the robot still passes), is taken instead of the wider one
+    when the wider one is longer than `detour_ratio` x its length + `detour_extra` m (office_a's 1.4 m
+    doorway has 0.575 m of clearance: without this rule the 2.5 m walk through it became 11 m round the
+    partition, and the target turned back into the robot that followed it)."""
 
     def __init__(self, world, resolution=0.1, body_radius=PERSON_RADIUS, comfort=0.45,
-                 clearances=(0.65, 0.5, 0.4)):
+                 clearances=(0.65, 0.5, 0.4), detour_floor=0.5, detour_ratio=1.3, detour_extra=0.5):
         self.world = world
+        if not (detour_ratio >= 1.0 and detour_extra >= 0.0):
+            raise ValueError('RoutePlanner: detour_ratio must be >= 1 and detour_extra >= 0')
+        self.detour_floor, self.detour_ratio, self.detour_extra = float(detour_floor), float(detour_ratio), \
+            float(detour_extra)
         clr, (x0, y0, res) = geometry.occupancy_grid(world, resolution)
         self.clr = clr
         self.x0, self.y0, self.res = x0, y0, res
@@ -113,14 +128,29 @@ class RoutePlanner:
     def route(self, start, goal):
         """List of waypoints (2,) from start to goal, shortened by line-of-sight; [] if unreachable.
 
-        Tries the clearance levels in order (largest first); `route_clearance` tells which one gave it."""
+        Tries the clearance levels in order (largest first), a wider one losing to a narrower one (down to
+        detour_floor) that is much shorter; `route_clearance` tells which one gave it."""
         self.route_clearance = None
+        straight = _norm(np.subtract(goal, start))
+        found = []                                   # (clearance, route, length) at levels >= detour_floor
         for c in self.clearances:
+            if found and c < self.detour_floor - 1e-9:
+                break
             r = self._route_at(start, goal, c)
-            if r:
-                self.route_clearance = c
+            if not r:
+                continue
+            length = _path_length(start, r)
+            if c < self.detour_floor - 1e-9 or \
+                    not found and length <= self.detour_ratio * straight + self.detour_extra:
+                self.route_clearance = c             # nothing wider exists, or no route can be much shorter
                 return r
-        return []
+            found.append((c, r, length))
+        if not found:
+            return []
+        shortest = min(f[2] for f in found)
+        c, r, _ = next(f for f in found if f[2] <= self.detour_ratio * shortest + self.detour_extra)
+        self.route_clearance = c
+        return r
 
     def _route_at(self, start, goal, clearance):
         s = self.nearest_free(start, clearance)
