@@ -180,6 +180,9 @@ const std::vector<Entry>& entries() {
                     "obstacles)",
                     [](double x) { return std::isfinite(x) && (x == 0.0 || (x >= 0.5 && x <= 20.0)); },
                     "must be 0 (off) or in [0.5, 20]"));
+    t.push_back(boolean("people_predict_approaching_only", &PlannerParams::people_predict_approaching_only,
+                        "with people_predict_decel > 0: only people walking toward the robot move in the rollouts; "
+                        "people walking away stay static obstacles (never credited the distance they walk on)"));
     t.push_back(dbl("people_motion_radius", &PlannerParams::people_motion_radius,
                     "m, obstacle points this close to a walking person's centre belong to them",
                     [](double x) { return std::isfinite(x) && x >= 0.1 && x <= 1.0; }, "must be in [0.1, 1]"));

@@ -196,7 +196,7 @@ void Planner::update_tracks(double stamp) {
   ++tracks_version_;
 }
 
-bool Planner::prepare_motion(double now) {
+bool Planner::prepare_motion(double now, double robot_x, double robot_y) {
   const bool fresh = p_.people_predict_decel > 0 && !tracks_.empty() && std::isfinite(now) &&
                      std::fabs(now - people_stamp_) <= p_.obstacle_timeout;
   if (!fresh) {
@@ -212,6 +212,7 @@ bool Planner::prepare_motion(double now) {
   for (const auto& t : tracks_) {
     const double speed = std::hypot(t.vx, t.vy);
     if (t.history.empty() || !(speed >= p_.people_min_speed) || !(speed > 0)) continue;
+    if (p_.people_predict_approaching_only && t.vx * (robot_x - t.x) + t.vy * (robot_y - t.y) <= 0) continue;
     // the person where the obstacle data saw them (cameras and lidar are not in sync; a person the
     // detector missed in the last frames walks on from their last detection)
     const double lag = clamp(obstacles_stamp_ - t.history.back()[0], -p_.obstacle_timeout, p_.obstacle_timeout);
@@ -885,7 +886,7 @@ PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
   motion_active_ = false;
   if (p_.mode == PlannerMode::SAFER) {
     prepare_grid(s.x, s.y);
-    motion_active_ = prepare_motion(now);
+    motion_active_ = prepare_motion(now, s.x, s.y);
     motion_tau0_ = std::isfinite(obstacles_stamp_) ? clamp(now - obstacles_stamp_, 0.0, p_.obstacle_timeout) : 0.0;
     nav_people_ = prepare_static_grid(now, r);
     if (nav_people_) st.people = static_people_;

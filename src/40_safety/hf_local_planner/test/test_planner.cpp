@@ -502,9 +502,11 @@ std::vector<Point2> person_points(double cx, double cy, double r = 0.2) {
 
 // The robot drives +x at `v` for 1 s at 20 Hz with a person walking at `vp` along +x who is `gap` m ahead
 // (centre to centre) at the end; returns the last cycle's output for a request of `request_v`.
-PlanOutput follow_walker(double decel, double v, double gap, double vp, double request_v, Planner* out_planner = nullptr) {
+PlanOutput follow_walker(double decel, double v, double gap, double vp, double request_v, Planner* out_planner = nullptr,
+                         bool approaching_only = false) {
   PlannerParams p;
   p.people_predict_decel = decel;
+  p.people_predict_approaching_only = approaching_only;
   Planner pl(p);
   PlanOutput o;
   for (int i = 0; i <= 20; ++i) {
@@ -594,6 +596,25 @@ TEST(PeopleMotion, TheEStopCreditsAWalkingPersonsBrakingDistance) {
   // within stop_distance of the footprint nothing is credited
   const PlanOutput touching = follow_walker(2.5, 0.5, 0.3 + 0.2 + 0.05, 0.5, 0.5);
   EXPECT_TRUE(touching.status.emergency_stop) << touching.status.reason;
+}
+
+TEST(PeopleMotion, ApproachingOnlyPredictsThoseWalkingAtTheRobotAndCreditsNobody) {
+  EXPECT_NO_THROW(parse_params({{"people_predict_approaching_only", true}}));
+  // walking away (the followed target): a static obstacle, exactly as with prediction off
+  Planner away;
+  const PlanOutput a = follow_walker(2.5, 1.3, 1.1, 1.3, 1.3, &away, true);
+  const PlanOutput as_static = follow_walker(0.0, 1.3, 1.1, 1.3, 1.3);
+  EXPECT_TRUE(away.moving_people().empty());
+  EXPECT_DOUBLE_EQ(a.v, as_static.v);
+  EXPECT_DOUBLE_EQ(a.omega, as_static.omega);
+  const PlanOutput e_away = follow_walker(2.5, 1.4, 1.08, 1.4, 1.4, nullptr, true);
+  EXPECT_TRUE(e_away.status.emergency_stop) << e_away.status.reason;  // no braking distance credited
+  // walking at the robot: predicted, the robot slows earlier than for a static person
+  Planner at;
+  const PlanOutput b = follow_walker(2.5, 1.2, 1.5, -1.5, 1.2, &at, true);
+  const PlanOutput b_static = follow_walker(0.0, 1.2, 1.5, -1.5, 1.2);
+  EXPECT_EQ(at.moving_people().size(), 1u);
+  EXPECT_LT(b.v, b_static.v - 0.05) << b.status.reason;
 }
 
 TEST(PeopleMotion, StandingPeopleChangeNothing) {

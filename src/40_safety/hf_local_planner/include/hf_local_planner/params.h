@@ -79,6 +79,9 @@ struct PlannerParams {
   // faster than people_min_speed carries the obstacle points within people_motion_radius of them along
   // their velocity in the rollouts, braking at people_predict_decel (the worst case of them stopping now).
   double people_predict_decel = 0.0;   // m/s^2
+  // Only people closing on the robot move in the rollouts (their speed toward the robot > 0); people walking
+  // away stay static obstacles, so none is credited the way it will have walked (the followed target).
+  bool people_predict_approaching_only = false;
   double people_motion_radius = 0.35;  // m
   double people_min_speed = 0.3;       // m/s
   double people_velocity_window = 0.5; // s of detections the velocity is fitted over

@@ -178,7 +178,7 @@ class Planner {
   void update_tracks(double stamp);
   // Split the walking people's points off into discs (moving_) and build motion_grid_ from the rest;
   // false (rollouts use grid_) when nobody walks.
-  bool prepare_motion(double now);
+  bool prepare_motion(double now, double robot_x, double robot_y);
   // Distance from (x, y) to the nearest walking person's disc at `t` s after now (inf: nobody walks).
   Point2 disc_centre(const MovingPerson& m, double t) const;  // where the disc is `t` s after now
   double moving_distance(double x, double y, double t) const;
