@@ -173,6 +173,13 @@ class TestObstacleMapNode(unittest.TestCase):
         self.assertTrue(self.wait_for(lambda: len(self.clouds) >= 5 and near(self.clouds[-1], legs['left']) > 0
                                       and near(self.clouds[-1], legs['right']) > 0, 15.0, pts_fn=with_person),
                         'the two columns did not show up')
+        # the columns leave the clouds while the person is still detected there for 0.3 s: a cloud with the
+        # column that the node took after the moved person's message would untag its voxels (a hit where
+        # nobody is = furniture), and the test would race the order of two topics
+        for _ in range(3):
+            pub_p.publish(person_msg())
+            self.publish(floor)
+            rospy.sleep(0.1)
         # the person walks off (still detected, elsewhere); the columns are in no cloud any more
         def person_gone():
             m = person_msg()
