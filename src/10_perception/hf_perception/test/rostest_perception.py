@@ -126,6 +126,31 @@ class PerceptionNodesTest(unittest.TestCase):
         self.assertAlmostEqual(p.position.z, 2.0, places=3)
         self.assertEqual(p.track_id, -1)
 
+    def test_1b_depth_paired_by_stamp_not_newest(self):
+        # rgb first, its depth 30 ms later: the frame waits for its own depth (3 m), not the last one (2 m)
+        self.assertIsNotNone(self.send_until(
+            lambda: self.send_rgbd(self.img, 'bgr8', np.full((480, 640), 2000, np.uint16)), 'rgbd'))
+        stamp = rospy.Time.now()
+        self.pubs['rgbd/rgb/image_raw'].publish(image_msg(self.img, 'bgr8', stamp, 'rgbd_optical_frame'))
+        time.sleep(0.03)
+        self.pubs['rgbd/depth/image_raw'].publish(
+            image_msg(np.full((480, 640), 3000, np.uint16), '16UC1', stamp, 'rgbd_optical_frame'))
+        m = self.wait('rgbd', stamp)
+        self.assertIsNotNone(m)
+        self.assertAlmostEqual(m.persons[0].position.z, 3.0, places=3)
+        # the next frame's depth (4 m) is already there when a late rgb frame comes: its own (2.5 m) is taken
+        stamp = rospy.Time.now()
+        later = stamp + rospy.Duration(0.05)
+        self.pubs['rgbd/depth/image_raw'].publish(
+            image_msg(np.full((480, 640), 2500, np.uint16), '16UC1', stamp, 'rgbd_optical_frame'))
+        self.pubs['rgbd/depth/image_raw'].publish(
+            image_msg(np.full((480, 640), 4000, np.uint16), '16UC1', later, 'rgbd_optical_frame'))
+        time.sleep(0.1)
+        self.pubs['rgbd/rgb/image_raw'].publish(image_msg(self.img, 'bgr8', stamp, 'rgbd_optical_frame'))
+        m = self.wait('rgbd', stamp)
+        self.assertIsNotNone(m)
+        self.assertAlmostEqual(m.persons[0].position.z, 2.5, places=3)
+
     def test_2_bad_inputs_do_not_stop_the_node(self):
         stamp = self.send_rgbd(np.zeros((4, 4, 3), np.float32).view(np.uint8), 'yuv422')   # unsupported
         self.assertIsNone(self.wait('rgbd', stamp, 3.0))

@@ -30,6 +30,8 @@ perception_rgbd:
   max_embedding_rate: 8.0
   embeddings_only_when_active: true
   depth_max_dt: 0.1               # s between rgb and depth stamps
+  depth_wait: 0.05                # s an rgb frame waits for the depth image of its stamp
+  depth_buffer: 10                # depth images kept for pairing by stamp
   debug_image_rate: 2.0
   model_dir: ''
   threads: 2

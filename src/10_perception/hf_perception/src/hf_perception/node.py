@@ -19,6 +19,7 @@ from hf_msgs.msg import PersonArray
 from hf_common.params import Param, ParamError, non_negative, one_of, positive
 from hf_common.ros_params import load_private_params
 from hf_perception.camera import CameraModel, CameraModelError, transform_from_xyz_quat
+from hf_perception.depth_sync import DepthBuffer
 from hf_perception.image_convert import ImageFormatError, to_bgr, to_depth_m
 from hf_perception.models import ModelError
 from hf_perception.pipeline import SCHEMA as PIPELINE_SCHEMA, PerceptionPipeline
@@ -35,6 +36,9 @@ NODE_SCHEMA = {
     'embeddings_only_when_active': Param(True, bool, 'need-driven embeddings only on the camera named by '
                                          'following/active_camera (both until it is received)'),
     'depth_max_dt': Param(0.1, float, 'rgbd: largest |stamp difference| rgb vs depth, seconds', positive),
+    'depth_wait': Param(0.05, float, 'rgbd: seconds an rgb frame waits for a depth image of its stamp that has '
+                        'not arrived yet (then the nearest buffered one within depth_max_dt)', non_negative),
+    'depth_buffer': Param(10, int, 'rgbd: depth images kept for pairing by stamp', positive),
     'debug_image_rate': Param(2.0, float, 'Hz cap of perception/<cam>/debug_image (0 = off)', non_negative),
     'log_timing': Param(False, bool, 'log per-stage latency every 10 s'),
 }
@@ -59,7 +63,7 @@ class PerceptionNode:
         self.active = None
         self.cam_model = None
         self.cam_to_base = None
-        self.depth = None            # (stamp, array)
+        self.depth = DepthBuffer(self.p['depth_buffer'])   # rgb frames are paired by stamp
         self.last_emb = -1e9
         self.last_debug = -1e9
         self.warnings = {}
@@ -104,10 +108,10 @@ class PerceptionNode:
     def _on_depth(self, msg):
         try:
             d = to_depth_m(msg.data, msg.height, msg.width, msg.step, msg.encoding, msg.is_bigendian)
-            self.depth = (msg.header.stamp.to_sec(), d)
+            self.depth.add(msg.header.stamp.to_sec(), d)
             self.warnings.pop('depth', None)
         except ImageFormatError as err:
-            self.depth = None
+            self.depth.clear()
             self._warn('depth', 'depth image rejected: %s' % err)
 
     def _lookup_cam_to_base(self, frame_id):
@@ -157,15 +161,15 @@ class PerceptionNode:
         if self.cam_model is None:
             self._warn('camera_info', 'no camera_info received: positions are NaN')
         if self.camera == 'rgbd':
-            if self.depth is not None and abs(self.depth[0] - stamp) <= self.p['depth_max_dt']:
-                depth = self.depth[1]
+            depth, dt = self.depth.match(stamp, self.p['depth_max_dt'], self.p['depth_wait'])
+            if depth is not None:
                 if depth.shape != bgr.shape[:2]:
                     self._warn('depth', 'depth %s and rgb %s sizes differ: positions are NaN'
                                % (depth.shape, bgr.shape[:2]))
                     depth = None
             else:
-                self._warn('depth', 'no depth image within %.2f s of the rgb stamp: positions are NaN'
-                           % self.p['depth_max_dt'])
+                self._warn('depth', 'no depth image within %.2f s of the rgb stamp (nearest: %s): positions '
+                           'are NaN' % (self.p['depth_max_dt'], 'none received' if dt is None else '%.3f s' % dt))
         else:
             cam_to_base = self._lookup_cam_to_base(frame_id)
         if min(bgr.shape[:2]) < 32:
