@@ -323,3 +323,19 @@ def test_min_dwell_keeps_rgbd_while_its_first_frame_is_awaited():
     assert d.active_camera == 'rgbd'
     d = c.update(0.1, tgt(0.1, camera='rgbd', pos=(3.0, 0.0, 0.0)), None, (0, 0, 0))
     assert d.mode == T.F_GOAL and d.active_camera == 'rgbd'
+
+
+def test_target_position_is_taken_at_the_pose_of_its_image_not_of_now():
+    # the image was taken at the origin facing +x, the target 3 m ahead; the robot has since turned 0.5 rad
+    # and moved 0.2 m: the goal must still lie on the line to (3, 0) in odom, not 3 m along the new heading
+    now_pose, image_pose = (0.2, 0.0, 0.5), (0.0, 0.0, 0.0)
+    c = FollowingController({'initial_camera': 'rgbd', 'goal_lead_time': 0.0, 'follow_distance': 1.0})
+    d = c.update(0.1, tgt(0.0, camera='rgbd', pos=(3.0, 0.0, 0)), None, now_pose, image_pose)
+    assert d.mode == T.F_GOAL
+    assert d.local_goal[0] == pytest.approx(0.2 + 1.8, abs=1e-6) and d.local_goal[1] == pytest.approx(0.0, abs=1e-6)
+    assert d.target_distance == pytest.approx(2.8, abs=1e-6)
+    # without the image's pose (None) the position is taken in base_link of now, as before
+    c = FollowingController({'initial_camera': 'rgbd', 'goal_lead_time': 0.0, 'follow_distance': 1.0})
+    d = c.update(0.1, tgt(0.0, camera='rgbd', pos=(3.0, 0.0, 0)), None, now_pose, None)
+    assert d.local_goal[0] == pytest.approx(0.2 + 2.0 * math.cos(0.5), abs=1e-6)
+    assert d.local_goal[1] == pytest.approx(2.0 * math.sin(0.5), abs=1e-6)

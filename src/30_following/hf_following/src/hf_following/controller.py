@@ -143,6 +143,15 @@ def _finite(*vals):
     return all(v is not None and math.isfinite(v) for v in vals)
 
 
+def rebase_xy(xy, pose_then, pose_now):
+    """(x, y) in base_link at the pose `pose_then` (odom x, y, yaw) -> base_link at `pose_now`."""
+    c, s = math.cos(pose_then[2]), math.sin(pose_then[2])
+    wx, wy = pose_then[0] + c * xy[0] - s * xy[1], pose_then[1] + s * xy[0] + c * xy[1]
+    dx, dy = wx - pose_now[0], wy - pose_now[1]
+    c, s = math.cos(pose_now[2]), math.sin(pose_now[2])
+    return c * dx + s * dy, -s * dx + c * dy
+
+
 def fisheye_ground_point(box, image_w, image_h, focal, cam_height, cam_x, cx=None, cy=None):
     """Target (x, y) in base_link from the foot point of its fisheye box (equidistant model, camera
     looking forward, horizontal). Returns None when the feet are not below the horizon."""
@@ -357,12 +366,15 @@ class FollowingController:
 
     # ------------------------------------------------------------------ main
     def update(self, now: float, target: Optional[T.TargetInfo], servo_cmd=None,
-               odom_pose: Optional[Tuple[float, float, float]] = None) -> Decision:
+               odom_pose: Optional[Tuple[float, float, float]] = None,
+               target_odom_pose: Optional[Tuple[float, float, float]] = None) -> Decision:
         """One control cycle.
 
         now: seconds (sim/ROS time); target: latest TargetInfo or None; servo_cmd: ServoCommand, a tuple
         (v, omega, stamp) or (v, omega) (taken as fresh), or None; odom_pose: (x, y, yaw) of base_link in
-        odom, None when tf is missing.
+        odom, None when tf is missing; target_odom_pose: base_link in odom at target.stamp (the image's
+        time), None = odom_pose. The target's position is in base_link as it was when the image was taken:
+        turning at 1.5 rad/s with 0.15 s of perception latency, the pose of now would put it 13 deg off.
         """
         c = self.cfg
         cam = self.active_camera
@@ -399,6 +411,10 @@ class FollowingController:
         tracked = target.state == T.TRACKING and target.camera == cam
         if tracked:
             xy = self._target_xy(target)
+            if xy is not None and target_odom_pose is not None and odom_pose is not None \
+                    and _finite(*target_odom_pose) and _finite(*odom_pose) \
+                    and tuple(target_odom_pose) != tuple(odom_pose):
+                xy = rebase_xy(xy, target_odom_pose, odom_pose)
             bearing = self._bearing(target, xy)
             # a provisional association (the tracker still checks its appearance) is followed but not
             # remembered: if it was the interferer, the search must go to where the *target* was last seen

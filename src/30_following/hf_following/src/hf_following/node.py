@@ -69,10 +69,16 @@ class FollowingNode:
     def on_servo(self, msg):
         self.servo = ServoCommand(msg.linear.x, msg.angular.z, rospy.get_time())
 
-    def odom_pose(self):
+    def odom_pose(self, stamp=None):
+        """base_link in odom, now (stamp None: the newest tf, waiting up to tf_timeout) or at `stamp`
+        (no waiting; None when the buffer does not cover it)."""
         try:
-            tf = self.tf_buffer.lookup_transform(self.p['odom_frame'], self.p['base_frame'], rospy.Time(0),
-                                                 rospy.Duration(self.p['tf_timeout']))
+            if stamp is None:
+                tf = self.tf_buffer.lookup_transform(self.p['odom_frame'], self.p['base_frame'], rospy.Time(0),
+                                                     rospy.Duration(self.p['tf_timeout']))
+            else:
+                tf = self.tf_buffer.lookup_transform(self.p['odom_frame'], self.p['base_frame'],
+                                                     rospy.Time.from_sec(stamp))
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException,
                 tf2_ros.TransformException):
             return None
@@ -83,7 +89,12 @@ class FollowingNode:
         now = rospy.get_time()
         pose = self.odom_pose()
         with self.lock:
-            d = self.core.update(now, self.target, self.servo, pose)
+            target = self.target
+        # the pose when the target's image was taken (its position is in base_link of that instant)
+        target_pose = self.odom_pose(target.stamp) if pose is not None and target is not None \
+            and target.stamp > 0 else None
+        with self.lock:
+            d = self.core.update(now, target, self.servo, pose, target_pose)
         reason = d.reason
         if pose is None and d.local_goal is not None:
             # never hand out a goal computed without tf: stop instead

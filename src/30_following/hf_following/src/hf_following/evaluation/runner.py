@@ -5,6 +5,7 @@ visual servo -> local planner -> simulator. No ROS; the cores are the same code 
 use small fakes), runs the registration phase and the walking phase and returns the trial's metrics
 (`hf_following.evaluation.metrics`) plus a trace for plots.
 """
+import collections
 import math
 import os
 import time
@@ -303,6 +304,7 @@ def _run(spec, comp):
     if not (sync_reid or spec.overrides.get('reid_latency_all', False)):
         reid_latency = 0.0
     in_reid = {}             # camera -> (time its frame leaves the re-id models, frame)
+    odom_hist = collections.deque()   # (t, odom pose) of the last 2 s
     detected = {}            # camera -> (stamp, Nx2 detected people in odom) for the planner
     scan_stamp = 0.0         # time of the latest obstacle scan
     obs = sim.step(0.0, 0.0)
@@ -360,7 +362,15 @@ def _run(spec, comp):
             r = comp.servo(info, active, c2b.get(active))
             if r is not None:
                 servo_cmd = (float(r[0]), float(r[1]), now)
-        d = ctrl.update(now, info, servo_cmd, odom)
+        if odom is not None:
+            odom_hist.append((now, odom))
+            while odom_hist and odom_hist[0][0] < now - 2.0:
+                odom_hist.popleft()
+        # as following_node does through tf: the odom pose when the target's frame was taken (the re-id delay)
+        target_pose = None
+        if info is not None and odom_hist and math.isfinite(info.stamp):
+            target_pose = min(odom_hist, key=lambda h: abs(h[0] - info.stamp))[1]
+        d = ctrl.update(now, info, servo_cmd, odom, target_pose)
         if d.local_goal is not None:
             request = ('goal', d.local_goal)
         else:
