@@ -290,12 +290,13 @@ class FollowingController:
         radial = self._tgt_vel[0] * ux + self._tgt_vel[1] * uy
         return k * max(0.0, radial) * max(0.0, xy[0] / d)
 
-    def _goal_from(self, xy, odom_pose, now=None):
+    def _goal_from(self, xy, odom_pose, now=None, age=0.0):
         """Local goal in odom, follow_distance short of the target on the robot-target line (optionally
-        led by the target's velocity, goal_lead_time)."""
+        led by the target's velocity, goal_lead_time; plus `age`, the time since the target's image: the
+        target has walked on since)."""
         ox, oy, oyaw = odom_pose
         tx_o, ty_o = self._update_target_velocity(None, xy, odom_pose)   # position only: update() sampled it
-        lead = self.cfg['goal_lead_time']
+        lead = self.cfg['goal_lead_time'] + age
         if lead > 0:
             tx_o += self._tgt_vel[0] * lead
             ty_o += self._tgt_vel[1] * lead
@@ -411,6 +412,7 @@ class FollowingController:
         tracked = target.state == T.TRACKING and target.camera == cam
         if tracked:
             xy = self._target_xy(target)
+            age = min(max(0.0, now - target.stamp), c['target_timeout'])
             if xy is not None and target_odom_pose is not None and odom_pose is not None \
                     and _finite(*target_odom_pose) and _finite(*odom_pose) \
                     and tuple(target_odom_pose) != tuple(odom_pose):
@@ -453,7 +455,7 @@ class FollowingController:
                 if now >= self._fallback_until:
                     self._fallback_until = now + c['servo_fallback_time']
                 self._blocked_since = None
-                self._last_goal = self._goal_from(xy, odom_pose, now)
+                self._last_goal = self._goal_from(xy, odom_pose, now, age)
                 return Decision(T.F_GOAL, cam, None, self._last_goal,
                                 'servo blocked by obstacles: local goal on %s' % cam, self._last_distance)
             if use_servo:
@@ -476,7 +478,7 @@ class FollowingController:
                 return stop(T.F_GOAL, 'target position unknown (no depth / ground point)')
             if odom_pose is None or not _finite(*odom_pose):
                 return stop(T.F_GOAL, 'no odom -> base_link transform')
-            self._last_goal = self._goal_from(xy, odom_pose, now)
+            self._last_goal = self._goal_from(xy, odom_pose, now, age)
             return Decision(T.F_GOAL, cam, None, self._last_goal, 'local goal on %s' % cam,
                             self._last_distance)
 
