@@ -150,6 +150,13 @@ class PerceptionNodesTest(unittest.TestCase):
         m = self.wait('rgbd', stamp)
         self.assertIsNotNone(m)
         self.assertAlmostEqual(m.persons[0].position.z, 2.5, places=3)
+        deadline = time.time() + 5      # the pairing is in the diagnostics (largest stamp difference, ms)
+        while time.time() < deadline and not any(
+                s.name == 'hf_perception/rgbd' and any(kv.key == 'depth_pair_dt_ms' for kv in s.values)
+                for s in self.diags):
+            time.sleep(0.1)
+        self.assertTrue(any(s.name == 'hf_perception/rgbd' and any(kv.key == 'depth_pair_dt_ms' for kv in s.values)
+                            for s in self.diags), 'no depth_pair_dt_ms in the rgbd diagnostics')
 
     def test_2_bad_inputs_do_not_stop_the_node(self):
         stamp = self.send_rgbd(np.zeros((4, 4, 3), np.float32).view(np.uint8), 'yuv422')   # unsupported

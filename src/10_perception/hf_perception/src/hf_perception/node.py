@@ -67,7 +67,8 @@ class PerceptionNode:
         self.last_emb = -1e9
         self.last_debug = -1e9
         self.warnings = {}
-        self.stats = {'frames': 0, 'published': 0, 'emb_frames': 0, 'latency': 0.0, 'dropped_bad': 0}
+        self.stats = {'frames': 0, 'published': 0, 'emb_frames': 0, 'latency': 0.0, 'dropped_bad': 0,
+                      'depth_dt': 0.0}
         self.t_stats = time.time()
         self.pub = rospy.Publisher('perception/%s/persons' % cam, PersonArray, queue_size=2)
         self.pub_debug = rospy.Publisher('perception/%s/debug_image' % cam, Image, queue_size=1)
@@ -163,13 +164,18 @@ class PerceptionNode:
         if self.camera == 'rgbd':
             depth, dt = self.depth.match(stamp, self.p['depth_max_dt'], self.p['depth_wait'])
             if depth is not None:
+                self.stats['depth_dt'] = max(self.stats['depth_dt'], dt)
                 if depth.shape != bgr.shape[:2]:
-                    self._warn('depth', 'depth %s and rgb %s sizes differ: positions are NaN'
+                    self._warn('depth_pairing', 'depth %s and rgb %s sizes differ: positions are NaN'
                                % (depth.shape, bgr.shape[:2]))
                     depth = None
+                else:
+                    self.warnings.pop('depth_pairing', None)
             else:
-                self._warn('depth', 'no depth image within %.2f s of the rgb stamp (nearest: %s): positions '
-                           'are NaN' % (self.p['depth_max_dt'], 'none received' if dt is None else '%.3f s' % dt))
+                # its own key: a depth image arriving (which clears 'depth') does not mean it pairs
+                self._warn('depth_pairing', 'no depth image within %.2f s of the rgb stamp (nearest: %s): '
+                           'positions are NaN' % (self.p['depth_max_dt'],
+                                                  'none received' if dt is None else '%.3f s' % dt))
         else:
             cam_to_base = self._lookup_cam_to_base(frame_id)
         if min(bgr.shape[:2]) < 32:
@@ -233,7 +239,9 @@ class PerceptionNode:
                      KeyValue('rejected_images', str(s['dropped_bad'])),
                      KeyValue('need_embeddings', str(self.need)),
                      KeyValue('active_camera', str(self.active))]
-        for k in ('frames', 'published', 'emb_frames'):
+        if self.camera == 'rgbd':   # largest |rgb - depth| stamp difference of the frames paired this period
+            st.values.append(KeyValue('depth_pair_dt_ms', '%.1f' % (s['depth_dt'] * 1000)))
+        for k in ('frames', 'published', 'emb_frames', 'depth_dt'):
             s[k] = 0
         self.t_stats = now
         arr = DiagnosticArray()
