@@ -415,7 +415,7 @@ class FollowingController:
             age = min(max(0.0, now - target.stamp), c['target_timeout'])
             if xy is not None and target_odom_pose is not None and odom_pose is not None \
                     and _finite(*target_odom_pose) and _finite(*odom_pose) \
-                    and tuple(target_odom_pose) != tuple(odom_pose):
+                    and tuple(target_odom_pose) != tuple(odom_pose):   # same pose: keep xy bit-exact
                 xy = rebase_xy(xy, target_odom_pose, odom_pose)
             bearing = self._bearing(target, xy)
             # a provisional association (the tracker still checks its appearance) is followed but not
