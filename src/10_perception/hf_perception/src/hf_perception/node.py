@@ -5,7 +5,7 @@ rgbd/depth/image_raw (rgbd), the matching camera_info, tracking/need_embeddings 
 following/active_camera (latched String). Publishes perception/<cam>/persons, perception/<cam>/debug_image
 (only when subscribed, at most debug_image_rate), diagnostics (1 Hz).
 Images are never queued: queue_size 1 with a large buff_size, so a slow frame makes the node skip to the
-newest one.
+newest one. Depth images are queued (depth_buffer) and paired with the rgb frame by stamp.
 """
 import time
 
@@ -78,7 +78,10 @@ class PerceptionNode:
         rospy.Subscriber('following/active_camera', String, self._on_active, queue_size=1)
         rospy.Subscriber(t['info'], CameraInfo, self._on_info, queue_size=1)
         if 'depth' in t:
-            rospy.Subscriber(t['depth'], Image, self._on_depth, queue_size=1, buff_size=1 << 25)
+            # queued, unlike the images: the conversion is cheap, and a late rgb frame needs its own depth,
+            # which a queue of 1 drops whenever the next one arrives during a conversion
+            rospy.Subscriber(t['depth'], Image, self._on_depth, queue_size=self.p['depth_buffer'],
+                             buff_size=1 << 25)
         if cam == 'fisheye':
             import tf2_ros
             self.tf_buffer = tf2_ros.Buffer()
