@@ -199,7 +199,7 @@ class TargetTracker:
             for k in ('max_age', 'dt_nominal'):
                 if k in sort_cfg:
                     raise ParamError('TargetTracker: sort/%s is derived (track_max_age, cameras/*/rate_hz)' % k)
-            sort_cfg['max_age'] = max(1, int(round(cfg['track_max_age'] * cc['rate_hz'])))
+            sort_cfg['max_age'] = cfg['track_max_age']      # s: track ages are sums of stamp differences
             sort_cfg['dt_nominal'] = 1.0 / cc['rate_hz']
             validate(SORT_SCHEMA, sort_cfg, where='TargetTracker sort')
             self.cameras[name] = _Camera(name, cc, sort_cfg)
