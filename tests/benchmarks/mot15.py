@@ -92,12 +92,12 @@ class Sequence:
         self.gt = load_gt(os.path.join(folder, 'gt', 'gt.txt'))
         self.n_frames = max(max(self.frames), int(self.gt.index.get_level_values(0).max()))
 
-    def run(self, params=None, original=False, repeat=1):
-        """-> (counts dict, tracker frames/s)"""
+    def run(self, params=None, original=False, repeat=1, clock=time.perf_counter):
+        """-> (counts dict, tracker frames/s by `clock`)"""
         best = None
         for _ in range(repeat):
             results, elapsed = run_tracker(self.frames, make_tracker(self.fps, original, params), self.n_frames,
-                                           fps=self.fps)
+                                           fps=self.fps, clock=clock)
             best = elapsed if best is None else min(best, elapsed)
         ts = pd.DataFrame(results[:, 2:6], columns=['X', 'Y', 'Width', 'Height'],
                           index=pd.MultiIndex.from_arrays([results[:, 0].astype(int), results[:, 1].astype(int)],
@@ -135,6 +135,28 @@ def row(name, c, fps):
     return '%-15s %6.1f %6.1f %5d %8.0f' % (name, 100 * mota(c), 100 * idf1(c), c['num_switches'], fps)
 
 
+def speed_only(seqs, repeat):
+    head = '%-15s %6s %6s %5s %8s' % ('sequence', 'MOTA%', 'IDF1%', 'IDsw', 'frames/s')
+    print('speed: shipped defaults (in-sample scores) | original SORT; best of %d runs; frames/s of wall time, '
+          'then of process CPU time (less inflated by other jobs); load average %s'
+          % (repeat, ' '.join('%.2f' % v for v in os.getloadavg())))
+    print('%s %8s | %s %8s' % (head, 'CPU f/s', head[16:], 'CPU f/s'))
+    t = np.zeros(4)
+    a, b = [], []
+    for s in seqs:
+        c, f = s.run(repeat=repeat)
+        _, fc = s.run(repeat=repeat, clock=time.process_time)
+        cs, fs = s.run(original=True, repeat=repeat)
+        _, fsc = s.run(original=True, repeat=repeat, clock=time.process_time)
+        t += s.n_frames / np.array([f, fc, fs, fsc])
+        a.append(c)
+        b.append(cs)
+        print('%s %8.0f | %s %8.0f' % (row(s.name, c, f), fc, row('', cs, fs)[16:], fsc))
+    f = sum(s.n_frames for s in seqs) / t
+    print('%s %8.0f | %s %8.0f' % (row('OVERALL', pooled(a), f[0]), f[1], row('', pooled(b), f[2])[16:], f[3]))
+    return 0
+
+
 def main():
     root = os.environ.get('HF_ROOT', os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..'))
     shared = os.path.join(root, '..', 'shared', 'data')
@@ -142,6 +164,9 @@ def main():
     ap.add_argument('--data', action='append', default=None,
                     help='folder of sequences (repeatable; default ../shared/data/mot15 and mot15_extra)')
     ap.add_argument('--repeat', type=int, default=3, help='timing repetitions of the reported runs (best)')
+    ap.add_argument('--speed-only', action='store_true',
+                    help='no grid: the shipped defaults and the original SORT on every sequence, frames/s (the '
+                         'scores are then in-sample)')
     args = ap.parse_args()
     folders = args.data or [os.path.join(shared, 'mot15'), os.path.join(shared, 'mot15_extra')]
     seq_dirs = sorted((os.path.join(f, d) for f in folders if os.path.isdir(f) for d in os.listdir(f)
@@ -154,6 +179,8 @@ def main():
         return 0
     seqs = [Sequence(d) for d in seq_dirs]
     names = [s.name for s in seqs]
+    if args.speed_only:
+        return speed_only(seqs, args.repeat)
     points = grid_points()
     print('mot15: %d sequences (%s), grid of %d settings' % (
         len(seqs), ', '.join('%s %g fps' % (s.name, s.fps) for s in seqs), len(points)), flush=True)

@@ -13,7 +13,7 @@ perception_fisheye:
   threads: 2
   pose_input_size: 448            # letterbox long side (multiple of 32): speed vs small-person recall
   pose_border: 32                 # grey border around the letterboxed image (YOLO11n-pose misses people at the input edges)
-  person_score_threshold: 0.03    # PETS09: recall 0.82 at precision 0.92
+  person_score_threshold: 0.11    # chosen with input size and border on 3 sequences (docs/hf_perception.md)
   keypoint_threshold: 0.5
   face_detector: crop
   face_match_iou: 0.3             # paper: 0.75; RetinaFace boxes vs the ear-to-ear square overlap 0.4-0.8
@@ -37,7 +37,7 @@ perception_rgbd:
   threads: 2
   pose_input_size: 448
   pose_border: 32                 # grey border around the letterboxed image (YOLO11n-pose misses people at the input edges)
-  person_score_threshold: 0.03    # PETS09: recall 0.82 at precision 0.92
+  person_score_threshold: 0.11    # chosen with input size and border on 3 sequences (docs/hf_perception.md)
   keypoint_threshold: 0.5
   face_detector: crop
   face_match_iou: 0.3

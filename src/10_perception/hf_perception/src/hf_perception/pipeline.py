@@ -42,8 +42,9 @@ SCHEMA = {
     'pose_border': Param(32, int, 'minimum grey border (px at the network input) around the letterboxed image; '
                          'YOLO11n-pose misses people when the image touches the input edges (see docs)',
                          lambda x: 0 <= x <= 128, '0..128'),
-    'person_score_threshold': Param(0.03, float, 'minimum person detection score (YOLO11n-pose scores small '
-                                    'people low: PETS09 precision 0.92 at 0.03)', unit_interval),
+    'person_score_threshold': Param(0.11, float, 'minimum person detection score (with input size and border '
+                                    'chosen leave-one-sequence-out on PETS09-S2L1, PETS09-S3MF1, TUD-Campus; '
+                                    'see docs)', unit_interval),
     'confident_score': Param(0.25, float, 'detections scored below this need low_score_min_keypoints keypoints '
                              '(confidence >= 0.3)', unit_interval),
     'low_score_min_keypoints': Param(8, int, 'keypoint support needed below confident_score',

@@ -76,9 +76,10 @@ def read_frame_rate(path):
     return rate
 
 
-def run_tracker(frames, tracker=None, last_frame=None, fps=None):
+def run_tracker(frames, tracker=None, last_frame=None, fps=None, clock=time.perf_counter):
     """Run `tracker` over every frame 1..last_frame, one frame = 1/`fps` s (default: the tracker's
-    dt_nominal). Returns (results Nx6 [frame,id,x,y,w,h], seconds of tracker update)."""
+    dt_nominal). Returns (results Nx6 [frame,id,x,y,w,h], seconds of tracker update by `clock`: wall time,
+    or time.process_time for the CPU time, which a loaded machine inflates less)."""
     tracker = tracker or SortTracker()
     last_frame = last_frame or max(frames)
     dt = 1.0 / fps if fps else None
@@ -87,9 +88,9 @@ def run_tracker(frames, tracker=None, last_frame=None, fps=None):
     elapsed = 0.0
     for fr in range(1, last_frame + 1):
         boxes, scores = frames.get(fr, empty)
-        t0 = time.perf_counter()
+        t0 = clock()
         tracks = tracker.update(boxes, scores, dt)
-        elapsed += time.perf_counter() - t0
+        elapsed += clock() - t0
         for t in tracks:
             out.append([fr, t.track_id] + list(t.box))
     return np.array(out, float).reshape(-1, 6), elapsed

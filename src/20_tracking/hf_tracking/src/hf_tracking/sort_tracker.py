@@ -114,6 +114,15 @@ def x_to_box(x):
     return np.array([x[0] - w / 2.0, x[1] - h / 2.0, w, h])
 
 
+def _boxes_of(z):
+    """Nx4 (u, v, s, r) -> Nx4 (x, y, w, h), NaN rows where the area or aspect ratio is not positive."""
+    with np.errstate(invalid='ignore'):
+        good = (z[:, 2] > 0) & (z[:, 3] > 0)
+        w = np.sqrt(np.where(good, z[:, 2] * z[:, 3], np.nan))
+        h = z[:, 2] / w
+    return np.stack([z[:, 0] - w / 2.0, z[:, 1] - h / 2.0, w, h], axis=1)
+
+
 def iou_matrix(a, b):
     """IoU of every box in a (Nx4 xywh) against every box in b (Mx4 xywh)."""
     a = np.asarray(a, float).reshape(-1, 4)
@@ -325,7 +334,7 @@ class SortTracker:
         decay = c['lost_velocity_decay'] ** dt if c['lost_velocity_decay'] < 1.0 else 1.0
         for t in self.tracks:
             t.predict(step, decay)
-        preds = np.array([t.box() for t in self.tracks]).reshape(-1, 4)
+        preds = _boxes_of(np.array([t.kf.x[:4] for t in self.tracks]).reshape(-1, 4))
         ok = np.all(np.isfinite(preds), axis=1)
         if not ok.all():
             self.tracks = [t for t, k in zip(self.tracks, ok) if k]
