@@ -138,7 +138,7 @@ def test_cli_writes_results(tmp_path, capsys):
     det.write_text(''.join('%d,-1,%d,10,20,40,0.9\n' % (f, 10 + 3 * f) for f in range(1, 11)))
     out = tmp_path / 'out.txt'
     assert main([str(det), str(out)]) == 2                       # no seqinfo.ini and no --fps
-    assert 'seqinfo.ini' in capsys.readouterr().err
+    assert 'seqinfo.ini: not found' in capsys.readouterr().err
     (seq / 'seqinfo.ini').write_text('[Sequence]\nname=SEQ\nframeRate=25\nseqLength=10\n')
     assert main([str(det), str(out)]) == 0
     assert 'at 25 frames/s' in capsys.readouterr().out

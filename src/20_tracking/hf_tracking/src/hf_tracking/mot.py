@@ -66,10 +66,14 @@ def read_frame_rate(path):
     """frameRate of a MOTChallenge seqinfo.ini. Raises MotFormatError (naming the file) when absent or bad."""
     cp = configparser.ConfigParser()
     try:
-        if not cp.read(path):
-            raise MotFormatError('%s: not found (give the frame rate with --fps)' % path)
+        found = cp.read(path)
+    except configparser.Error as err:
+        raise MotFormatError('%s: not an ini file (%s)' % (path, err))
+    if not found:
+        raise MotFormatError('%s: not found (give the frame rate with --fps)' % path)
+    try:
         rate = float(cp['Sequence']['frameRate'])
-    except (configparser.Error, KeyError, ValueError) as err:
+    except (KeyError, ValueError) as err:
         raise MotFormatError('%s: no valid [Sequence] frameRate (%s)' % (path, err))
     if not rate > 0 or not np.isfinite(rate):
         raise MotFormatError('%s: frameRate must be positive, got %r' % (path, rate))
