@@ -149,8 +149,8 @@ def main(argv=None):
     try:
         if args.fps is not None and not (args.fps > 0 and np.isfinite(args.fps)):
             raise MotFormatError('--fps must be positive, got %r' % args.fps)
-        fps = args.fps or read_frame_rate(seqinfo_path(args.det_txt))
         frames, n_bad = read_detections(args.det_txt)
+        fps = args.fps or read_frame_rate(seqinfo_path(args.det_txt))
         tracker = make_tracker(fps, args.original_sort, parse_params(args.param))
     except (OSError, MotFormatError, ParamError) as err:
         print('track_mot: error: %s' % err, file=sys.stderr)
