@@ -12,7 +12,8 @@ Parameters are chosen by leave-one-sequence-out cross-validation over a small gr
 sequence, the grid point with the best mean over the *other* sequences of (MOTA + IDF1) / 2 is run on it, so
 every figure of the main table is held-out. The original SORT settings run beside it (nothing to tune). The
 shipped defaults are the same selection made on all sequences (the best mean over the folds' training sets);
-the benchmark also lists the fold winners and says whether SORT_SCHEMA's defaults are the shipped choice. frames/s = tracker update time only (best of --repeat runs).
+the benchmark also lists the fold winners and says whether SORT_SCHEMA's defaults are the shipped choice.
+frames/s = tracker update time only (best of --repeat runs).
 
     python tests/benchmarks/mot15.py [--data DIR] [--repeat N]
 """
@@ -34,9 +35,10 @@ from hf_tracking.mot import make_tracker, read_detections, read_frame_rate, run_
 from hf_tracking.sort_tracker import SORT_SCHEMA  # noqa: E402
 
 # The search space: a few parameters with values from the SORT / OC-SORT / ByteTrack papers and round times,
-# 2 x 2 x 2 x 3 x 4 = 96 settings (min_hits stays SORT's 3). Association variants: hf's cascade (re-attach lost tracks by a centre
-# gate) or OC-SORT's (one IoU pass over all tracks + recovery by the last observation); OC-SORT's re-update
-# and direction term on or off; ByteTrack's low-score pass on or off (SORT's detections start at 0.5).
+# 2 x 2 x 2 x 3 x 4 = 96 settings (min_hits 3 and iou_threshold 0.3 stay SORT's). Association variants: hf's
+# cascade (re-attach lost tracks by a centre gate) or OC-SORT's (one IoU pass over all tracks + recovery by the
+# last observation); OC-SORT's re-update and direction term on or off; ByteTrack's low-score pass off or at
+# three thresholds (SORT's detections start at 0.5).
 GRID = {
     'association': ['cascade', 'ocsort'],
     'oru': [False, True],

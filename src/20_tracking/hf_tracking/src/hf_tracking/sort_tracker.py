@@ -349,11 +349,11 @@ class SortTracker:
             first = list(range(len(self.tracks)))
         # pass 1: IoU of the prediction (+ OC-SORT's direction term) with the high-score detections
         free_high = self._match_iou(first, free_high, preds, dets, det_scores, c['iou_threshold'], matched,
-                                    c['direction_weight'], now)
+                                    c['direction_weight'])
         # pass 2 (ByteTrack): tracks seen last frame and still unmatched, with the low-score detections
         if free_low:
             recent = [i for i, t in enumerate(self.tracks) if t.time_since_update == 1 and i not in matched]
-            self._match_iou(recent, free_low, preds, dets, det_scores, c['low_iou_threshold'], matched, 0.0, now)
+            self._match_iou(recent, free_low, preds, dets, det_scores, c['low_iou_threshold'], matched, 0.0)
         # pass 3 (cascade): lost tracks and leftovers with the looser IoU + centre-distance gate
         if c['cascade'] and free_high:
             lost = [i for i in range(len(self.tracks)) if i not in matched]
@@ -372,7 +372,7 @@ class SortTracker:
             if left:
                 last = np.array([self.tracks[i].last_box for i in left]).reshape(-1, 4)
                 free_high = self._match_iou(list(range(len(left))), free_high, last, dets, det_scores,
-                                            c['iou_threshold'], matched, 0.0, now, rows_to_tracks=left)
+                                            c['iou_threshold'], matched, 0.0, rows_to_tracks=left)
 
         for ti, di in matched.items():
             self.tracks[ti].update(dets[di], now, reupdate=c['oru'])
@@ -399,7 +399,7 @@ class SortTracker:
         self.tracks = survivors
         return out
 
-    def _match_iou(self, rows_idx, free, boxes, dets, det_scores, gate, matched, direction_weight, now,
+    def _match_iou(self, rows_idx, free, boxes, dets, det_scores, gate, matched, direction_weight,
                    rows_to_tracks=None):
         """Hungarian on IoU between boxes[rows_idx] and dets[free] (plus the direction term); gated matches go
         into `matched` (track index -> det index). Returns the detections left free."""
