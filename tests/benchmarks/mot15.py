@@ -15,7 +15,7 @@ shipped defaults are the same selection made on all sequences (the best mean ove
 the benchmark also lists the fold winners and says whether SORT_SCHEMA's defaults are the shipped choice.
 frames/s = tracker update time only (best of --repeat runs).
 
-    python tests/benchmarks/mot15.py [--data DIR] [--repeat N]
+    python tests/benchmarks/mot15.py [--data DIR]... [--repeat N] [--speed-only] [--fps HZ]
 """
 import argparse
 import itertools
@@ -166,6 +166,8 @@ def main():
     ap.add_argument('--data', action='append', default=None,
                     help='folder of sequences (repeatable; default ../shared/data/mot15 and mot15_extra)')
     ap.add_argument('--repeat', type=int, default=3, help='timing repetitions of the reported runs (best)')
+    ap.add_argument('--fps', type=float, default=None,
+                    help="frame rate for every sequence instead of its seqinfo.ini's (an experiment, not the table)")
     ap.add_argument('--speed-only', action='store_true',
                     help='no grid: the shipped defaults and the original SORT on every sequence, frames/s (the '
                          'scores are then in-sample)')
@@ -180,6 +182,12 @@ def main():
               'absent): skipped' % ', '.join(folders))
         return 0
     seqs = [Sequence(d) for d in seq_dirs]
+    if args.fps is not None:
+        if not args.fps > 0:
+            print('mot15 benchmark: --fps must be positive, got %r' % args.fps, file=sys.stderr)
+            return 2
+        for s in seqs:
+            s.fps = args.fps
     names = [s.name for s in seqs]
     if args.speed_only:
         return speed_only(seqs, args.repeat)
