@@ -1,4 +1,5 @@
 """Model preparation and loading: idempotence, missing and corrupt files give errors naming the package."""
+import importlib.util
 import os
 import shutil
 import time
@@ -10,6 +11,11 @@ from hf_perception import prepare_models as PM
 from hf_perception.models import ModelError, model_path
 
 
+# The Python 3.8 test venv (.venv38) has the runtime packages only and uses the models set-up prepared.
+SOURCES_INSTALLED = all(importlib.util.find_spec(pkg) is not None for _, pkg, _ in PM.SOURCES.values())
+
+
+@pytest.mark.skipif(not SOURCES_INSTALLED, reason='the pip packages that ship the model sources are not installed')
 def test_prepare_is_idempotent_and_fast(model_dir):
     before = {n: os.path.getmtime(os.path.join(model_dir, n)) for n in PM.SOURCES}
     t = time.time()
@@ -43,7 +49,7 @@ def test_corrupt_model_is_a_clear_error(tmp_path, model_dir):
 
 
 def test_prepare_reports_missing_package(monkeypatch, tmp_path):
-    monkeypatch.setitem(PM.SOURCES, 'x.onnx', ('no-such-pip-package', 'no_such_pkg_hf', 'x.pt'))
+    monkeypatch.setattr(PM, 'SOURCES', {'x.onnx': ('no-such-pip-package', 'no_such_pkg_hf', 'x.pt')})
     with pytest.raises(PM.ModelPrepError, match='no-such-pip-package'):
         PM.prepare(str(tmp_path), log=lambda *a: None)
 

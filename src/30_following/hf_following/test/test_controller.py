@@ -292,6 +292,7 @@ def test_a_provisional_association_is_followed_but_not_remembered_for_the_search
 
 def test_rviz_text_says_when_the_target_is_provisional():
     from types import SimpleNamespace
+    pytest.importorskip('rospy', reason='hf_following.viz is a node module: it needs rospy (ROS Python)')
     from hf_following.viz import describe
     info = tgt(0.0)
     assert 'provisional' not in describe(info, None)
