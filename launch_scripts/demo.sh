@@ -60,7 +60,7 @@ echo "[demo] 2/3 running: world $WORLD, seed $SEED, $MODE mode, condition $CONDI
 START=$(date +%s)
 set +e
 timeout --signal=INT --kill-after=30 "$TIMEOUT" \
-  roslaunch -p "$PORT" --no-summary hf_following demo.launch out:="$OUT" world:="$WORLD" seed:="$SEED" \
+  roslaunch -p "$PORT" --no-summary hf_bringup demo.launch out:="$OUT" world:="$WORLD" seed:="$SEED" \
   mode:="$MODE" condition:="$CONDITION" timeout:="$TIMEOUT" record_images:="$RECORD_IMAGES" \
   registration_time:="$REG" > "$OUT/launch.log" 2>&1 &
 LPID=$!

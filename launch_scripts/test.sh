@@ -2,9 +2,13 @@
 # Runs every test of the workspace and ends with one line "N passed, N failed" summed over all runners:
 #   pytest  - the ROS-free Python cores (src/*/*/test/test_*.py, tests/unit)      no ROS master
 #   ctest   - the C++ cores' gtests (catkin_add_gtest registers them with CTest)  no ROS master
+#   lint    - catkin_lint over src/ (one check per package: no error, no warning)
+#   py38    - the robot-side Python on Python 3.8 (ROS Noetic): vermin --target=3.8, then their unit tests under a
+#             3.8 interpreter in the venv .venv38 (catkin_ws_config/requirements-py38*.txt); skipped, not failed,
+#             where no 3.8 interpreter exists (HF_PY38, python3.8 on PATH, or pyenv's versions/3.8.*)
 #   rostest - node-level integration tests (src/*/*/test/*.test, tests/integration/*.test), each with its own master
 # Runs launch_scripts/setup.sh first (idempotent, seconds when nothing changed).
-# Usage: launch_scripts/test.sh [--only pytest|ctest|rostest] [--skip-setup] [-k PYTEST_EXPR]
+# Usage: launch_scripts/test.sh [--only pytest|lint|py38|ctest|rostest] [--skip-setup] [-k PYTEST_EXPR]
 set -uo pipefail
 HF_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 ONLY=""; SKIP_SETUP=0; PYTEST_K=()
@@ -13,7 +17,7 @@ while [ $# -gt 0 ]; do
     --only) ONLY="$2"; shift 2 ;;
     --skip-setup) SKIP_SETUP=1; shift ;;
     -k) PYTEST_K=(-k "$2"); shift 2 ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
     *) echo "test.sh: unknown option '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -23,7 +27,7 @@ fi
 source "$HF_ROOT/launch_scripts/env.bash"
 cd "$HF_ROOT"
 RESULTS="$HF_ROOT/test_results"
-rm -rf "$RESULTS"; mkdir -p "$RESULTS"/{pytest,ctest,rostest}
+rm -rf "$RESULTS"; mkdir -p "$RESULTS"/{pytest,lint,py38,ctest,rostest}
 export ROS_TEST_RESULTS_DIR="$RESULTS/rostest"
 export HF_TEST_OUTPUT="$RESULTS"
 PASSED=0; FAILED=0; SUMMARY=()
@@ -75,6 +79,100 @@ if want pytest; then
     pp=$((pp + p)); pf=$((pf + f))
   done
   add pytest "$pp" "$pf"
+fi
+
+# --- lint (catkin_lint) -----------------------------------------------------------------------------
+if want lint; then
+  echo "===== lint (catkin_lint) ====="
+  if ! command -v catkin_lint >/dev/null; then
+    add lint 0 1 " (catkin_lint not installed: catkin_ws_config/requirements-full.txt, run setup.sh)"
+  else
+    log="$RESULTS/lint/catkin_lint.log"
+    # -W1: errors and warnings (notices, e.g. unsorted lists, are not counted); without rosdep's database the
+    # system keys are not resolved (tests/unit/test_package_manifests.py checks imports against the manifests).
+    catkin_lint -W1 --offline --color never src > "$log" 2>&1
+    rc=$?
+    npkg=$(sed -n 's/^catkin_lint: checked \([0-9]*\) packages.*/\1/p' "$log")
+    nbad=$(grep -E '^[a-z0-9_]+: .*(error|warning): ' "$log" | cut -d: -f1 | sort -u | wc -l)
+    [ -z "$npkg" ] && { npkg=0; nbad=1; }
+    [ $rc -ne 0 ] && [ "$nbad" -eq 0 ] && nbad=1
+    grep -E '(error|warning): |checked' "$log" | sed 's/^/  /'
+    add lint $((npkg - nbad > 0 ? npkg - nbad : 0)) "$nbad"
+  fi
+fi
+
+# --- py38 (vermin + unit tests under Python 3.8) -----------------------------------------------------
+if want py38; then
+  echo "===== py38 (robot-side Python on Python 3.8) ====="
+  mapfile -t PY38_PKGS < <(ls -d src/*/hf_common src/*/hf_perception src/*/hf_tracking src/*/hf_following)
+  p8=0; f8=0; note=""
+  # 1. no 3.9+ syntax or library call (static; the evaluation harness runs on Debian 12 only)
+  if command -v vermin >/dev/null; then
+    vermin --no-tips --violations -t=3.8- --eval-annotations --feature union-types --no-make-paths-absolute \
+      --exclude-regex '/evaluation(/|$)' "${PY38_PKGS[@]}" > "$RESULTS/py38/vermin.log" 2>&1
+    rc=$?
+    if [ $rc -eq 0 ]; then
+      p8=$((p8 + 1)); echo "  vermin --target=3.8: $(sed -n 's/^Analyzing \([0-9]*\) files.*/\1 files/p' "$RESULTS/py38/vermin.log"), no 3.9+ feature"
+    else
+      f8=$((f8 + 1)); echo "  vermin --target=3.8 FAILED:"; sed 's/^/    | /' "$RESULTS/py38/vermin.log" | head -n 40
+    fi
+  else
+    f8=$((f8 + 1)); echo "  vermin not installed (catkin_ws_config/requirements-full.txt, run setup.sh)"
+  fi
+  # 2. the unit tests under a 3.8 interpreter
+  PY38="${HF_PY38:-}"
+  if [ -z "$PY38" ]; then   # pyenv's own 3.8 first (its shims on PATH only work for its selected versions)
+    proot=$( (pyenv root 2>/dev/null) || echo "$HOME/.pyenv")
+    PY38=$(ls -d "$proot"/versions/3.8.*/bin/python3.8 2>/dev/null | sort -V | tail -n1)
+  fi
+  [ -n "$PY38" ] || PY38=$(type -ap python3.8 | grep -v /shims/ | head -n1)
+  if [ -z "$PY38" ] || ! "$PY38" -c 'import sys; assert sys.version_info[:2] == (3, 8)' 2>/dev/null; then
+    echo "  no Python 3.8 interpreter found (HF_PY38, python3.8 on PATH, pyenv's versions/3.8.*): the 3.8 unit tests are SKIPPED"
+    note=" (3.8 unit tests skipped: no interpreter)"
+  else
+    V38="$HF_ROOT/.venv38"
+    CFG="$HF_ROOT/catkin_ws_config"
+    h=$( ("$PY38" -V; cat "$CFG/constraints.txt" "$CFG"/requirements-py38*.txt) 2>&1 | sha256sum | cut -d' ' -f1)
+    ok=1
+    if [ "$(cat "$V38/.hf_requirements.sha256" 2>/dev/null)" != "$h" ]; then
+      echo "  creating $V38 ($("$PY38" -V 2>&1), catkin_ws_config/requirements-py38*.txt)"
+      rm -rf "$V38"
+      # env -u PYTHONPATH: env.bash puts the 3.11 venv on it, and pip would take its packages as installed
+      if env -u PYTHONPATH "$PY38" -m venv "$V38" > "$RESULTS/py38/venv.log" 2>&1 && \
+         env -u PYTHONPATH PYTHONNOUSERSITE=1 "$V38/bin/pip" install -q --disable-pip-version-check -c "$CFG/constraints.txt" \
+           -r "$CFG/requirements-py38.txt" -r "$CFG/requirements-py38-test.txt" >> "$RESULTS/py38/venv.log" 2>&1; then
+        echo "$h" > "$V38/.hf_requirements.sha256"
+      else
+        ok=0; f8=$((f8 + 1)); echo "  creating the 3.8 venv FAILED:"; tail -n 15 "$RESULTS/py38/venv.log" | sed 's/^/    | /'
+      fi
+    fi
+    if [ "$ok" = 1 ]; then
+      # Only the packages' own sources: ROS's Python (rospy, messages) lives with compiled 3.11 modules in
+      # /usr/lib/python3/dist-packages, so tests that need it skip under 3.8 and say so.
+      srcpath=$(for d in "${PY38_PKGS[@]}"; do printf '%s:' "$HF_ROOT/$d/src"; done)
+      for pkg in "${PY38_PKGS[@]}"; do
+        d="$pkg/test"
+        ls "$d"/test_*.py > /dev/null 2>&1 || continue
+        name=$(echo "$d" | tr '/' '_')
+        xml="$RESULTS/py38/$name.xml"
+        env -u PYTHONPATH PYTHONPATH="${srcpath%:}" PYTHONNOUSERSITE=1 "$V38/bin/python" -m pytest -q -rs \
+          -p no:cacheprovider -o python_files="test_*.py" --rootdir="$d" --junitxml="$xml" \
+          --ignore="$d/test_evaluation.py" "${PYTEST_K[@]}" "$d" > "$RESULTS/py38/$name.log" 2>&1
+        rc=$?
+        if [ $rc -eq 5 ]; then p=0; f=0
+        else
+          read -r p f < <(junit_counts "$xml")
+          [ $rc -ne 0 ] && [ "$f" -eq 0 ] && f=1
+        fi
+        printf '  %-45s %4d passed, %d failed under %s (%s skipped)\n' "$d" "$p" "$f" "$("$V38/bin/python" -V 2>&1)" \
+          "$(sed -n 's/.* \([0-9]*\) skipped.*/\1/p' "$RESULTS/py38/$name.log" | tail -n1 | grep . || echo 0)"
+        grep '^SKIPPED' "$RESULTS/py38/$name.log" | sed 's/^/    /'
+        [ $rc -ne 0 ] && [ $rc -ne 5 ] && grep -E "^(FAILED|ERROR)|Error" "$RESULTS/py38/$name.log" | head -n 20 | sed 's/^/    | /'
+        p8=$((p8 + p)); f8=$((f8 + f))
+      done
+    fi
+  fi
+  add py38 "$p8" "$f8" "$note"
 fi
 
 # --- ctest (gtest) -----------------------------------------------------------------------------------

@@ -9,4 +9,5 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>hf_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
 </package>

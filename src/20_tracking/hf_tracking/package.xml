@@ -15,5 +15,8 @@
   <depend>std_msgs</depend>
   <depend>diagnostic_msgs</depend>
   <depend>hf_common</depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <!-- pip-only (no rosdep key installs them into the venv): filterpy (and motmetrics for the tests), pinned in catkin_ws_config/requirements*.txt -->
   <test_depend>rostest</test_depend>
 </package>

@@ -3,5 +3,6 @@ project(hf_following)
 find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
-file(GLOB NODE_SCRIPTS nodes/*)
-catkin_install_python(PROGRAMS ${NODE_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# Listed, not globbed: catkin_lint checks that every executable in nodes/ is installed.
+catkin_install_python(PROGRAMS nodes/check_bag nodes/demo_run nodes/following_node nodes/following_viz nodes/sensor_static_tfs
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -22,7 +22,7 @@ include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 
 # ROS-free core library (ViSP + Eigen)
 add_library(${PROJECT_NAME}_core src/camera_model.cpp src/visual_servo.cpp)
-target_include_directories(${PROJECT_NAME}_core SYSTEM PUBLIC ${VISP_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})   # the headers forward-declare ViSP
 target_link_libraries(${PROJECT_NAME}_core ${VISP_LIBRARIES})
 
 # Thin ROS node
@@ -40,6 +40,8 @@ install(TARGETS ${PROJECT_NAME}_core servo_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# catkin_lint does not know pybind11_add_module() targets when checking install().
+#catkin_lint: ignore_once undefined_target
 install(TARGETS servo_core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -21,4 +21,5 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rospy</test_depend>
+  <test_depend>python3-numpy</test_depend>
 </package>

@@ -16,7 +16,9 @@ catkin_package(INCLUDE_DIRS include LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS hf_param_check roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs diagnostic_msgs tf2 tf2_ros
   tf2_geometry_msgs hf_msgs)
 
-# ROS-free core library (no catkin include dirs on purpose)
+# ROS-free core library (no catkin include dirs on purpose; only the header-only hf_param_check, which
+# catkin_INCLUDE_DIRS of the node also holds)
+#catkin_lint: ignore duplicate_include_path
 add_library(${PROJECT_NAME}_core src/params.cpp src/distance_grid.cpp src/planner.cpp src/safety_sim.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
 target_include_directories(${PROJECT_NAME}_core PRIVATE ${hf_param_check_INCLUDE_DIRS})
@@ -42,6 +44,8 @@ install(TARGETS ${PROJECT_NAME}_core local_planner_node navigation_benchmark
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# catkin_lint does not know pybind11_add_module() targets when checking install().
+#catkin_lint: ignore_once undefined_target
 install(TARGETS planner_core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

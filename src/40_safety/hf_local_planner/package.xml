@@ -20,6 +20,8 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>hf_msgs</depend>
   <exec_depend>rospy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>python3-numpy</test_depend>

@@ -23,5 +23,5 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rospy</test_depend>
-  <test_depend>tf2_ros</test_depend>
+  <test_depend>std_msgs</test_depend>
 </package>

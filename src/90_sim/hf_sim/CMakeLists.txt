@@ -3,8 +3,9 @@ project(hf_sim)
 find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
-file(GLOB NODE_SCRIPTS nodes/*)
-catkin_install_python(PROGRAMS ${NODE_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# Listed, not globbed: catkin_lint checks that every executable in nodes/ is installed.
+catkin_install_python(PROGRAMS nodes/sim_node
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY src/hf_sim/worlds src/hf_sim/textures DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION}
         OPTIONAL)
 install(DIRECTORY config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -13,5 +13,15 @@
   <depend>geometry_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>rosgraph_msgs</depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>hf_common</exec_depend>
+  <exec_depend>hf_perception</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-skimage</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
+  <!-- pip-only (no rosdep key installs them into the venv): mujoco, mujoco-lidar, pinned in catkin_ws_config/requirements*-full.txt -->
   <test_depend>rostest</test_depend>
 </package>

@@ -13,6 +13,11 @@
   <exec_depend>hf_visual_servo</exec_depend>
   <exec_depend>hf_obstacle_map</exec_depend>
   <exec_depend>hf_local_planner</exec_depend>
+  <!-- sim.launch only; the robot set-up (setup.sh, robot mode) skiplists hf_sim (follow.launch and replay.launch do not use it) -->
   <exec_depend>hf_sim</exec_depend>
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>python3-rospkg</test_depend>
   <test_depend>rostest</test_depend>
 </package>
