@@ -128,13 +128,16 @@ if [ "$BUILD" = 1 ]; then
   cd "$HF_ROOT"
   if [ ! -f .catkin_tools/profiles/default/config.yaml ]; then
     extend=(--no-extend); [ "$PLATFORM" = noetic ] && extend=(--extend /opt/ros/noetic)
-    # shellcheck disable=SC2046
-    catkin config --init "${extend[@]}" $(sed 's/#.*//' "$CFG/catkin_args.txt") > /dev/null
+    catkin config --init "${extend[@]}" > /dev/null
   fi
   # The robot skips the simulator package (hf_bringup's sim.launch and hf_following's harness need it, nothing
-  # the robot starts does); the full set-up builds everything. The profile keeps the choice for plain `catkin build`.
+  # the robot starts does) and the pybind11 modules and benchmark executables of the C++ packages (only the
+  # harness, the benchmarks and the Python tests load them: HF_WITH_HARNESS). The full set-up builds everything.
+  # The profile keeps the choice for a plain `catkin build`; the same arguments again change nothing.
+  # shellcheck disable=SC2046
+  catkin config $(sed 's/#.*//' "$CFG/catkin_args.txt") -DHF_WITH_HARNESS=$([ "$ROBOT" = 1 ] && echo OFF || echo ON) > /dev/null
   if [ "$ROBOT" = 1 ]; then catkin config --skiplist hf_sim > /dev/null; else catkin config --no-skiplist > /dev/null; fi
-  say "building the workspace (catkin build, Release$([ "$ROBOT" = 1 ] && echo ', without hf_sim'))"
+  say "building the workspace (catkin build, Release$([ "$ROBOT" = 1 ] && echo ', without hf_sim and the harness modules'))"
   mkdir -p "$HF_ROOT/logs"
   if ! catkin build --no-status --no-notify --summarize -j2 -p2 > "$HF_ROOT/logs/setup_build.log" 2>&1; then
     grep -E "^(Errors|CMake Error|.*error:)" -A3 "$HF_ROOT/logs/setup_build.log" | head -n 40 >&2 || true

@@ -9,7 +9,12 @@ endif()
 find_package(catkin REQUIRED COMPONENTS hf_param_check roscpp geometry_msgs sensor_msgs diagnostic_msgs hf_msgs tf2 tf2_ros tf2_eigen)
 find_package(VISP REQUIRED COMPONENTS visp_core visp_vs visp_visual_features)
 find_package(Eigen3 REQUIRED)
-find_package(pybind11 REQUIRED)
+# Nothing the robot starts uses the pybind11 module servo_core (the nodes are C++): the evaluation harness and the
+# Python tests do. launch_scripts/setup.sh --robot builds without them (-DHF_WITH_HARNESS=OFF).
+option(HF_WITH_HARNESS "build the pybind11 module servo_core (evaluation harness, Python tests)" ON)
+if(HF_WITH_HARNESS)
+  find_package(pybind11 REQUIRED)
+endif()
 
 catkin_python_setup()
 
@@ -31,18 +36,22 @@ target_link_libraries(servo_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(servo_node ${catkin_EXPORTED_TARGETS})
 
 # pybind11 module: from hf_visual_servo import servo_core (devel and install python paths)
-pybind11_add_module(servo_core MODULE src/python_module.cpp)
-target_link_libraries(servo_core PRIVATE ${PROJECT_NAME}_core)
-set_target_properties(servo_core PROPERTIES
-  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+if(HF_WITH_HARNESS)
+  pybind11_add_module(servo_core MODULE src/python_module.cpp)
+  target_link_libraries(servo_core PRIVATE ${PROJECT_NAME}_core)
+  set_target_properties(servo_core PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+endif()
 
 install(TARGETS ${PROJECT_NAME}_core servo_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-# catkin_lint does not know pybind11_add_module() targets when checking install().
-#catkin_lint: ignore_once undefined_target
-install(TARGETS servo_core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+if(HF_WITH_HARNESS)
+  # catkin_lint does not know pybind11_add_module() targets when checking install().
+  #catkin_lint: ignore_once undefined_target
+  install(TARGETS servo_core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+endif()
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 

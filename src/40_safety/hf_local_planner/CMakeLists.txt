@@ -9,7 +9,12 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(catkin REQUIRED COMPONENTS hf_param_check roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs
   diagnostic_msgs tf2 tf2_ros tf2_geometry_msgs hf_msgs)
-find_package(pybind11 CONFIG REQUIRED)
+# Nothing the robot starts uses the pybind11 module planner_core or the benchmark (the nodes are C++): the
+# evaluation harness, the benchmarks and the Python tests do. launch_scripts/setup.sh --robot builds without them (-DHF_WITH_HARNESS=OFF).
+option(HF_WITH_HARNESS "build the pybind11 module planner_core and navigation_benchmark (evaluation harness, Python tests)" ON)
+if(HF_WITH_HARNESS)
+  find_package(pybind11 CONFIG REQUIRED)
+endif()
 
 catkin_python_setup()
 catkin_package(INCLUDE_DIRS include LIBRARIES ${PROJECT_NAME}_core
@@ -30,23 +35,28 @@ target_include_directories(local_planner_node PRIVATE include ${catkin_INCLUDE_D
 target_link_libraries(local_planner_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(local_planner_node ${catkin_EXPORTED_TARGETS})
 
-# Benchmark / closed-loop safety simulation (ROS-free), used by tests/benchmarks/navigation.sh
-add_executable(navigation_benchmark src/navigation_benchmark.cpp)
-target_link_libraries(navigation_benchmark ${PROJECT_NAME}_core)
+if(HF_WITH_HARNESS)
+  # Benchmark / closed-loop safety simulation (ROS-free), used by tests/benchmarks/navigation.sh
+  add_executable(navigation_benchmark src/navigation_benchmark.cpp)
+  target_link_libraries(navigation_benchmark ${PROJECT_NAME}_core)
 
-# Python module hf_local_planner.planner_core, placed in the devel python package
-pybind11_add_module(planner_core MODULE src/python_module.cpp)
-target_link_libraries(planner_core PRIVATE ${PROJECT_NAME}_core)
-set_target_properties(planner_core PROPERTIES
-  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+  # Python module hf_local_planner.planner_core, placed in the devel python package
+  pybind11_add_module(planner_core MODULE src/python_module.cpp)
+  target_link_libraries(planner_core PRIVATE ${PROJECT_NAME}_core)
+  set_target_properties(planner_core PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+endif()
 
-install(TARGETS ${PROJECT_NAME}_core local_planner_node navigation_benchmark
+install(TARGETS ${PROJECT_NAME}_core local_planner_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-# catkin_lint does not know pybind11_add_module() targets when checking install().
-#catkin_lint: ignore_once undefined_target
-install(TARGETS planner_core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+if(HF_WITH_HARNESS)
+  install(TARGETS navigation_benchmark RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  # catkin_lint does not know pybind11_add_module() targets when checking install().
+  #catkin_lint: ignore_once undefined_target
+  install(TARGETS planner_core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+endif()
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS test/rostest_planner_loop.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -28,11 +28,16 @@ add_executable(obstacle_map_node src/obstacle_map_node.cpp)
 target_link_libraries(obstacle_map_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(obstacle_map_node ${catkin_EXPORTED_TARGETS})
 
-# Benchmark: rosrun hf_obstacle_map octomap_benchmark
-add_executable(octomap_benchmark src/octomap_benchmark.cpp)
-target_link_libraries(octomap_benchmark ${PROJECT_NAME}_core)
+# Benchmark: rosrun hf_obstacle_map octomap_benchmark (tests/benchmarks/navigation.sh); not on a robot install
+# (launch_scripts/setup.sh --robot: -DHF_WITH_HARNESS=OFF).
+option(HF_WITH_HARNESS "build the benchmark octomap_benchmark" ON)
+if(HF_WITH_HARNESS)
+  add_executable(octomap_benchmark src/octomap_benchmark.cpp)
+  target_link_libraries(octomap_benchmark ${PROJECT_NAME}_core)
+  install(TARGETS octomap_benchmark RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
 
-install(TARGETS ${PROJECT_NAME}_core obstacle_map_node octomap_benchmark
+install(TARGETS ${PROJECT_NAME}_core obstacle_map_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
