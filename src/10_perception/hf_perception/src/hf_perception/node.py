@@ -87,6 +87,8 @@ class PerceptionNode:
             self.tf_buffer = tf2_ros.Buffer()
             self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         rospy.Subscriber(t['image'], Image, self._on_image, queue_size=1, buff_size=1 << 25)
+        self.image_topic = rospy.resolve_name(t['image'])
+        self.t_image = time.time()      # the last image (or the start): a silent driver is reported, not fatal
         rospy.Timer(rospy.Duration(1.0), self._diagnostics)
         rospy.loginfo('hf_perception (%s) ready%s', cam, '' if self.pipe else ' WITHOUT MODELS')
 
@@ -147,6 +149,7 @@ class PerceptionNode:
     # ------------------------------------------------------------------ main callback
     def _on_image(self, msg):
         self.stats['frames'] += 1
+        self.t_image = time.time()
         if self.pipe is None:
             rospy.logerr_throttle(10.0, self.error)
             return
@@ -228,6 +231,10 @@ class PerceptionNode:
         dt = max(1e-3, now - self.t_stats)
         s = self.stats
         st = DiagnosticStatus(name='hf_perception/%s' % self.camera, hardware_id=self.camera)
+        if now - self.t_image > 3.0:
+            self._warn('image', 'no image on %s for %.0f s' % (self.image_topic, now - self.t_image))
+        else:
+            self.warnings.pop('image', None)
         if self.pipe is None:
             st.level, st.message = DiagnosticStatus.ERROR, self.error
         elif self.warnings:
