@@ -232,9 +232,9 @@ class PerceptionNode:
         s = self.stats
         st = DiagnosticStatus(name='hf_perception/%s' % self.camera, hardware_id=self.camera)
         if now - self.t_image > 3.0:
-            self._warn('image', 'no image on %s for %.0f s' % (self.image_topic, now - self.t_image))
+            self._warn('no_image', 'no image on %s for %.0f s' % (self.image_topic, now - self.t_image))
         else:
-            self.warnings.pop('image', None)
+            self.warnings.pop('no_image', None)
         if self.pipe is None:
             st.level, st.message = DiagnosticStatus.ERROR, self.error
         elif self.warnings:
