@@ -2,7 +2,6 @@
 import importlib.util
 import os
 import shutil
-import time
 
 import numpy as np
 import pytest
@@ -16,11 +15,10 @@ SOURCES_INSTALLED = all(importlib.util.find_spec(pkg) is not None for _, pkg, _ 
 
 
 @pytest.mark.skipif(not SOURCES_INSTALLED, reason='the pip packages that ship the model sources are not installed')
-def test_prepare_is_idempotent_and_fast(model_dir):
+def test_prepare_is_idempotent(model_dir):
+    # a second run must not re-export anything (its speed is the benchmark's business, not a unit test's)
     before = {n: os.path.getmtime(os.path.join(model_dir, n)) for n in PM.SOURCES}
-    t = time.time()
     PM.prepare(model_dir, log=lambda *a: None)
-    assert time.time() - t < 5.0
     assert before == {n: os.path.getmtime(os.path.join(model_dir, n)) for n in PM.SOURCES}
 
 
