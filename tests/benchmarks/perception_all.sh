@@ -7,7 +7,7 @@ export PATH=/usr/bin:$PATH
 # shellcheck disable=SC1091
 source "$HERE/../../launch_scripts/env.bash" >/dev/null
 rc=0
-for b in perception_latency perception_detection perception_faces perception_torso perception_node_rate; do
+for b in perception_latency perception_detection perception_faces perception_torso reid_market perception_node_rate; do
   echo "=== $b"
   python3 "$HERE/$b.py" || rc=1
 done

@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-"""Torso re-ID benchmark: hf_torso_v1 vs a plain HSV histogram on MOT15 TUD-Campus person crops.
+"""Torso re-ID benchmark: hf_torso_market_v1, hf_torso_v1 and a plain HSV histogram on MOT15 TUD-Campus person crops.
 
 Data (not in the repo): $HF_ROOT/../shared/data/video/MOT15_TUD-Campus.mp4 and mot15/TUD-Campus/gt/gt.txt.
 Exits 0 with a message when they are absent.
 
 Crops: for every ground-truth box taller than 50 px, the pose-induced torso box of the YOLO11n-pose
-detection matching it (IoU > 0.5), else a fixed torso region of the gt box (both methods see the same crops).
+detection matching it (IoU > 0.5), else a fixed torso region of the gt box (both methods see the same crops); hf_torso_market_v1 embeds the ground-truth body box, as it was trained.
+(The Market-1501 benchmark of the models is tests/benchmarks/reid_market.py.)
 Identities 1, 3, 5, 7 tune (weights, threshold), 2, 4, 6, 8 test. Protocol per split: queries = every
 crop of an identity's first half of its track; gallery = the second halves of all identities of the split
 (so query and gallery are at least half a track apart); rank-1 and mAP averaged over queries.
@@ -28,7 +29,7 @@ def load_crops(pipe, video, gt_path, min_h=50):
     from hf_perception import geometry as G
     gt = np.loadtxt(gt_path, delimiter=',')
     cap = cv2.VideoCapture(video)
-    samples = []   # (id, frame, torso box, frame index into images)
+    samples = []   # (id, frame, torso box, frame index into images, body box)
     images = []
     fno = 0
     while True:
@@ -53,7 +54,7 @@ def load_crops(pipe, video, gt_path, min_h=50):
                 torso = (box[0] + 0.15 * box[2], box[1] + 0.18 * box[3], 0.7 * box[2], 0.37 * box[3])
             torso = G.clip_box(torso, img.shape[1], img.shape[0])
             if torso is not None:
-                samples.append((pid, fno, torso, len(images) - 1))
+                samples.append((pid, fno, torso, len(images) - 1, G.clip_box(box, img.shape[1], img.shape[0])))
     return images, samples
 
 
@@ -98,16 +99,17 @@ def main():
         print('perception_torso: shared data not found (%s, %s): skipped' % (video, gt))
         return 0
     from hf_perception.pipeline import PerceptionPipeline, TORSO_THRESHOLD
-    from hf_perception.torso import HsvHistogram, TorsoEmbedder
+    from hf_perception.torso import DEFAULT_TORSO_MODEL, HsvHistogram, ReidNetEmbedder, TorsoEmbedder
     pipe = PerceptionPipeline({'use_face': False})
     images, samples = load_crops(pipe, video, gt)
     print('perception_torso: %d torso crops of %d identities from %d frames'
           % (len(samples), len(set(s[0] for s in samples)), len(images)))
 
     def embed_all(embedder):
-        return [embedder.embed(images[s[3]], [s[2]])[0] for s in samples]
+        k = 4 if getattr(embedder, 'crop_kind', 'torso') == 'body' else 2
+        return [embedder.embed(images[s[3]], [s[k]])[0] for s in samples]
 
-    methods = {'hsv_baseline': HsvHistogram()}
+    methods = {'hsv_baseline': HsvHistogram(), '%s (body box)' % DEFAULT_TORSO_MODEL: ReidNetEmbedder()}
     weights = [float(w) for w in args.weights.split(',')] if args.weights else [pipe.cfg['torso_cnn_weight']]
     for w in weights:
         methods['hf_torso_v1(cnn_weight=%.2f)' % w] = TorsoEmbedder(cnn_weight=w)

@@ -1,13 +1,18 @@
 """perceive_images: run the full pipeline on image files and write JSON.
 
     launch_scripts/perceive_images.sh --out OUT.json IMAGE...
+    launch_scripts/perceive_images.sh --crops --out OUT.json CROP...
+
+--crops: each image is one person's full-body crop (e.g. Market-1501): no detection; one person per image
+whose box is the whole image (keypoints all zero, torso box the fixed shoulders-to-hips region), with its
+torso embedding and, when a face is found in the crop, the face fields (PerceptionPipeline.process_crop).
 
 Schema: {"thresholds": {"face": F, "torso": T}, "face_model": ..., "torso_model": ...,
 "images": [{"path", "width", "height", "error" (only when unreadable), "persons": [{"bbox": [x, y, w, h],
 "score", "keypoints": [[x, y, conf] x17], "face_bbox": [x, y, w, h] | null, "face_embedding": [...] | null,
 "torso_bbox": [x, y, w, h] | null, "torso_embedding": [...] | null, "viewpoint_deg": v | null}]}]}.
 Exit status 0 when every image was read, 1 when some could not be read (they are listed with "error"),
-2 on bad arguments or missing models.
+2 on bad arguments or missing/corrupt models.
 """
 import argparse
 import json
@@ -51,6 +56,8 @@ def main(argv=None):
     ap.add_argument('--out', required=True, help='output JSON file ("-" = stdout)')
     ap.add_argument('--param', action='append', default=[], metavar='KEY=VALUE',
                     help='pipeline parameter (see docs/hf_perception.md), e.g. pose_input_size=640')
+    ap.add_argument('--crops', action='store_true',
+                    help="each image is one person's full-body crop: no detection, one person per image")
     ap.add_argument('images', nargs='+', help='PNG/JPG files')
     args = ap.parse_args(argv)
     import cv2
@@ -82,7 +89,7 @@ def main(argv=None):
             bad += 1
         else:
             entry['height'], entry['width'] = img.shape[:2]
-            frame = pipe.process(img, compute_embeddings=True)
+            frame = pipe.process_crop(img) if args.crops else pipe.process(img, compute_embeddings=True)
             entry['persons'] = [person_json(p) for p in frame.persons]
         result['images'].append(entry)
     text = json.dumps(result)

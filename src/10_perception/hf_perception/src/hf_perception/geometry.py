@@ -113,6 +113,12 @@ def pose_torso_box(kps: np.ndarray, body: Optional[Box] = None, min_conf: float 
     return (float(x0), float(y0), float(w), float(h))
 
 
+def fixed_torso_box(body: Box) -> Box:
+    """Shoulders-to-hips part of an upright person's body box (x 20-80 %, y 18-55 %), for crops without
+    keypoints (perceive_images --crops, benchmarks on labelled boxes)."""
+    return (body[0] + 0.2 * body[2], body[1] + 0.18 * body[3], 0.6 * body[2], 0.37 * body[3])
+
+
 def match_faces(pose_boxes: Sequence[Optional[Box]], face_boxes: Sequence[Box],
                 min_iou: float = 0.75) -> List[Optional[int]]:
     """Assign detected face boxes to persons: optimal one-to-one assignment on IoU with the pose face

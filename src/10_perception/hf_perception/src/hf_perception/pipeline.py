@@ -7,7 +7,8 @@
 Per frame: body + pose detection; pose-induced face and torso boxes; position (rgbd: torso median depth;
 fisheye: ground plane, needs `cam_to_base`); viewpoint. With compute_embeddings: face detection around the
 pose face boxes, IoU matching (one-to-one, > face_match_iou), dlib face embeddings of the matched faces and
-hf_torso_v1 torso embeddings.
+torso embeddings (`torso_model`: the Market-1501-trained hf_torso_market_v1 on the body box by default, or
+hf_torso_v1 on the pose torso box).
 """
 import time
 from typing import Dict, Optional
@@ -21,13 +22,16 @@ from hf_perception import geometry as G
 from hf_perception.camera import CameraModel, ground_position, rgbd_position
 from hf_perception.detector import PoseDetector
 from hf_perception.face import FACE_MODEL_ID, FaceDetector, FaceEmbedder
-from hf_perception.torso import TORSO_MODEL_ID, TorsoEmbedder
+from hf_perception.torso import DEFAULT_TORSO_MODEL, TORSO_MODEL_ID, TORSO_MODELS, make_torso_embedder
 
-# Cosine-similarity thresholds at which re-identification should accept a match (see docs/hf_perception.md:
-# face from dlib's 0.6 Euclidean distance rule, torso calibrated on MOT15 TUD-Campus tuning identities).
+# Cosine-similarity thresholds at which re-identification should accept a match of one embedding against
+# another (see docs/hf_perception.md): face from dlib's 0.6 Euclidean distance rule; torso per model:
+# hf_torso_v1 calibrated on MOT15 TUD-Campus tuning identities (perception_torso.py), hf_torso_market_v1 at
+# 1 % false accepts on cross-camera pairs of the held-out Market-1501 identities (calibrate_torso.py).
 FACE_THRESHOLD = 0.90
-TORSO_THRESHOLD = 0.82
-THRESHOLDS = {'face': FACE_THRESHOLD, 'torso': TORSO_THRESHOLD}
+TORSO_THRESHOLDS = {TORSO_MODEL_ID: 0.82, DEFAULT_TORSO_MODEL: 0.5}
+TORSO_THRESHOLD = TORSO_THRESHOLDS[TORSO_MODEL_ID]
+THRESHOLDS = {'face': FACE_THRESHOLD, 'torso': TORSO_THRESHOLDS[DEFAULT_TORSO_MODEL]}
 
 
 def _mult32(x):
@@ -68,6 +72,9 @@ SCHEMA = {
     'use_torso': Param(True, bool, 'compute torso embeddings'),
     'face_backend': Param('onnx', str, "face ResNet runtime: 'onnx' (converted, fast) or 'dlib'",
                           one_of('onnx', 'dlib')),
+    'torso_model': Param(DEFAULT_TORSO_MODEL, str, "torso re-ID embedding: 'hf_torso_market_v1' (MobileNetV2 "
+                         "trained on Market-1501, on the body box) or 'hf_torso_v1' (ImageNet features + colour, on "
+                         "the torso box)", one_of(*TORSO_MODELS)),
     'torso_cnn_weight': Param(0.5, float, 'weight of the CNN part of hf_torso_v1 (colour: sqrt(1-w^2))',
                               unit_interval),
     'depth_inner_fraction': Param(0.5, float, 'central fraction of the torso box used for the median depth',
@@ -82,10 +89,14 @@ SCHEMA = {
 }
 
 
+def _check_image(bgr):
+    if not isinstance(bgr, np.ndarray) or bgr.ndim != 3 or bgr.shape[2] != 3 or bgr.dtype != np.uint8:
+        raise ValueError('process() needs a BGR uint8 image of shape (H, W, 3), got %s %s'
+                         % (getattr(bgr, 'shape', None), getattr(bgr, 'dtype', type(bgr).__name__)))
+
+
 class PerceptionPipeline:
     face_model = FACE_MODEL_ID
-    torso_model = TORSO_MODEL_ID
-    thresholds = THRESHOLDS
 
     def __init__(self, config: Optional[Dict] = None, where: str = 'hf_perception'):
         self.cfg = c = validate(SCHEMA, dict(config or {}), where)
@@ -97,12 +108,14 @@ class PerceptionPipeline:
         self.face_detector = FaceDetector(c['model_dir'], c['face_score_threshold'], 0.4,
                                           c['face_crop_size'], c['threads']) if c['use_face'] else None
         self.face_embedder = FaceEmbedder(c['model_dir'], c['face_backend'], c['threads']) if c['use_face'] else None
-        self.torso_embedder = TorsoEmbedder(c['model_dir'], cnn_weight=c['torso_cnn_weight'],
-                                            threads=c['threads']) if c['use_torso'] else None
+        self.torso_embedder = make_torso_embedder(c['torso_model'], c['model_dir'], c['threads'],
+                                                  c['torso_cnn_weight']) if c['use_torso'] else None
         self.timings: Dict[str, float] = {}
+        self.torso_model = c['torso_model']
+        self.thresholds = {'face': FACE_THRESHOLD, 'torso': TORSO_THRESHOLDS[c['torso_model']]}
         # another CNN/colour weighting is another embedding space: give it another id so banks do not mix
         default_w = SCHEMA['torso_cnn_weight'].default
-        if abs(c['torso_cnn_weight'] - default_w) > 1e-9:
+        if self.torso_model == TORSO_MODEL_ID and abs(c['torso_cnn_weight'] - default_w) > 1e-9:
             self.torso_model = '%s_cnn%.2f' % (TORSO_MODEL_ID, c['torso_cnn_weight'])
 
     # ---------------------------------------------------------------- stages
@@ -150,13 +163,41 @@ class PerceptionPipeline:
         t1 = time.perf_counter()
         if self.torso_embedder is not None:
             H, W = bgr.shape[:2]
-            boxes = [G.clip_box(p.torso_bbox, W, H) if box_valid(p.torso_bbox) else None for p in persons]
+            body = getattr(self.torso_embedder, 'crop_kind', 'torso') == 'body'
+            boxes = [G.clip_box(b, W, H) if box_valid(b) else None
+                     for b in ((p.bbox if body else p.torso_bbox) for p in persons)]
             for p, e in zip(persons, self.torso_embedder.embed(bgr, boxes)):
                 if e is not None:
                     p.torso_embedding = e
                     p.torso_model = self.torso_model
         self.timings['face_embed'] = t1 - t0
         self.timings['torso_embed'] = time.perf_counter() - t1
+
+    # ---------------------------------------------------------------- one person's crop
+    def process_crop(self, bgr: np.ndarray, stamp: float = 0.0, camera: str = 'rgbd',
+                     frame_id: str = '') -> PersonFrame:
+        """One person's full-body crop (e.g. a re-ID data set image): no body/pose detection. The person's
+        box is the whole image, its torso box the fixed shoulders-to-hips region (geometry.fixed_torso_box),
+        no keypoints; the face, when enabled, is the best RetinaFace detection on the whole crop that is at
+        least min_face_size. Embeddings are computed as in process()."""
+        _check_image(bgr)
+        H, W = bgr.shape[:2]
+        frame = PersonFrame(stamp=stamp, camera=camera, frame_id=frame_id, image_width=W, image_height=H)
+        t0 = time.perf_counter()
+        p = Person(bbox=(0.0, 0.0, float(W), float(H)), score=1.0)
+        p.torso_bbox = G.fixed_torso_box(p.bbox)
+        if self.face_detector is not None:
+            faces = [f for f in self.face_detector.detect(bgr) if G.clip_box(f[0], W, H) is not None]
+            faces = [(G.clip_box(f[0], W, H), f[1]) for f in faces]
+            faces = [f for f in faces if min(f[0][2], f[0][3]) >= self.cfg['min_face_size']]
+            if faces:
+                p.face_bbox = max(faces, key=lambda f: f[1])[0]
+        self.timings = {'detect': 0.0, 'face_detect': time.perf_counter() - t0}
+        self.embed(bgr, [p])
+        frame.embeddings_computed = True
+        frame.persons = [p]
+        self.timings['total'] = time.perf_counter() - t0
+        return frame
 
     # ---------------------------------------------------------------- whole frame
     def process(self, bgr: np.ndarray, stamp: float = 0.0, camera: str = 'rgbd', frame_id: str = '',
@@ -166,9 +207,7 @@ class PerceptionPipeline:
         """Run the pipeline on one BGR uint8 image (H, W, 3). `depth_m` (rgbd): float metres registered to
         the image; `camera_model`: from camera_info (positions are NaN without it); `cam_to_base` (fisheye):
         4x4 optical frame -> base_link."""
-        if not isinstance(bgr, np.ndarray) or bgr.ndim != 3 or bgr.shape[2] != 3 or bgr.dtype != np.uint8:
-            raise ValueError('process() needs a BGR uint8 image of shape (H, W, 3), got %s %s'
-                             % (getattr(bgr, 'shape', None), getattr(bgr, 'dtype', type(bgr).__name__)))
+        _check_image(bgr)
         H, W = bgr.shape[:2]
         frame = PersonFrame(stamp=stamp, camera=camera, frame_id=frame_id, image_width=W, image_height=H)
         if H < 32 or W < 32:

@@ -8,18 +8,29 @@
     square-rooted (Hellinger) and L2-normalised;
   the parts are concatenated with weights (cnn_weight, colour_weight; squares sum to 1) and the whole vector
   is L2-normalised, so its cosine similarity is the weighted mean of the parts' cosines.
+`hf_torso_market_v1` (ReidNetEmbedder, the default): a MobileNetV2 re-ID network trained on Market-1501
+  (scripts/train_torso_reid.py; research-use data, see weights/README.md), shipped in the package as ONNX
+  (weights/). It embeds the crop it was trained on (`crop`: the whole body box), resized to the network's
+  input; the network outputs the L2-normalised 1280-d feature.
 `HsvHistogram` is the plain baseline the benchmark compares against (one HSV histogram of the whole crop).
 """
+import os
+
 from typing import List, Optional, Sequence
 
 import cv2
 import numpy as np
 
 from hf_common.types import Box, box_valid
-from hf_perception.models import model_path, onnx_session
+from hf_perception.models import ModelError, model_path, onnx_session
 
 TORSO_NET_FILE = 'mobilenetv2_torso.onnx'
 TORSO_MODEL_ID = 'hf_torso_v1'
+WEIGHTS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'weights')
+# model id -> (file in WEIGHTS_DIR, which box it embeds: 'body' = the person box, 'torso' = the torso box)
+REID_NETS = {'hf_torso_market_v1': ('hf_torso_market_v1.onnx', 'body')}
+DEFAULT_TORSO_MODEL = 'hf_torso_market_v1'
+TORSO_MODELS = (DEFAULT_TORSO_MODEL, TORSO_MODEL_ID)
 _IMNET_MEAN = np.array([0.485, 0.456, 0.406], np.float32) * 255.0
 _IMNET_STD = np.array([0.229, 0.224, 0.225], np.float32) * 255.0
 
@@ -114,3 +125,57 @@ class TorsoEmbedder:
             v = np.concatenate([cnn[k] * self.cnn_weight, col]) if cnn is not None else col
             out[i] = _l2(v)
         return out
+
+
+class ReidNetEmbedder:
+    """A trained re-ID network (ONNX: 'images' RGB float 0..255 (N, 3, H, W) -> L2-normalised embeddings)."""
+
+    def __init__(self, model_id: str = DEFAULT_TORSO_MODEL, path: str = '', threads: int = 2):
+        if model_id not in REID_NETS:
+            raise ModelError('unknown re-ID network %r (known: %s)' % (model_id, ', '.join(sorted(REID_NETS))))
+        name, self.crop_kind = REID_NETS[model_id]
+        self.model_id = model_id
+        path = path or os.path.join(WEIGHTS_DIR, name)
+        remedy = ('it ships with hf_perception: restore it with `git checkout -- src/10_perception/hf_perception/src/hf_perception/weights/%s`; it is made by '
+                  'src/10_perception/hf_perception/scripts/train_torso_reid.py' % name)
+        if not os.path.isfile(path) or os.path.getsize(path) == 0:
+            raise ModelError('model file %s is missing: %s' % (path, remedy))
+        self.path = path
+        self.session = onnx_session(path, threads, remedy)
+        shape = self.session.get_inputs()[0].shape
+        try:
+            self.input_h, self.input_w = int(shape[2]), int(shape[3])
+            self.dim = int(self.session.get_outputs()[0].shape[1])
+        except (TypeError, ValueError, IndexError):
+            raise ModelError('model file %s is not a re-ID network of fixed input size (input %s)' % (path, shape))
+
+    def preprocess(self, crops: Sequence[np.ndarray]) -> np.ndarray:
+        batch = np.stack([cv2.resize(c, (self.input_w, self.input_h), interpolation=cv2.INTER_AREA
+                                     if c.shape[0] > self.input_h else cv2.INTER_LINEAR) for c in crops])
+        return np.ascontiguousarray(batch[..., ::-1].transpose(0, 3, 1, 2), dtype=np.float32)
+
+    def embed_crops(self, crops: Sequence[np.ndarray]) -> np.ndarray:
+        """(N, dim) float32 L2-normalised embeddings of BGR crops."""
+        if not len(crops):
+            return np.zeros((0, self.dim), np.float32)
+        out = self.session.run(None, {'images': self.preprocess(crops)})[0].astype(np.float32)
+        return out / np.linalg.norm(out, axis=1, keepdims=True).clip(1e-12)
+
+    def embed(self, bgr: np.ndarray, boxes: Sequence[Box]) -> List[Optional[np.ndarray]]:
+        """One L2-normalised float32 vector per box; None for a missing/empty box."""
+        crops = [crop(bgr, b) if box_valid(b) else None for b in boxes]
+        valid = [i for i, c in enumerate(crops) if c is not None]
+        out: List[Optional[np.ndarray]] = [None] * len(boxes)
+        for i, e in zip(valid, self.embed_crops([crops[i] for i in valid])):
+            out[i] = e
+        return out
+
+
+def make_torso_embedder(model_id: str = DEFAULT_TORSO_MODEL, model_dir: str = '', threads: int = 2,
+                        cnn_weight: float = 0.5):
+    """The embedder of `model_id` (one of TORSO_MODELS); its `crop_kind` says which box to give it."""
+    if model_id == TORSO_MODEL_ID:
+        emb = TorsoEmbedder(model_dir, cnn_weight=cnn_weight, threads=threads)
+        emb.crop_kind = 'torso'
+        return emb
+    return ReidNetEmbedder(model_id, threads=threads)
