@@ -29,7 +29,7 @@ from hf_perception.torso import DEFAULT_TORSO_MODEL, TORSO_MODEL_ID, TORSO_MODEL
 # hf_torso_v1 calibrated on MOT15 TUD-Campus tuning identities (perception_torso.py), hf_torso_market_v1 at
 # 1 % false accepts on cross-camera pairs of the held-out Market-1501 identities (calibrate_torso.py).
 FACE_THRESHOLD = 0.90
-TORSO_THRESHOLDS = {TORSO_MODEL_ID: 0.82, DEFAULT_TORSO_MODEL: 0.5}
+TORSO_THRESHOLDS = {TORSO_MODEL_ID: 0.82, DEFAULT_TORSO_MODEL: 0.31}
 TORSO_THRESHOLD = TORSO_THRESHOLDS[TORSO_MODEL_ID]
 THRESHOLDS = {'face': FACE_THRESHOLD, 'torso': TORSO_THRESHOLDS[DEFAULT_TORSO_MODEL]}
 

@@ -145,9 +145,12 @@ class ReidNetEmbedder:
         shape = self.session.get_inputs()[0].shape
         try:
             self.input_h, self.input_w = int(shape[2]), int(shape[3])
-            self.dim = int(self.session.get_outputs()[0].shape[1])
-        except (TypeError, ValueError, IndexError):
-            raise ModelError('model file %s is not a re-ID network of fixed input size (input %s)' % (path, shape))
+            # one dummy crop: the output size, and a model that loads but does not run fails here, not later
+            out = self.session.run(None, {'images': np.zeros((1, 3, self.input_h, self.input_w), np.float32)})[0]
+            self.dim = int(out.shape[1])
+        except Exception as err:  # bad shapes (TypeError/ValueError/IndexError) or onnxruntime's own errors
+            raise ModelError('model file %s is not a re-ID network with a fixed 1x3xHxW input "images" and an NxD '
+                             'output (input %s): %s' % (path, shape, err))
 
     def preprocess(self, crops: Sequence[np.ndarray]) -> np.ndarray:
         batch = np.stack([cv2.resize(c, (self.input_w, self.input_h), interpolation=cv2.INTER_AREA
