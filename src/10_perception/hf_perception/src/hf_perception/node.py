@@ -20,6 +20,7 @@ from hf_common.params import Param, ParamError, non_negative, one_of, positive
 from hf_common.ros_params import load_private_params
 from hf_perception.camera import CameraModel, CameraModelError, transform_from_xyz_quat
 from hf_perception.depth_sync import DepthBuffer
+from hf_perception.embedding_gate import EmbeddingGate
 from hf_perception.image_convert import ImageFormatError, to_bgr, to_depth_m
 from hf_perception.models import ModelError
 from hf_perception.pipeline import SCHEMA as PIPELINE_SCHEMA, PerceptionPipeline
@@ -64,7 +65,8 @@ class PerceptionNode:
         self.cam_model = None
         self.cam_to_base = None
         self.depth = DepthBuffer(self.p['depth_buffer'])   # rgb frames are paired by stamp
-        self.last_emb = -1e9
+        self.gate = EmbeddingGate(self.p['embedding_rate'], self.p['max_embedding_rate'],
+                                  self.p['embeddings_only_when_active'])
         self.last_debug = -1e9
         self.warnings = {}
         self.stats = {'frames': 0, 'published': 0, 'emb_frames': 0, 'latency': 0.0, 'dropped_bad': 0,
@@ -132,17 +134,7 @@ class PerceptionNode:
         return self.cam_to_base
 
     def _want_embeddings(self, now):
-        p = self.p
-        if now < self.last_emb:
-            self.last_emb = -1e9   # time went backwards (sim restart)
-        since = now - self.last_emb
-        active_ok = (not p['embeddings_only_when_active']) or self.active in (None, '', self.camera)
-        if self.need and active_ok:
-            cap = p['max_embedding_rate']
-            if cap <= 0 or since >= 1.0 / cap - 1e-3:
-                return True
-        rate = p['embedding_rate']
-        return rate > 0 and since >= 1.0 / rate - 1e-3
+        return self.gate.want(now, self.need, self.active, self.camera)
 
     # ------------------------------------------------------------------ main callback
     def _on_image(self, msg):
@@ -192,7 +184,7 @@ class PerceptionNode:
             self.warnings['frame'] = 'frame failed: %r' % err
             return
         if emb:
-            self.last_emb = stamp
+            self.gate.done(stamp)
             self.stats['emb_frames'] += 1
         out = frame_to_msg(frame)
         out.header.stamp = msg.header.stamp

@@ -15,6 +15,10 @@ Decisions (see docs/hf_tracking.md): the motion tracker (one SortTracker per cam
 at camera rate; re-id runs only when the target is unknown/lost, when a periodic or event-triggered
 appearance ("swap") check is due, and when a hand-over to the other camera must be confirmed. Every decision
 copes with frames without embeddings. Ablations: use_reid, use_motion, use_face, use_torso.
+`reid_mode`: 'paper' scores by the cosine to the bank; 'online' (beyond the paper) learns the target against
+the other tracks seen beside it since registration (reid.OnlineClassifier).
+Recorded video (follow_video): `set_registration_box(box)` before a registration frame names the subject (the
+detection overlapping that box best), `finish_registration()` ends the registration after the last REG frame.
 """
 import copy
 import math
@@ -24,7 +28,7 @@ from typing import Dict, List, Optional
 import numpy as np
 
 from hf_common import types as T
-from hf_common.params import Param, ParamError, non_negative, positive, unit_interval, validate
+from hf_common.params import Param, ParamError, non_negative, one_of, positive, unit_interval, validate
 from hf_tracking import reid
 from hf_tracking.bank import BankError, FeatureBank, check_embedding
 from hf_tracking.sort_tracker import SORT_SCHEMA, SortTracker, iou_matrix
@@ -113,6 +117,10 @@ SCHEMA = {
     'registration_min_samples': Param(10, int, 'torso or face samples needed for success at timeout',
                                       lambda x: x >= 1),
     'registration_require_all_bins': Param(False, bool, 'fail (instead of warn) when bins stay uncovered'),
+    'sample_max_occlusion': Param(0.25, float, 'an embedding is learnt (bank sample at registration, online '
+                                  "re-id sample) only when at most this share of the person's torso box (else "
+                                  'body box) is covered by nearer people (box bottom lower in the image)',
+                                  unit_interval),
     'registration_ambiguity': Param(0.8, float, 'refuse when the 2nd person is this prominent relative to '
                                     'the 1st', unit_interval),
     'registration_lost_timeout': Param(3.0, float, 's the subject may be unseen before registration fails',
@@ -120,6 +128,24 @@ SCHEMA = {
     'registration_noreid_time': Param(1.0, float, 'w/o re-id: s of tracking the subject that register it',
                                       non_negative),
     'seed': Param(0, int, 'random subset of the bank'),
+    'reid_mode': Param('online', str, "'paper': cosine to the bank (mean or bank_topk); 'online': beyond the "
+                       'paper, a logistic regression per part learns the bank against the other tracks seen beside '
+                       'the target since registration (P(target) - 0.5 replaces the cosine excess once '
+                       'online_min_negatives are known)', one_of('paper', 'online')),
+    'online_l2': Param(0.01, float, 'online: L2 weight of the logistic regression (unit-length embeddings)',
+                       positive),
+    'online_min_negatives': Param(5, int, 'online: negatives of a part before its classifier is used',
+                                  lambda x: x >= 1),
+    'online_max_negatives': Param(300, int, 'online: negatives kept per part (oldest dropped)',
+                                  lambda x: x >= 1),
+    'online_refit_period': Param(0.5, float, 'online: s between refits (when new samples arrived)',
+                                 non_negative),
+    'online_cosine_floor': Param(0.0, float, 'online: a part whose cosine is more than this below its threshold '
+                                 'keeps the cosine excess (0: the classifier only ranks and vetoes candidates that '
+                                 "pass the paper's rule, a stranger is never accepted by the hyperplane)",
+                                 non_negative),
+    'online_update_positives': Param(True, bool, 'online: embeddings of the confirmed target (appearance check '
+                                     'passed) join the positives (a ring of the bank size; the bank stays)'),
 }
 
 
@@ -153,6 +179,8 @@ class _Registration:
         self.face_model = self.torso_model = ''
         self.bins = [0] * N_BINS
         self.skipped_overlap = 0
+        self.hint_box = None              # recorded video: the subject's box in this frame (set_registration_box)
+        self.hinted = False
         self.message = 'waiting for a person in front of the %s camera' % camera
         self.result: Optional[RegistrationResult] = None
 
@@ -211,6 +239,7 @@ class TargetTracker:
         self.bank: Optional[FeatureBank] = None
         self.registered = False           # w/o re-id: a subject was registered (no bank needed)
         self.reg: Optional[_Registration] = None
+        self.online: Optional[reid.OnlineClassifier] = None
         self._last_result: Optional[RegistrationResult] = None
         self._warnings: List[str] = []
         self.models_seen = {'face': '', 'torso': ''}
@@ -254,6 +283,43 @@ class TargetTracker:
         self.reg = _Registration(duration, int(face_bank_size) or self.cfg['face_bank_size'],
                                  int(torso_bank_size) or self.cfg['torso_bank_size'], camera)
         self._last_result = None
+        self.online = self._new_online()
+
+    def set_registration_box(self, box):
+        """Recorded video: the subject of the next registration frame is the detection overlapping `box`
+        (x, y, w, h) best at IoU >= 0.5 (instead of the most prominent person); None = no hint."""
+        if self.reg is not None:
+            self.reg.hinted = True
+            self.reg.hint_box = None if box is None else tuple(float(v) for v in box)
+
+    def finish_registration(self) -> Optional[RegistrationResult]:
+        """End a running registration now (recorded video: after the last REG frame); success needs
+        registration_min_samples samples (w/o re-id: the subject tracked). Viewpoint bins are not required
+        unless registration_require_all_bins."""
+        r = self.reg
+        if r is None:
+            return self._last_result
+        if not self.cfg['use_reid']:
+            if r.subject != T.NO_TRACK and self.cameras[r.camera].alive(r.subject):
+                return self._finish_registration(True, 'registered track %d (w/o re-id: no bank)' % r.subject)
+            return self._finish_registration(False, 'failed: subject not tracked')
+        n = max(len(r.face), len(r.torso))
+        if n < self.cfg['registration_min_samples']:
+            return self._finish_registration(False, 'failed: only %d embedding samples (need %d)'
+                                             % (n, self.cfg['registration_min_samples']))
+        missing = [BIN_NAMES[i] for i, b in enumerate(r.bins) if b < self.cfg['registration_min_per_bin']]
+        if missing and self.cfg['registration_require_all_bins']:
+            return self._finish_registration(False, 'failed: viewpoint bins not covered: ' + ', '.join(missing))
+        return self._finish_registration(True, 'registered %d samples; %d/%d viewpoint bins covered%s' % (
+            n, N_BINS - len(missing), N_BINS, (' (missing: %s)' % ', '.join(missing)) if missing else ''))
+
+    def _new_online(self):
+        c = self.cfg
+        if c['reid_mode'] != 'online' or not c['use_reid']:
+            return None
+        return reid.OnlineClassifier(c['online_l2'], c['online_min_negatives'], c['online_max_negatives'],
+                                     c['online_refit_period'], c['online_cosine_floor'],
+                                     c['online_update_positives'])
 
     def cancel_registration(self, message='registration cancelled'):
         if self.reg is not None:
@@ -278,6 +344,7 @@ class TargetTracker:
 
     def clear_bank(self):
         self.bank = None
+        self.online = None
         self.registered = False
         self._reset_target()
         for cam in self.cameras.values():
@@ -294,7 +361,9 @@ class TargetTracker:
         self.set_bank(bank)
         return bank
 
-    def set_bank(self, bank: FeatureBank):
+    def set_bank(self, bank: FeatureBank, keep_negatives: bool = False):
+        """Use `bank`; the online classifier restarts from it (keep_negatives: with the negatives seen during
+        the registration that made it)."""
         th = self.cfg['thresholds']
         for part, model in (('face', bank.face_model), ('torso', bank.torso_model)):
             if model and model not in th:
@@ -302,6 +371,10 @@ class TargetTracker:
                                 % (part, model, ', '.join(sorted(th))))
         bank.check_models(self.models_seen['face'] or None, self.models_seen['torso'] or None)
         self.bank = bank
+        if not keep_negatives or self.online is None:
+            self.online = self._new_online()
+        if self.online is not None:
+            self.online.set_bank(bank, keep_negatives)
         self.registered = True
         self._reset_target()
         for cam in self.cameras.values():
@@ -359,6 +432,8 @@ class TargetTracker:
                 self._motion_step(cam, frame, valid, emb, has_emb, stamp)
             else:
                 self._no_motion_step(cam, frame, valid, emb, has_emb, stamp)
+        if self.online is not None and self.reg is None:
+            self.online.fit(stamp)
         if cam.name == self.active:
             self._info = self._make_info(cam, frame, valid, stamp)
         return self._info
@@ -368,6 +443,7 @@ class TargetTracker:
         self.check_due = False
         self.next_check = -math.inf
         self.check_fails = 0
+        self.confirmed_now = False        # the target's appearance was confirmed on this frame
         self.reid_votes = {}              # (camera, track_id) -> (consecutive wins, sum of their excess)
         self.rejected_tracks = {}         # (camera, track_id) -> stamp until which it is not accepted
         self.last_seen = None             # stamp of the last sighting (any camera)
@@ -474,7 +550,27 @@ class TargetTracker:
         if self.bank is None:
             return reid.Score()
         return reid.score_candidate(self.bank, e[0], e[1], self.cfg['thresholds'], self.cfg['use_face'],
-                                    self.cfg['use_torso'], self.cfg['face_veto'], self.cfg['bank_topk'])
+                                    self.cfg['use_torso'], self.cfg['face_veto'], self.cfg['bank_topk'],
+                                    self.online)
+
+    def _learn(self, persons, emb, i, positive):
+        """Online re-id: the others beside the target (person i) are negatives; the target itself is a
+        positive when its appearance was just confirmed."""
+        if self.online is None:
+            return
+        lim = self.cfg['sample_max_occlusion']
+        for j, q in enumerate(persons):
+            if j == i or q.track_id == T.NO_TRACK or (emb[j][0] is None and emb[j][1] is None):
+                continue
+            if occlusion(persons, j) > lim:
+                continue                  # its crop may show someone nearer (the target, perhaps)
+            for part, v in zip(('face', 'torso'), emb[j]):
+                if v is not None:
+                    self.online.add_negative(part, v)
+        if positive and occlusion(persons, i) <= lim:
+            for part, v in zip(('face', 'torso'), emb[i]):
+                if v is not None:
+                    self.online.add_positive(part, v)
 
     # ------------------------------------------------------------------ registration
     def _registration_step(self, cam, frame, persons, emb, stamp):
@@ -485,6 +581,8 @@ class TargetTracker:
         r.elapsed = stamp - r.t0
         W, H = max(frame.image_width, 1), max(frame.image_height, 1)
         tracked = [(i, p) for i, p in enumerate(persons) if p.track_id != T.NO_TRACK]
+        if r.hinted:
+            return self._registration_hint_step(cam, persons, emb, stamp)
         if r.subject == T.NO_TRACK:
             if tracked:
                 use_dist = all(np.all(np.isfinite(p.position)) and np.linalg.norm(p.position) > 0.05
@@ -511,12 +609,30 @@ class TargetTracker:
             if stamp - r.last_seen > c['registration_lost_timeout']:
                 return self._finish_registration(False, 'failed: the person being registered (track %d) was '
                                                  'lost for %.1f s' % (r.subject, stamp - r.last_seen))
-        else:
+        return self._registration_sample(cam, persons, emb, idx, stamp)
+
+    def _registration_hint_step(self, cam, persons, emb, stamp):
+        r = self.reg
+        box, r.hint_box = r.hint_box, None
+        idx = None
+        if persons and box is not None:
+            ious = iou_matrix([box], [p.bbox for p in persons])[0]
+            if ious.max() >= 0.5:
+                idx = int(np.argmax(ious))
+        if idx is not None and persons[idx].track_id != T.NO_TRACK:
+            r.subject = persons[idx].track_id
+            r.message = 'registering track %d (given box)' % r.subject
+        return self._registration_sample(cam, persons, emb, idx, stamp)
+
+    def _registration_sample(self, cam, persons, emb, idx, stamp):
+        r, c = self.reg, self.cfg
+        if idx is not None:
             r.last_seen = stamp
             p = persons[idx]
-            others = [q.bbox for j, q in enumerate(persons) if j != idx]
-            if others and iou_matrix([p.bbox], others).max() > 0.05:
-                r.skipped_overlap += 1    # another person overlaps: the embeddings may be theirs
+            if c['use_reid']:
+                self._learn(persons, emb, idx, False)
+            if occlusion(persons, idx) > c['sample_max_occlusion']:
+                r.skipped_overlap += 1    # someone nearer covers the crop: the embeddings may be theirs
             elif c['use_reid']:
                 fv, tv = emb[idx]
                 b = viewpoint_bin(viewpoint(p))
@@ -535,7 +651,7 @@ class TargetTracker:
                     r.bins[b] += 1
             self._mark_seen(cam, p, stamp)
         if not c['use_reid']:
-            if idx is not None and r.elapsed >= c['registration_noreid_time']:
+            if idx is not None and r.subject != T.NO_TRACK and r.elapsed >= c['registration_noreid_time']:
                 return self._finish_registration(True, 'registered track %d (w/o re-id: no bank)' % r.subject)
             if r.elapsed >= r.duration:
                 return self._finish_registration(False, 'failed: subject not tracked')
@@ -574,7 +690,7 @@ class TargetTracker:
                 try:
                     bank = FeatureBank(face, torso, r.face_model, r.torso_model, fb, tb,
                                        meta=dict(samples_per_bin=list(r.bins), duration=r.elapsed))
-                    self.set_bank(bank)
+                    self.set_bank(bank, keep_negatives=True)
                 except BankError as err:
                     res = RegistrationResult(False, 'failed: %s' % err, samples_per_bin=list(r.bins))
                     self._last_result = res
@@ -636,9 +752,12 @@ class TargetTracker:
                     pending = c['use_reid'] and (self.check_due or stamp >= self.next_check)
                     self.status = 'tracking track %d%s' % (cam.target_id, ' (appearance check pending)'
                                                              if pending else '')
+                self.confirmed_now = False
                 if active and c['use_reid']:
                     self._swap_check(cam, persons, emb, i, stamp)
                 if cam.target_id != T.NO_TRACK:
+                    if active and not self.check_due:
+                        self._learn(persons, emb, by_id[cam.target_id], self.confirmed_now)
                     self._mark_seen(cam, persons[by_id[cam.target_id]], stamp)
                     self.lost_since = None
                     return
@@ -683,6 +802,7 @@ class TargetTracker:
             self.check_fails = 0
             self.check_due = False
             self.next_check = stamp + c['swap_check_period']
+            self.confirmed_now = s.excess >= 0
             self.status = 'tracking (appearance confirmed, score %+.2f)' % s.excess
             return
         self.check_fails += 1
@@ -873,6 +993,34 @@ class TargetTracker:
         info.state = T.REIDENTIFYING if info.seconds_since_seen <= self.cfg['reid_grace'] else T.SEARCHING
         info.message = self.status
         return info
+
+
+def occlusion(persons, i):
+    """Share of person i's torso box (body box without one) covered by the body boxes of people nearer the
+    camera (bottom edge lower in the image): what of its crop may show someone else."""
+    p = persons[i]
+    box = p.torso_bbox if p.torso_bbox is not None and T.box_valid(p.torso_bbox) else p.bbox
+    x, y, w, h = (float(v) for v in box)
+    if w <= 0 or h <= 0:
+        return 1.0
+    bottom = p.bbox[1] + p.bbox[3]
+    rects = []
+    for j, q in enumerate(persons):
+        if j == i or q.bbox[1] + q.bbox[3] <= bottom:
+            continue
+        x0, y0 = max(x, q.bbox[0]), max(y, q.bbox[1])
+        x1, y1 = min(x + w, q.bbox[0] + q.bbox[2]), min(y + h, q.bbox[1] + q.bbox[3])
+        if x1 > x0 and y1 > y0:
+            rects.append((x0, y0, x1, y1))
+    if not rects:
+        return 0.0
+    # union area of the covering rectangles on a coarse grid of the box (exact enough for a gate)
+    g = 32
+    xs, ys = x + (np.arange(g) + 0.5) * w / g, y + (np.arange(g) + 0.5) * h / g
+    cover = np.zeros((g, g), bool)
+    for x0, y0, x1, y1 in rects:
+        cover |= ((ys >= y0) & (ys < y1))[:, None] & ((xs >= x0) & (xs < x1))[None, :]
+    return float(cover.mean())
 
 
 def frame_size(cam):

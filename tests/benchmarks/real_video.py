@@ -1,0 +1,408 @@
+#!/usr/bin/env python3
+"""Follow single targets through the shared real sequences with follow_video's cores; one row per target.
+
+    python3 tests/benchmarks/real_video.py [--variants ours,wo_reid,...] [--modes online,paper] [--sequences ...]
+        [--param key=value ...] [--cli] [--loso] [--cache DIR]
+
+Sequences (../shared, i.e. /work/shared beside the clone; the benchmark says so and exits 0 when absent):
+TUD-Campus (the mp4 + mot15 gt; targets 4, 5), PETS09-S2L1 frames 1-100 (img1_first100; targets 9, 11, 12,
+15, 19), PETS09-S3MF1 (mot15_extra; targets 1-7 whose first 25 frames leave >= 30 to follow). REG: the
+target's gt boxes in its first 25 frames (from its first gt row). Then every later frame is scored:
+recall (claims at IoU >= 0.5 with the target over the frames where it is >= 50 % unoccluded by nearer people),
+precision, wrong frames (claims at IoU >= 0.5 with someone else), the longest wrong run, wrong episodes
+(>= 5 frames in a row), the median frames to re-acquire after >= 10 frames hidden, and frames/s.
+
+Perception runs once per sequence (every frame with embeddings, cached in --cache); each run then gets the
+embeddings only on the frames where the nodes' timing (hf_perception.embedding_gate) computes them, which is
+what follow_video does (--cli runs follow_video.sh itself for `ours` and checks its OUT.txt is identical).
+frames/s = frames / (detection time + embedding time of the frames that got embeddings + tracking time).
+When ../shared/tools/realvideo_score.py is there, every run's claims are scored by it too and the two must
+agree (printed). --loso: leave-one-sequence-out check of the online re-id settings (grid below).
+"""
+import argparse
+import copy
+import hashlib
+import json
+import math
+import os
+import pickle
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..'))
+for _p in ('00_interfaces/hf_common', '10_perception/hf_perception', '20_tracking/hf_tracking',
+           '30_following/hf_following'):
+    sys.path.insert(0, os.path.join(ROOT, 'src', _p, 'src'))
+
+from hf_common import types as T  # noqa: E402
+from hf_following import follow_video as FV  # noqa: E402
+
+SHARED = os.environ.get('HF_SHARED', os.path.join(ROOT, '..', 'shared'))
+if not os.path.isdir(SHARED) and os.path.isdir('/work/shared'):
+    SHARED = '/work/shared'
+SEQUENCES = {
+    'TUD-Campus': dict(input='data/video/MOT15_TUD-Campus.mp4', gt='data/mot15/TUD-Campus/gt/gt.txt',
+                       fps=25.0, last=71, targets=(4, 5)),
+    'PETS09-S2L1': dict(input='data/mot15/PETS09-S2L1/img1_first100', gt='data/mot15/PETS09-S2L1/gt/gt.txt',
+                        fps=7.0, last=100, targets=(9, 11, 12, 15, 19)),
+    'PETS09-S3MF1': dict(input='data/mot15_extra/PETS09-S3MF1/img1', gt='data/mot15_extra/PETS09-S3MF1/gt/gt.txt',
+                         fps=7.0, last=107, targets=(1, 2, 3, 4, 5, 6, 7)),
+}
+REG_FRAMES = 25
+MIN_FOLLOW = 30
+VARIANTS = ('ours', 'wo_reid', 'wo_motion', 'wo_face', 'wo_torso')
+MODES = ('online', 'paper')
+LOSO_GRID = [dict(online_l2=l2, online_cosine_floor=cf) for l2 in (0.003, 0.01, 0.03) for cf in (0.05, 0.1, 0.2)]
+
+
+# ---------------------------------------------------------------------------------------------------- scoring
+def load_gt(path):
+    rows = [[float(v) for v in line.split(',')[:7]] for line in open(path) if line.strip()]
+    return np.asarray(rows, float).reshape(-1, 7)
+
+
+def _iou(a, b):
+    from hf_tracking.sort_tracker import iou_matrix
+    return float(iou_matrix([a], [b])[0, 0])
+
+
+def _unoccluded(box, others):
+    """Share of `box` not covered by the boxes of people nearer the camera (their bottom edge lower)."""
+    x, y, w, h = box
+    if w <= 0 or h <= 0:
+        return 0.0
+    free = np.ones((max(1, int(h)), max(1, int(w))), bool)
+    for o in others:
+        if o[1] + o[3] <= y + h:
+            continue
+        c0, r0 = int(max(0, o[0] - x)), int(max(0, o[1] - y))
+        c1, r1 = int(min(w, o[0] + o[2] - x)), int(min(h, o[1] + o[3] - y))
+        if c1 > c0 and r1 > r0:
+            free[r0:r1, c0:c1] = False
+    return float(free.mean())
+
+
+def score_claims(gt, target, first, claims, last):
+    """claims: {frame: (x, y, w, h)}. The measures of the issue (definitions: module docstring)."""
+    gt = gt[gt[:, 6] != 0]
+    frames = sorted(int(f) for f in set(gt[:, 0]) if first <= f <= last)
+    res = dict(frames=len(frames), visible=0, correct=0, wrong=0, stray=0)
+    seq = []
+    for f in frames:
+        rows = gt[gt[:, 0] == f]
+        mine = rows[rows[:, 1] == target]
+        others = [r[2:6] for r in rows if r[1] != target]
+        vis = len(mine) > 0 and _unoccluded(mine[0][2:6], others) >= 0.5
+        res['visible'] += int(vis)
+        c = claims.get(f)
+        if c is None:
+            k = '-'
+        elif len(mine) and _iou(c, mine[0][2:6]) >= 0.5:
+            k = 'c'
+        elif any(_iou(c, o) >= 0.5 for o in others):
+            k = 'w'
+        else:
+            k = 's'
+        if k != '-':
+            res[{'c': 'correct', 'w': 'wrong', 's': 'stray'}[k]] += 1
+        seq.append((k, vis))
+    n_claims = res['correct'] + res['wrong'] + res['stray']
+    res['recall'] = round(sum(1 for k, v in seq if k == 'c' and v) / max(res['visible'], 1), 3)
+    res['precision'] = round(res['correct'] / max(n_claims, 1), 3)
+    run, longest, episodes = 0, 0, 0
+    for k, _ in seq:
+        run = run + 1 if k == 'w' else 0
+        episodes += int(run == 5)
+        longest = max(longest, run)
+    res['wrong_episodes'], res['longest_wrong'] = episodes, longest
+    gaps, hidden, since = [], 0, None
+    for i, (k, v) in enumerate(seq):
+        if since is not None:
+            if k == 'c':
+                gaps.append(i - since)
+                since = None
+            continue
+        if v:
+            if hidden >= 10:
+                if k == 'c':
+                    gaps.append(0)
+                else:
+                    since = i
+            hidden = 0
+        else:
+            hidden += 1
+    res['reacquire'] = float(np.median(gaps)) if gaps else None
+    res['reappearances'] = len(gaps) + int(since is not None)
+    return res
+
+
+def reference_score(gt_path, target, first, claims_path, last):
+    tool = os.path.join(SHARED, 'tools', 'realvideo_score.py')
+    if not os.path.isfile(tool):
+        return None
+    out = subprocess.run([sys.executable, tool, gt_path, str(target), str(first), claims_path, '--last', str(last)],
+                         capture_output=True, text=True, check=True).stdout
+    return json.loads(out)
+
+
+# ---------------------------------------------------------------------------------------------------- perception
+def perception_cache(name, seq, cache_dir, pcfg):
+    """[(frame, PersonFrame with every embedding, detect s, embed s)] of a sequence, computed once."""
+    from hf_perception.pipeline import PerceptionPipeline
+    from hf_perception import models
+    mdir = models.model_dir(pcfg.get('model_dir', ''))
+    h = hashlib.sha256(json.dumps(pcfg, sort_keys=True).encode())
+    for f in sorted(os.listdir(mdir)):
+        st = os.stat(os.path.join(mdir, f))
+        h.update(('%s %d %d' % (f, st.st_size, int(st.st_mtime))).encode())
+    for src in ('pipeline.py', 'torso.py', 'face.py', 'detector.py', 'geometry.py'):
+        h.update(open(os.path.join(ROOT, 'src/10_perception/hf_perception/src/hf_perception', src), 'rb').read())
+    path = os.path.join(cache_dir, '%s-%s.pkl' % (name, h.hexdigest()[:16]))
+    if os.path.isfile(path):
+        with open(path, 'rb') as f:
+            return pickle.load(f)
+    cfg = dict(pcfg, use_face=True, use_torso=True)
+    pipe = PerceptionPipeline(cfg, where='real_video')
+    out = []
+    src = FV.FrameSource(os.path.join(SHARED, seq['input']))
+    t_all = time.perf_counter()
+    for n, img in src:
+        if n > seq['last']:
+            break
+        fr = pipe.process(img, stamp=0.0, camera=FV.CAMERA, frame_id='video', compute_embeddings=True)
+        tm = pipe.timings
+        out.append((n, fr, tm['detect'], tm['total'] - tm['detect']))
+        if n % 20 == 0:
+            print('  perception %s: frame %d (%.1f s)' % (name, n, time.perf_counter() - t_all), file=sys.stderr)
+    os.makedirs(cache_dir, exist_ok=True)
+    with open(path + '.tmp', 'wb') as f:
+        pickle.dump(out, f)
+    os.replace(path + '.tmp', path)
+    return out
+
+
+def cached_perceive(cache, use_face, use_torso):
+    by_frame = {n: (fr, td, te) for n, fr, td, te in cache}
+    spent = {'s': 0.0}
+
+    def perceive(n, stamp, emb):
+        fr, td, te = by_frame[n]
+        out = copy.deepcopy(fr)
+        out.stamp = stamp
+        out.embeddings_computed = bool(emb)
+        for p in out.persons:
+            if not emb or not use_face:
+                p.face_embedding, p.face_model = None, ''
+            if not emb or not use_torso:
+                p.torso_embedding, p.torso_model = None, ''
+        spent['s'] += td + (te if emb else 0.0)
+        return out
+    return perceive, spent
+
+
+# ---------------------------------------------------------------------------------------------------- runs
+def reg_rows(gt, target):
+    mine = gt[gt[:, 1] == target]
+    first = int(mine[:, 0].min())
+    return {int(r[0]): tuple(r[2:6]) for r in mine if r[0] < first + REG_FRAMES}
+
+
+def run_one(name, seq, cache, gt, target, variant, mode, params):
+    from hf_perception.embedding_gate import EmbeddingGate
+    from hf_tracking.target_tracker import TargetTracker
+    reg = reg_rows(gt, target)
+    tcfg, pcfg, gcfg = FV.make_config(variant, list(params) + ['tracker.reid_mode=' + mode], seq['fps'])
+    tt = TargetTracker(tcfg)
+    perceive, spent = cached_perceive(cache, pcfg['use_face'], pcfg['use_torso'])
+    fol = FV.VideoFollower(tt, perceive, EmbeddingGate(gcfg['embedding_rate'], gcfg['max_embedding_rate']),
+                           seq['fps'])
+    source = [(n, n) for n, _, _, _ in cache if n <= seq['last']]
+    rows, summ = FV.run(source, reg, fol)
+    claims = {}
+    for r in rows:
+        v = r.split(',')
+        claims[int(v[0])] = tuple(float(x) for x in v[2:6])
+    first = max(reg) + 1
+    res = score_claims(gt, target, first, claims, seq['last'])
+    res['fps'] = round(summ.frames / max(spent['s'] + summ.tracking_s, 1e-9), 1)
+    res['reg_samples'] = summ.registration.torso_samples if summ.registration else 0
+    res['first'] = first
+    return res, rows
+
+
+def fmt_row(name, target, variant, mode, r):
+    re_ = '-' if r['reacquire'] is None else '%g' % r['reacquire']
+    return '| %s | %d | %s | %s | %d | %d | %.3f | %.3f | %d | %d | %d | %s | %.1f |' % (
+        name, target, variant, mode if variant != 'wo_reid' else '-', r['frames'], r['visible'], r['recall'],
+        r['precision'], r['wrong'], r['longest_wrong'], r['wrong_episodes'], re_, r['fps'])
+
+
+HEADER = ('| sequence | target | variant | reid_mode | frames | visible | recall | precision | wrong | longest wrong '
+          '| wrong runs >= 5 | re-acquire (frames) | frames/s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|')
+
+
+def summarise(results):
+    """Pooled over targets: recall and precision of the pooled frames; worst longest run; episodes."""
+    vis = sum(r['visible'] for r in results)
+    rec = sum(r['recall'] * r['visible'] for r in results) / max(vis, 1)
+    claims = sum(r['correct'] + r['wrong'] + r['stray'] for r in results)
+    prec = sum(r['correct'] for r in results) / max(claims, 1)
+    return dict(recall=rec, precision=prec, wrong=sum(r['wrong'] for r in results),
+                longest=max([r['longest_wrong'] for r in results] or [0]),
+                episodes=sum(r['wrong_episodes'] for r in results),
+                min_recall=min([r['recall'] for r in results] or [0]),
+                min_precision=min([r['precision'] for r in results if r['correct'] + r['wrong'] + r['stray']]
+                                  or [1.0]),
+                fps=float(np.mean([r['fps'] for r in results])) if results else 0.0)
+
+
+def meets(s):
+    return s['precision'] >= 0.97 and s['episodes'] == 0 and s['longest'] < 5 and s['recall'] >= 0.75
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
+    ap.add_argument('--variants', default=','.join(VARIANTS))
+    ap.add_argument('--modes', default=','.join(MODES))
+    ap.add_argument('--sequences', default=','.join(SEQUENCES))
+    ap.add_argument('--targets', default='', help='only these target ids (comma list)')
+    ap.add_argument('--param', action='append', default=[], metavar='KEY=VALUE', help='as follow_video --param')
+    ap.add_argument('--cache', default=os.path.join(tempfile.gettempdir(), 'hf_real_video_cache'))
+    ap.add_argument('--cli', action='store_true', help='also run follow_video.sh (ours, default mode) per target '
+                    'and check its OUT.txt equals the cached run')
+    ap.add_argument('--loso', action='store_true', help='leave-one-sequence-out check of the online settings')
+    ap.add_argument('--json', help='write every result here')
+    args = ap.parse_args()
+    if not os.path.isdir(os.path.join(SHARED, 'data')):
+        print('real_video: the shared data (%s) is absent: nothing measured' % SHARED)
+        return 0
+    _, pcfg, _ = FV.make_config('ours', args.param)
+    want_targets = {int(t) for t in args.targets.split(',') if t}
+    caches, gts = {}, {}
+    for name in args.sequences.split(','):
+        seq = SEQUENCES[name]
+        caches[name] = perception_cache(name, seq, args.cache, pcfg)
+        gts[name] = load_gt(os.path.join(SHARED, seq['gt']))
+    jobs = []
+    for name in args.sequences.split(','):
+        seq = SEQUENCES[name]
+        for t in seq['targets']:
+            if want_targets and t not in want_targets:
+                continue
+            mine = gts[name][gts[name][:, 1] == t]
+            if len(mine) == 0 or mine[:, 0].min() + REG_FRAMES + MIN_FOLLOW - 1 > seq['last']:
+                continue
+            jobs.append((name, t))
+    variants, modes = args.variants.split(','), args.modes.split(',')
+    print(HEADER)
+    results, agree, disagree = {}, 0, []
+    tmp = tempfile.mkdtemp(prefix='real_video_')
+    for variant in variants:
+        for mode in (modes if variant != 'wo_reid' else modes[:1]):
+            for name, t in jobs:
+                seq = SEQUENCES[name]
+                res, rows = run_one(name, seq, caches[name], gts[name], t, variant, mode, args.param)
+                results[(name, t, variant, mode)] = res
+                print(fmt_row(name, t, variant, mode, res), flush=True)
+                claims_path = os.path.join(tmp, '%s_%d_%s_%s.txt' % (name, t, variant, mode))
+                with open(claims_path, 'w') as f:
+                    f.write(''.join(r + '\n' for r in rows))
+                ref = reference_score(os.path.join(SHARED, seq['gt']), t, res['first'], claims_path, seq['last'])
+                if ref is not None:
+                    keys = ('frames', 'visible', 'correct', 'wrong', 'stray', 'recall', 'precision',
+                            'wrong_episodes', 'longest_wrong', 'reacquire')
+                    bad = [k for k in keys if ref[k] != res[k]]
+                    if bad:
+                        disagree.append((name, t, variant, mode, {k: (res[k], ref[k]) for k in bad}))
+                    else:
+                        agree += 1
+    print('\nPooled over the %d targets (recall and precision of the pooled frames; measures: precision >= 0.97, '
+          'no wrong run >= 5, recall >= 0.75):\n' % len(jobs))
+    print('| variant | reid_mode | recall | precision | wrong frames | longest wrong | wrong runs >= 5 | lowest '
+          'recall | lowest precision | frames/s | measures met |\n|---|---|---|---|---|---|---|---|---|---|---|')
+    for variant in variants:
+        for mode in (modes if variant != 'wo_reid' else modes[:1]):
+            s = summarise([r for (n, t, v, m), r in results.items() if v == variant and m == mode])
+            print('| %s | %s | %.3f | %.3f | %d | %d | %d | %.3f | %.3f | %.1f | %s |' % (
+                variant, mode if variant != 'wo_reid' else '-', s['recall'], s['precision'], s['wrong'],
+                s['longest'], s['episodes'], s['min_recall'], s['min_precision'], s['fps'],
+                'yes' if meets(s) else 'no'))
+    if os.path.isfile(os.path.join(SHARED, 'tools', 'realvideo_score.py')):
+        print('\nreference scorer (../shared/tools/realvideo_score.py) agrees on %d of %d runs%s'
+              % (agree, agree + len(disagree), '' if not disagree else ': DISAGREES on %s' % disagree))
+    if args.cli:
+        cli_check(jobs, caches, gts, args.param, tmp)
+    if args.loso:
+        loso(jobs, caches, gts, args.param)
+    if args.json:
+        with open(args.json, 'w') as f:
+            json.dump({'|'.join(map(str, k)): v for k, v in results.items()}, f, indent=1)
+    return 1 if disagree else 0
+
+
+def cli_check(jobs, caches, gts, params, tmp):
+    """follow_video.sh itself on each target (ours, default reid_mode): the same claims as the cached run."""
+    print('\nfollow_video.sh (ours, default reid_mode) vs the cached run:')
+    for name, t in jobs:
+        seq = SEQUENCES[name]
+        reg = reg_rows(gts[name], t)
+        reg_path = os.path.join(tmp, 'reg_%s_%d.txt' % (name, t))
+        with open(reg_path, 'w') as f:
+            f.write(''.join('%d,%d,%.2f,%.2f,%.2f,%.2f,1,-1,-1,-1\n' % ((n, t) + tuple(b)) for n, b in sorted(reg.items())))
+        out = os.path.join(tmp, 'cli_%s_%d.txt' % (name, t))
+        inp = os.path.join(SHARED, seq['input'])
+        cmd = [os.path.join(ROOT, 'launch_scripts', 'follow_video.sh'), '--input', inp, '--register', reg_path,
+               '--out', out, '--fps', str(seq['fps']), '--quiet'] + sum((['--param', p] for p in params), [])
+        t0 = time.perf_counter()
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        wall = time.perf_counter() - t0
+        if p.returncode != 0:
+            print('  %s %d: follow_video.sh failed (%d): %s' % (name, t, p.returncode, p.stderr[-500:]))
+            continue
+        cli_rows = [r for r in open(out).read().splitlines() if int(r.split(',')[0]) <= seq['last']]
+        _, rows = run_one(name, seq, caches[name], gts[name], t, 'ours', FV_default_mode(), params)
+        same = [r.split(',')[:6] for r in cli_rows] == [r.split(',')[:6] for r in rows]
+        fps_line = [ln for ln in p.stderr.splitlines() if 'frames/s' in ln]
+        print('  %s target %d: %s (%d rows); %s; wall %.1f s' % (
+            name, t, 'identical claims' if same else 'DIFFERENT claims (%d vs %d rows)' % (len(cli_rows), len(rows)),
+            len(cli_rows), fps_line[-1].split(': ', 1)[-1] if fps_line else '', wall))
+
+
+def FV_default_mode():
+    from hf_tracking.target_tracker import SCHEMA
+    tcfg, _, _ = FV.make_config('ours', [])
+    return tcfg.get('reid_mode', SCHEMA['reid_mode'].default)
+
+
+def loso(jobs, caches, gts, params):
+    """For each sequence: pick the grid setting that is best on the other sequences (most precise among those
+    without wrong runs, then recall), report it on the held-out one."""
+    print('\nLeave-one-sequence-out (ours, online; grid %s):' % LOSO_GRID)
+    grid_res = {}
+    for i, g in enumerate(LOSO_GRID):
+        extra = ['tracker.%s=%r' % kv for kv in g.items()]
+        for name, t in jobs:
+            grid_res[(i, name, t)], _ = run_one(name, SEQUENCES[name], caches[name], gts[name], t, 'ours', 'online',
+                                                list(params) + extra)
+    print('| held out | chosen on the others | held-out recall | precision | longest wrong | wrong runs >= 5 '
+          '| default on held-out: recall | precision |\n|---|---|---|---|---|---|---|---|')
+    for held in sorted({n for n, _ in jobs}):
+        def key(i, names):
+            s = summarise([grid_res[(i, n, t)] for n, t in jobs if n in names])
+            return (s['episodes'] == 0, round(s['precision'], 3), round(s['recall'], 3))
+        others = {n for n, _ in jobs if n != held}
+        best = max(range(len(LOSO_GRID)), key=lambda i: key(i, others))
+        s = summarise([grid_res[(best, n, t)] for n, t in jobs if n == held])
+        d = summarise([run_one(n, SEQUENCES[n], caches[n], gts[n], t, 'ours', 'online', params)[0]
+                       for n, t in jobs if n == held])
+        print('| %s | %s | %.3f | %.3f | %d | %d | %.3f | %.3f |' % (held, LOSO_GRID[best], s['recall'],
+                                                                     s['precision'], s['longest'], s['episodes'],
+                                                                     d['recall'], d['precision']))
+
+
+if __name__ == '__main__':
+    sys.exit(main())
