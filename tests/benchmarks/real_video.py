@@ -156,9 +156,10 @@ def perception_cache(name, seq, cache_dir, pcfg):
     from hf_perception import models
     mdir = models.model_dir(pcfg.get('model_dir', ''))
     h = hashlib.sha256(json.dumps(pcfg, sort_keys=True).encode())
-    for f in sorted(os.listdir(mdir)):
-        st = os.stat(os.path.join(mdir, f))
-        h.update(('%s %d %d' % (f, st.st_size, int(st.st_mtime))).encode())
+    for f in sorted(os.listdir(mdir)):          # the model contents (a re-export with equal bytes keeps the cache)
+        h.update(f.encode())
+        with open(os.path.join(mdir, f), 'rb') as fh:
+            h.update(hashlib.sha256(fh.read()).digest())
     for src in ('pipeline.py', 'torso.py', 'face.py', 'detector.py', 'geometry.py'):
         h.update(open(os.path.join(ROOT, 'src/10_perception/hf_perception/src/hf_perception', src), 'rb').read())
     path = os.path.join(cache_dir, '%s-%s.pkl' % (name, h.hexdigest()[:16]))
@@ -221,28 +222,34 @@ def run_one(name, seq, cache, gt, target, variant, mode, params):
     fol = FV.VideoFollower(tt, perceive, EmbeddingGate(gcfg['embedding_rate'], gcfg['max_embedding_rate']),
                            seq['fps'])
     source = [(n, n) for n, _, _, _ in cache if n <= seq['last']]
-    rows, summ = FV.run(source, reg, fol)
+    note = ''
+    try:
+        rows, summ = FV.run(source, reg, fol)
+    except FV.InputError as err:          # e.g. w/o torso: no face big enough in any REG frame
+        rows, summ, note = [], FV.RunSummary(frames=len(source)), str(err).split(': ', 1)[-1]
     claims = {}
     for r in rows:
         v = r.split(',')
         claims[int(v[0])] = tuple(float(x) for x in v[2:6])
     first = max(reg) + 1
     res = score_claims(gt, target, first, claims, seq['last'])
-    res['fps'] = round(summ.frames / max(spent['s'] + summ.tracking_s, 1e-9), 1)
+    res['fps'] = round(summ.frames / max(spent['s'] + summ.tracking_s, 1e-9), 1) if summ.frames and spent['s'] else 0.0
     res['reg_samples'] = summ.registration.torso_samples if summ.registration else 0
     res['first'] = first
+    res['note'] = note
     return res, rows
 
 
 def fmt_row(name, target, variant, mode, r):
     re_ = '-' if r['reacquire'] is None else '%g' % r['reacquire']
-    return '| %s | %d | %s | %s | %d | %d | %.3f | %.3f | %d | %d | %d | %s | %.1f |' % (
+    return '| %s | %d | %s | %s | %d | %d | %.3f | %.3f | %d | %d | %d | %s | %.1f |%s' % (
         name, target, variant, mode if variant != 'wo_reid' else '-', r['frames'], r['visible'], r['recall'],
-        r['precision'], r['wrong'], r['longest_wrong'], r['wrong_episodes'], re_, r['fps'])
+        r['precision'], r['wrong'], r['longest_wrong'], r['wrong_episodes'], re_, r['fps'],
+        ' %s |' % r['note'] if r.get('note') else ' |')
 
 
 HEADER = ('| sequence | target | variant | reid_mode | frames | visible | recall | precision | wrong | longest wrong '
-          '| wrong runs >= 5 | re-acquire (frames) | frames/s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|')
+          '| wrong runs >= 5 | re-acquire (frames) | frames/s | note |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|')
 
 
 def summarise(results):

@@ -52,3 +52,12 @@ core:
   registration_lost_timeout: 3.0
   registration_noreid_time: 1.0
   seed: 0
+  sample_max_occlusion: 0.25     # learn an embedding (bank, online re-id) only when nearer people cover at most this of its torso box
+  reid_mode: online              # beyond the paper: the target learnt against the other tracks beside it (paper = cosine to the bank); docs/hf_tracking.md
+  online_l2: 0.01
+  online_min_negatives: 5
+  online_max_negatives: 300
+  online_refit_period: 0.5
+  online_cosine_floor: 0.0       # the classifier ranks and vetoes only candidates that pass the paper's threshold
+  online_check_classifier: true  # the check of the target's own track: the classifier alone (still the target, not one of the others?)
+  online_update_positives: true

@@ -44,23 +44,25 @@ class Decision:
 
 
 def score_candidate(bank, face_vec: Optional[np.ndarray], torso_vec: Optional[np.ndarray], thresholds,
-                    use_face=True, use_torso=True, face_veto=math.inf, topk=None, online=None) -> Score:
+                    use_face=True, use_torso=True, face_veto=math.inf, topk=None, online=None,
+                    online_floor=True) -> Score:
     """Score one candidate. Vectors must already be validated (L2-normalised, the bank's model and dim).
     Beyond the paper: a visible face that is more than `face_veto` below its threshold vetoes the candidate
     (excess = the face's), however well the torso (clothes) matches. `topk` {model: k}: models listed
     score by the mean of their k nearest bank embeddings instead of the bank mean (FeatureBank.similarity).
-    `online` (OnlineClassifier): a part it has learnt scores P(target) - 0.5 above the cosine floor."""
+    `online` (OnlineClassifier): a part it has learnt scores P(target) - 0.5 above the cosine floor (anywhere
+    with online_floor False)."""
     topk = topk or {}
     s = Score()
     parts = []
     if use_face and face_vec is not None and bank.face_mean is not None and bank.face_model in thresholds:
         s.face = bank.similarity('face', face_vec, topk.get(bank.face_model, 0))
         ex = s.face - thresholds[bank.face_model]
-        parts.append(online.excess('face', face_vec, ex) if online is not None else ex)
+        parts.append(online.excess('face', face_vec, ex, online_floor) if online is not None else ex)
     if use_torso and torso_vec is not None and bank.torso_mean is not None and bank.torso_model in thresholds:
         s.torso = bank.similarity('torso', torso_vec, topk.get(bank.torso_model, 0))
         ex = s.torso - thresholds[bank.torso_model]
-        parts.append(online.excess('torso', torso_vec, ex) if online is not None else ex)
+        parts.append(online.excess('torso', torso_vec, ex, online_floor) if online is not None else ex)
     if parts:
         s.excess = max(parts)
         if math.isfinite(s.face) and s.face - thresholds[bank.face_model] < -face_veto:
@@ -86,20 +88,21 @@ def decide(scores: Sequence[Score], margin: float) -> Decision:
 
 def _logistic_fit(X, y, sample_weight, l2, w0=None):
     """Weights (dim + 1, bias last) of an L2-regularised logistic regression, by L-BFGS (scipy)."""
-    Xb = np.hstack([X, np.ones((len(X), 1), X.dtype)]).astype(np.float64)
+    # float32 products (the embeddings' precision), float64 parameters for L-BFGS
+    Xb = np.hstack([X, np.ones((len(X), 1), X.dtype)]).astype(np.float32)
     sw = sample_weight / sample_weight.sum()
     ys = np.where(y > 0, 1.0, -1.0)
     reg = np.full(Xb.shape[1], l2)
     reg[-1] = 0.0                             # the bias is not shrunk
 
     def f(w):
-        z = ys * (Xb @ w)
+        z = ys * (Xb @ w.astype(np.float32)).astype(np.float64)
         loss = np.logaddexp(0.0, -z)
         g = -ys * sw * (1.0 / (1.0 + np.exp(np.clip(z, -50, 50))))
-        return float(sw @ loss + 0.5 * np.dot(reg * w, w)), Xb.T @ g + reg * w
+        return float(sw @ loss + 0.5 * np.dot(reg * w, w)), (Xb.T @ g.astype(np.float32)).astype(np.float64) + reg * w
 
     w0 = np.zeros(Xb.shape[1]) if w0 is None or len(w0) != Xb.shape[1] else w0
-    res = minimize(f, w0, jac=True, method='L-BFGS-B', options={'maxiter': 200})
+    res = minimize(f, w0, jac=True, method='L-BFGS-B', options={'maxiter': 100})
     return res.x
 
 
@@ -179,10 +182,10 @@ class OnlineClassifier:
         z = float(np.dot(w[:-1], vec) + w[-1])
         return 1.0 / (1.0 + math.exp(-max(min(z, 50.0), -50.0)))
 
-    def excess(self, part, vec, cosine_excess) -> float:
-        """The part's excess: P(target) - 0.5 when learnt and the cosine is within cosine_floor of its
+    def excess(self, part, vec, cosine_excess, floor=True) -> float:
+        """The part's excess: P(target) - 0.5 when learnt and (`floor`) the cosine is within cosine_floor of its
         threshold, else the paper's cosine excess."""
         p = self.prob(part, vec)
-        if not math.isfinite(p) or cosine_excess < -self.cosine_floor:
+        if not math.isfinite(p) or (floor and cosine_excess < -self.cosine_floor):
             return cosine_excess
         return p - 0.5

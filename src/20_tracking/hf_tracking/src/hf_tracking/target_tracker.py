@@ -144,6 +144,9 @@ SCHEMA = {
                                  'keeps the cosine excess (0: the classifier only ranks and vetoes candidates that '
                                  "pass the paper's rule, a stranger is never accepted by the hyperplane)",
                                  non_negative),
+    'online_check_classifier': Param(True, bool, "online: the appearance check of the target's own track uses "
+                                     'P(target) - 0.5 without the cosine floor (is it still the target, not one of '
+                                     'the others seen beside it?)'),
     'online_update_positives': Param(True, bool, 'online: embeddings of the confirmed target (appearance check '
                                      'passed) join the positives (a ring of the bank size; the bank stays)'),
 }
@@ -546,12 +549,14 @@ class TargetTracker:
         q = cam.T[:3, :3] @ pos + cam.T[:3, 3]
         return (float(q[0]), float(q[1]), float(q[2]))
 
-    def _score(self, e):
+    def _score(self, e, tracked=False):
+        """`tracked`: the check of the target's own track (online: the classifier alone decides whether it is
+        still the target rather than one of the others seen beside it; the cosine floor guards acceptance)."""
         if self.bank is None:
             return reid.Score()
         return reid.score_candidate(self.bank, e[0], e[1], self.cfg['thresholds'], self.cfg['use_face'],
                                     self.cfg['use_torso'], self.cfg['face_veto'], self.cfg['bank_topk'],
-                                    self.online)
+                                    self.online, online_floor=not (tracked and self.cfg['online_check_classifier']))
 
     def _learn(self, persons, emb, i, positive):
         """Online re-id: the others beside the target (person i) are negatives; the target itself is a
@@ -783,7 +788,7 @@ class TargetTracker:
     def _swap_check(self, cam, persons, emb, i, stamp):
         c = self.cfg
         due = self.check_due or stamp >= self.next_check
-        s = self._score(emb[i])
+        s = self._score(emb[i], tracked=True)
         if math.isfinite(s.face):
             self.face_sim = s.face
         if math.isfinite(s.torso):

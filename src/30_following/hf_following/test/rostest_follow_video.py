@@ -1,0 +1,133 @@
+#!/usr/bin/env python3
+"""rostest: follow_video.sh and the perception + tracking nodes claim the same target frames on a real video."""
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import unittest
+
+import cv2
+import numpy as np
+import rospy
+import rostest
+from hf_msgs.msg import TargetState
+from hf_msgs.srv import LoadBank
+from sensor_msgs.msg import Image
+from std_msgs.msg import String
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', '..'))
+SHARED = os.environ.get('HF_SHARED', os.path.join(ROOT, '..', 'shared'))
+if not os.path.isdir(SHARED) and os.path.isdir('/work/shared'):
+    SHARED = '/work/shared'           # a worktree beside the clone that holds ../shared
+VIDEO = os.path.join(SHARED, 'data', 'video', 'MOT15_TUD-Campus.mp4')
+GT = os.path.join(SHARED, 'data', 'mot15', 'TUD-Campus', 'gt', 'gt.txt')
+FPS, TARGET, REG_LAST = 25.0, 4, 25
+TOLERANCE = 3          # frames the node and the CLI may disagree on (the need_embeddings topic races a frame)
+
+
+def iou(a, b):
+    x1, y1 = max(a[0], b[0]), max(a[1], b[1])
+    x2, y2 = min(a[0] + a[2], b[0] + b[2]), min(a[1] + a[3], b[1] + b[3])
+    i = max(0.0, x2 - x1) * max(0.0, y2 - y1)
+    return i / (a[2] * a[3] + b[2] * b[3] - i + 1e-9)
+
+
+def cli(*args):
+    p = subprocess.run([os.path.join(ROOT, 'launch_scripts', 'follow_video.sh'), '--quiet'] + list(args),
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    return p.stderr
+
+
+class FollowVideoVsNodes(unittest.TestCase):
+    def test_same_claims(self):
+        if not (os.path.isfile(VIDEO) and os.path.isfile(GT)):
+            print('follow_video_vs_nodes: shared data absent (%s): skipped' % VIDEO)
+            self.skipTest('shared data absent (%s): nothing to compare' % VIDEO)
+        tmp = tempfile.mkdtemp(prefix='follow_video_rostest_')
+        reg_dir, follow_dir = os.path.join(tmp, 'reg'), os.path.join(tmp, 'follow')
+        os.makedirs(reg_dir)
+        os.makedirs(follow_dir)
+        cap = cv2.VideoCapture(VIDEO)
+        frames = {}
+        n = 0
+        while True:
+            ok, img = cap.read()
+            if not ok:
+                break
+            n += 1
+            frames[n] = img
+            cv2.imwrite(os.path.join(reg_dir if n <= REG_LAST else follow_dir, '%06d.png' % n), img)
+        self.assertGreater(n, REG_LAST + 20)
+        reg = os.path.join(tmp, 'reg.txt')
+        with open(GT) as f, open(reg, 'w') as out:
+            for line in f:
+                v = line.split(',')
+                if int(float(v[1])) == TARGET and int(float(v[0])) <= REG_LAST:
+                    out.write(line)
+        bank = os.path.join(tmp, 'bank.npz')
+        cli('--input', reg_dir, '--register', reg, '--out', os.path.join(tmp, 'reg_out.txt'), '--fps', str(FPS),
+            '--save-bank', bank)
+        cli_out = os.path.join(tmp, 'cli.txt')
+        cli('--input', follow_dir, '--bank', bank, '--out', cli_out, '--fps', str(FPS))
+        cli_claims = {}
+        for line in open(cli_out):
+            v = line.split(',')
+            cli_claims[int(v[0])] = tuple(float(x) for x in v[2:6])
+        self.assertGreaterEqual(len(cli_claims), 10, 'follow_video claims too few frames to compare')
+
+        # the nodes, frame by frame (each frame waits for the tracker's answer to the one before)
+        rospy.init_node('follow_video_tester')
+        states, lock, got = {}, threading.Lock(), threading.Event()
+
+        def on_target(m):
+            with lock:
+                states[round(m.header.stamp.to_sec() * FPS)] = m
+            got.set()
+        rospy.Subscriber('tracking/target', TargetState, on_target)
+        active = rospy.Publisher('following/active_camera', String, queue_size=1, latch=True)
+        pub = rospy.Publisher('rgbd/rgb/image_raw', Image, queue_size=1)
+        active.publish(String('rgbd'))
+        rospy.wait_for_service('tracking/load_bank', 60)
+        res = rospy.ServiceProxy('tracking/load_bank', LoadBank)(bank)
+        self.assertTrue(res.success, res.message)
+        deadline = time.time() + 60
+        while pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.1)
+        time.sleep(1.0)                      # latched active camera reaches both nodes
+        for k in range(REG_LAST + 1, n + 1):
+            img = frames[k]
+            m = Image(height=img.shape[0], width=img.shape[1], encoding='bgr8', is_bigendian=0,
+                      step=img.shape[1] * 3, data=img.tobytes())
+            m.header.stamp = rospy.Time.from_sec(k / FPS)
+            m.header.frame_id = 'video'
+            for attempt in range(3):         # a frame lost while a node is still connecting: send it again
+                got.clear()
+                pub.publish(m)
+                t_end = time.time() + 20
+                while time.time() < t_end:
+                    with lock:
+                        if k in states:
+                            break
+                    got.wait(0.2)
+                with lock:
+                    if k in states:
+                        break
+            with lock:
+                self.assertIn(k, states, 'no tracking/target for frame %d' % k)
+            time.sleep(0.15)                 # tracking/need_embeddings reaches perception before the next frame
+        node_claims = {k: (s.bbox.x, s.bbox.y, s.bbox.width, s.bbox.height) for k, s in states.items()
+                       if s.state == TargetState.TRACKING}
+        only_cli = sorted(set(cli_claims) - set(node_claims))
+        only_node = sorted(set(node_claims) - set(cli_claims))
+        print('follow_video claims %d frames, the nodes %d; only follow_video: %s; only the nodes: %s'
+              % (len(cli_claims), len(node_claims), only_cli, only_node))
+        self.assertLessEqual(len(only_cli) + len(only_node), TOLERANCE)
+        for k in set(cli_claims) & set(node_claims):
+            self.assertGreater(iou(cli_claims[k], node_claims[k]), 0.9, 'frame %d: different boxes' % k)
+
+
+if __name__ == '__main__':
+    rostest.rosrun('hf_following', 'follow_video_vs_nodes', FollowVideoVsNodes, sys.argv)
