@@ -811,7 +811,10 @@ class TargetTracker:
             self.status = 'tracking (appearance confirmed, score %+.2f)' % s.excess
             return
         self.check_fails += 1
-        if self.check_fails >= c['swap_fail_checks']:
+        # a provisional association (re-attach, jump, crossing, hand-over) that clearly fails (below even the
+        # tolerance of an established track) goes at once: it was suspect before its appearance said no
+        clear = self.check_due and s.excess < -c['swap_margin']
+        if self.check_fails >= c['swap_fail_checks'] or clear:
             key = (cam.name, cam.target_id)
             self.rejected_tracks[key] = stamp + c['swap_reject_time']
             self.status = 'ID swap detected: track %d no longer matches the bank (score %+.2f)' % (
