@@ -56,7 +56,7 @@ REG_FRAMES = 25
 MIN_FOLLOW = 30
 VARIANTS = ('ours', 'wo_reid', 'wo_motion', 'wo_face', 'wo_torso')
 MODES = ('online', 'paper')
-LOSO_GRID = [dict(online_l2=l2, online_cosine_floor=cf) for l2 in (0.003, 0.01, 0.03) for cf in (0.05, 0.1, 0.2)]
+LOSO_GRID = [dict(online_l2=l2, online_cosine_floor=cf) for l2 in (0.003, 0.01, 0.03) for cf in (0.0, 0.05, 0.1)]
 
 
 # ---------------------------------------------------------------------------------------------------- scoring
