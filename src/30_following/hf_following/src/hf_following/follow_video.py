@@ -479,6 +479,9 @@ def main(argv=None):
     except InputError as err:
         print('follow_video: ERROR: %s' % err, file=sys.stderr)
         return 2
+    except OSError as err:                # an output folder that cannot be written, a full disk
+        print('follow_video: ERROR: %s' % err, file=sys.stderr)
+        return 2
 
 
 def _main(args):
