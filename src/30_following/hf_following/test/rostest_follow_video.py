@@ -21,9 +21,11 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), 
 SHARED = os.environ.get('HF_SHARED', os.path.join(ROOT, '..', 'shared'))
 if not os.path.isdir(SHARED) and os.path.isdir('/work/shared'):
     SHARED = '/work/shared'           # a worktree beside the clone that holds ../shared
-VIDEO = os.path.join(SHARED, 'data', 'video', 'MOT15_TUD-Campus.mp4')
-GT = os.path.join(SHARED, 'data', 'mot15', 'TUD-Campus', 'gt', 'gt.txt')
-FPS, TARGET, REG_LAST = 25.0, 4, 25
+# PETS09-S3MF1 (7 frames/s, 768x576): with a saved bank and no track the target must be re-identified from
+# scratch, which its target 4 is (41 of 65 frames with hf_torso_market_v1); TUD-Campus's crowded targets are not
+VIDEO = os.path.join(SHARED, 'data', 'mot15_extra', 'PETS09-S3MF1', 'img1')
+GT = os.path.join(SHARED, 'data', 'mot15_extra', 'PETS09-S3MF1', 'gt', 'gt.txt')
+FPS, TARGET, REG_LAST = 7.0, 4, 42          # target 4 appears at frame 18: REG = its first 25 frames
 TOLERANCE = 3          # frames the node and the CLI may disagree on (the need_embeddings topic races a frame)
 
 
@@ -43,29 +45,25 @@ def cli(*args):
 
 class FollowVideoVsNodes(unittest.TestCase):
     def test_same_claims(self):
-        if not (os.path.isfile(VIDEO) and os.path.isfile(GT)):
+        if not (os.path.isdir(VIDEO) and os.path.isfile(GT)):
             print('follow_video_vs_nodes: shared data absent (%s): skipped' % VIDEO)
             self.skipTest('shared data absent (%s): nothing to compare' % VIDEO)
         tmp = tempfile.mkdtemp(prefix='follow_video_rostest_')
         reg_dir, follow_dir = os.path.join(tmp, 'reg'), os.path.join(tmp, 'follow')
         os.makedirs(reg_dir)
         os.makedirs(follow_dir)
-        cap = cv2.VideoCapture(VIDEO)
         frames = {}
         n = 0
-        while True:
-            ok, img = cap.read()
-            if not ok:
-                break
-            n += 1
-            frames[n] = img
-            cv2.imwrite(os.path.join(reg_dir if n <= REG_LAST else follow_dir, '%06d.png' % n), img)
+        for name in sorted(os.listdir(VIDEO)):
+            n = int(os.path.splitext(name)[0])
+            frames[n] = cv2.imread(os.path.join(VIDEO, name))
+            os.symlink(os.path.join(VIDEO, name), os.path.join(reg_dir if n <= REG_LAST else follow_dir, name))
         self.assertGreater(n, REG_LAST + 20)
         reg = os.path.join(tmp, 'reg.txt')
         with open(GT) as f, open(reg, 'w') as out:
             for line in f:
                 v = line.split(',')
-                if int(float(v[1])) == TARGET and int(float(v[0])) <= REG_LAST:
+                if int(float(v[1])) == TARGET and int(float(v[0])) <= REG_LAST and v[0].strip():
                     out.write(line)
         bank = os.path.join(tmp, 'bank.npz')
         cli('--input', reg_dir, '--register', reg, '--out', os.path.join(tmp, 'reg_out.txt'), '--fps', str(FPS),
