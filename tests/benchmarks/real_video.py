@@ -395,6 +395,7 @@ def loso(jobs, caches, gts, params):
         for name, t in jobs:
             grid_res[(i, name, t)], _ = run_one(name, SEQUENCES[name], caches[name], gts[name], t, 'ours', 'online',
                                                 list(params) + extra)
+    print()
     print('| held out | chosen on the others | held-out recall | precision | longest wrong | wrong runs >= 5 '
           '| default on held-out: recall | precision |\n|---|---|---|---|---|---|---|---|')
     for held in sorted({n for n, _ in jobs}):
