@@ -20,6 +20,8 @@
   <exec_depend>rosbag</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
   <!-- The evaluation harness (src/hf_following/evaluation, launch_scripts/evaluate.sh, demo_run) runs the whole
        stack in the simulator; the robot never imports it. The robot set-up (setup.sh, robot mode) skiplists hf_sim: catkin and
        rosdep treat it as an external exec dependency then, and nothing on the robot needs it. -->
@@ -30,4 +32,5 @@
   <exec_depend>hf_local_planner</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>sensor_msgs</test_depend>
 </package>
