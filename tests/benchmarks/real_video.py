@@ -39,6 +39,7 @@ for _p in ('00_interfaces/hf_common', '10_perception/hf_perception', '20_trackin
     sys.path.insert(0, os.path.join(ROOT, 'src', _p, 'src'))
 
 from hf_common import types as T  # noqa: E402
+from hf_perception.geometry import iou  # noqa: E402
 from hf_following import follow_video as FV  # noqa: E402
 
 SHARED = os.environ.get('HF_SHARED', os.path.join(ROOT, '..', 'shared'))
@@ -63,11 +64,6 @@ LOSO_GRID = [dict(online_l2=l2, online_cosine_floor=cf) for l2 in (0.003, 0.01, 
 def load_gt(path):
     rows = [[float(v) for v in line.split(',')[:7]] for line in open(path) if line.strip()]
     return np.asarray(rows, float).reshape(-1, 7)
-
-
-def _iou(a, b):
-    from hf_tracking.sort_tracker import iou_matrix
-    return float(iou_matrix([a], [b])[0, 0])
 
 
 def _unoccluded(box, others):
@@ -101,9 +97,9 @@ def score_claims(gt, target, first, claims, last):
         c = claims.get(f)
         if c is None:
             k = '-'
-        elif len(mine) and _iou(c, mine[0][2:6]) >= 0.5:
+        elif len(mine) and iou(c, mine[0][2:6]) >= 0.5:
             k = 'c'
-        elif any(_iou(c, o) >= 0.5 for o in others):
+        elif any(iou(c, o) >= 0.5 for o in others):
             k = 'w'
         else:
             k = 's'

@@ -13,6 +13,7 @@ import numpy as np
 import rospy
 import rostest
 from hf_msgs.msg import TargetState
+from hf_perception.geometry import iou
 from hf_msgs.srv import LoadBank
 from sensor_msgs.msg import Image
 from std_msgs.msg import String
@@ -27,13 +28,6 @@ VIDEO = os.path.join(SHARED, 'data', 'mot15_extra', 'PETS09-S3MF1', 'img1')
 GT = os.path.join(SHARED, 'data', 'mot15_extra', 'PETS09-S3MF1', 'gt', 'gt.txt')
 FPS, TARGET, REG_LAST = 7.0, 4, 42          # target 4 appears at frame 18: REG = its first 25 frames
 TOLERANCE = 3          # frames the node and the CLI may disagree on (the need_embeddings topic races a frame)
-
-
-def iou(a, b):
-    x1, y1 = max(a[0], b[0]), max(a[1], b[1])
-    x2, y2 = min(a[0] + a[2], b[0] + b[2]), min(a[1] + a[3], b[1] + b[3])
-    i = max(0.0, x2 - x1) * max(0.0, y2 - y1)
-    return i / (a[2] * a[3] + b[2] * b[3] - i + 1e-9)
 
 
 def cli(*args):
