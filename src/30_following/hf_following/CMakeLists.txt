@@ -4,7 +4,8 @@ find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
 # Listed, not globbed: catkin_lint checks that every executable in nodes/ is installed.
-catkin_install_python(PROGRAMS nodes/check_bag nodes/demo_run nodes/following_node nodes/following_viz nodes/sensor_static_tfs
+catkin_install_python(PROGRAMS nodes/check_bag nodes/demo_run nodes/following_node nodes/following_viz nodes/play_bag
+  nodes/sensor_static_tfs
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

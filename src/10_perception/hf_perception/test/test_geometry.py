@@ -14,14 +14,6 @@ def kps(**named):
     return k
 
 
-def test_iou_values():
-    assert G.iou((0, 0, 10, 10), (0, 0, 10, 10)) == pytest.approx(1.0)
-    assert G.iou((0, 0, 10, 10), (5, 0, 10, 10)) == pytest.approx(50 / 150)
-    assert G.iou((0, 0, 10, 10), (20, 20, 5, 5)) == 0.0
-    assert G.iou(None, (0, 0, 1, 1)) == 0.0
-    assert G.iou((0, 0, 0, 10), (0, 0, 10, 10)) == 0.0
-
-
 def test_face_box_from_ears_is_square_between_ears():
     k = kps(l_ear=(120, 50), r_ear=(80, 50), nose=(100, 55))
     b = G.pose_face_box(k)

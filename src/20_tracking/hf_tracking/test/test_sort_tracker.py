@@ -8,15 +8,8 @@ import numpy as np
 import pytest
 
 from hf_tracking.mot import MotFormatError, read_detections, run_tracker, write_results
-from hf_tracking.sort_tracker import SORT_ORIGINAL, SORT_SCHEMA, BoxKalman, SortTracker, box_to_z, iou_matrix, \
+from hf_tracking.sort_tracker import SORT_ORIGINAL, SORT_SCHEMA, BoxKalman, SortTracker, box_to_z, \
     sort_original
-
-
-def test_iou_matrix():
-    m = iou_matrix([[0, 0, 10, 10]], [[0, 0, 10, 10], [5, 0, 10, 10], [20, 20, 5, 5]])
-    assert m[0, 0] == pytest.approx(1.0)
-    assert m[0, 1] == pytest.approx(50 / 150.0)
-    assert m[0, 2] == 0.0
 
 
 def test_two_crossing_people_keep_ids():

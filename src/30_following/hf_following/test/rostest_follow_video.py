@@ -13,7 +13,7 @@ import numpy as np
 import rospy
 import rostest
 from hf_msgs.msg import TargetState
-from hf_perception.geometry import iou
+from hf_common.geometry import iou
 from hf_msgs.srv import LoadBank
 from sensor_msgs.msg import Image
 from std_msgs.msg import String

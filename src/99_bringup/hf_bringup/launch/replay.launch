@@ -2,8 +2,9 @@
      stack:=true (default): play the bag's sensor topics (images, camera_info, depth, lidar, odom, tf)
        with clock and run the whole stack on them; the stack's own outputs in the bag are not played
        (they would clash with the live ones). cmd_vel goes nowhere (no base).
-     stack:=false: only visualise a bag that already holds the stack's outputs (e.g. demo_output/run.bag).
-       roslaunch hf_bringup replay.launch bag:=demo_output/run.bag stack:=false rviz:=true -->
+     stack:=false: only visualise a bag that already holds the stack's outputs (e.g. demo_output/run.bag,
+       with the annotated camera images perception/*/debug_image), on the bag's one clock.
+       roslaunch hf_bringup replay.launch bag:=$PWD/demo_output/run.bag stack:=false rviz:=true -->
 <launch>
   <arg name="bag" doc="absolute path of the bag file"/>
   <arg name="stack" default="true"/>
@@ -35,8 +36,10 @@
       <arg name="cmd_vel_topic" value="replay/cmd_vel"/>
     </include>
   </group>
-  <node unless="$(arg stack)" pkg="rosbag" type="play" name="rosbag_play" output="screen" required="true"
-        args="--clock --rate $(arg rate) --start $(arg start) $(arg bag)"/>
+  <!-- One clock: rosbag's own (play_bag: rosbag play with its clock option, of every topic but a /clock the bag may hold;
+       two clocks that disagree make time jump back and rviz clear its TF buffer) -->
+  <node unless="$(arg stack)" pkg="hf_following" type="play_bag" name="rosbag_play" output="screen" required="true"
+        args="$(arg bag) --rate $(arg rate) --start $(arg start)"/>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find hf_bringup)/rviz/hf.rviz"/>
 </launch>

@@ -12,6 +12,7 @@ from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
+from hf_common.geometry import equidistant_ray
 from hf_common.types import Box, box_valid
 
 NAN = float('nan')
@@ -82,21 +83,7 @@ class CameraModel:
         """Unit ray (optical frame: z forward, x right, y down) through pixel (u, v)."""
         xd, yd = (u - self.cx) / self.fx, (v - self.cy) / self.fy
         if self.model == 'equidistant':
-            theta_d = math.hypot(xd, yd)
-            if theta_d < 1e-12:
-                return np.array([0.0, 0.0, 1.0])
-            k1, k2, k3, k4 = self.D[:4]
-            theta = theta_d
-            for _ in range(20):   # Newton on theta*(1 + k1 t^2 + ...) = theta_d
-                t2 = theta * theta
-                f = theta * (1 + t2 * (k1 + t2 * (k2 + t2 * (k3 + t2 * k4)))) - theta_d
-                df = 1 + t2 * (3 * k1 + t2 * (5 * k2 + t2 * (7 * k3 + 9 * k4 * t2)))
-                step = f / df if df != 0 else 0.0
-                theta -= step
-                if abs(step) < 1e-10:
-                    break
-            s = math.sin(theta)
-            return np.array([s * xd / theta_d, s * yd / theta_d, math.cos(theta)])
+            return np.array(equidistant_ray(xd, yd, 1.0, self.D))
         if np.any(self.D[:5] != 0):
             import cv2
             pt = cv2.undistortPoints(np.array([[[u, v]]], np.float64), self.K, self.D).reshape(2)

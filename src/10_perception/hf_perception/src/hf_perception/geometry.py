@@ -9,28 +9,10 @@ from typing import List, Optional, Sequence
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from hf_common.geometry import iou_matrix
 from hf_common.types import KP, Box, box_valid
 
 NAN = float('nan')
-
-
-def iou(a: Optional[Box], b: Optional[Box]) -> float:
-    """Intersection over union of two (x, y, w, h) boxes; 0 when either is missing or empty."""
-    if not box_valid(a) or not box_valid(b):
-        return 0.0
-    ix = max(0.0, min(a[0] + a[2], b[0] + b[2]) - max(a[0], b[0]))
-    iy = max(0.0, min(a[1] + a[3], b[1] + b[3]) - max(a[1], b[1]))
-    inter = ix * iy
-    union = a[2] * a[3] + b[2] * b[3] - inter
-    return float(inter / union) if union > 0 else 0.0
-
-
-def iou_matrix(boxes_a: Sequence[Optional[Box]], boxes_b: Sequence[Optional[Box]]) -> np.ndarray:
-    m = np.zeros((len(boxes_a), len(boxes_b)), np.float64)
-    for i, a in enumerate(boxes_a):
-        for j, b in enumerate(boxes_b):
-            m[i, j] = iou(a, b)
-    return m
 
 
 def clip_box(box: Box, width: int, height: int) -> Optional[Box]:

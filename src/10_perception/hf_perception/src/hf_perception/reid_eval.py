@@ -36,10 +36,11 @@ def list_crops(data_dir: str, ids: Sequence[str]) -> List[str]:
 def pose_torso_box_of_crop(pipe, bgr):
     """The pipeline's pose-induced torso box of a one-person crop: the detection overlapping the crop most
     (`pipe` a PerceptionPipeline, e.g. pose_input_size 256 for 64x128 crops); None without one."""
+    from hf_common.geometry import iou
     from hf_perception import geometry as G
     H, W = bgr.shape[:2]
     persons, _ = pipe.detect(bgr)
-    best = max(persons, key=lambda q: G.iou(q.bbox, (0, 0, W, H)), default=None)
+    best = max(persons, key=lambda q: iou(q.bbox, (0, 0, W, H)), default=None)
     if best is None or best.torso_bbox is None:
         return None
     return G.clip_box(best.torso_bbox, W, H)

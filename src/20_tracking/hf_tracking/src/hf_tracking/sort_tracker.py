@@ -42,6 +42,7 @@ from typing import List, Optional
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from hf_common.geometry import iou_matrix
 from hf_common.params import Param, non_negative, positive, unit_interval, validate
 
 # deletion tolerance (s): ages are sums of float dts, so a track of exactly max_age must not die by rounding
@@ -121,23 +122,6 @@ def _boxes_of(z):
         w = np.sqrt(np.where(good, z[:, 2] * z[:, 3], np.nan))
         h = z[:, 2] / w
     return np.stack([z[:, 0] - w / 2.0, z[:, 1] - h / 2.0, w, h], axis=1)
-
-
-def iou_matrix(a, b):
-    """IoU of every box in a (Nx4 xywh) against every box in b (Mx4 xywh)."""
-    a = np.asarray(a, float).reshape(-1, 4)
-    b = np.asarray(b, float).reshape(-1, 4)
-    if len(a) == 0 or len(b) == 0:
-        return np.zeros((len(a), len(b)))
-    ax2, ay2 = a[:, 0] + a[:, 2], a[:, 1] + a[:, 3]
-    bx2, by2 = b[:, 0] + b[:, 2], b[:, 1] + b[:, 3]
-    iw = np.maximum(np.minimum(ax2[:, None], bx2[None]) - np.maximum(a[:, 0][:, None], b[:, 0][None]), 0.0)
-    ih = np.maximum(np.minimum(ay2[:, None], by2[None]) - np.maximum(a[:, 1][:, None], b[:, 1][None]), 0.0)
-    inter = iw * ih
-    union = (a[:, 2] * a[:, 3])[:, None] + (b[:, 2] * b[:, 3])[None] - inter
-    with np.errstate(invalid='ignore', divide='ignore'):
-        out = np.where(union > 0, inter / union, 0.0)
-    return np.nan_to_num(out)
 
 
 def valid_boxes_mask(boxes):

@@ -28,10 +28,11 @@ from typing import Dict, List, Optional
 import numpy as np
 
 from hf_common import types as T
+from hf_common.geometry import equidistant_ray, iou_matrix
 from hf_common.params import Param, ParamError, non_negative, one_of, positive, unit_interval, validate
 from hf_tracking import reid
 from hf_tracking.bank import BankError, FeatureBank, check_embedding
-from hf_tracking.sort_tracker import SORT_SCHEMA, SortTracker, iou_matrix
+from hf_tracking.sort_tracker import SORT_SCHEMA, SortTracker
 from hf_tracking.viewpoint import BIN_NAMES, N_BINS, viewpoint, viewpoint_bin
 
 NAN = float('nan')
@@ -536,10 +537,7 @@ class TargetTracker:
         if cam.cfg['model'] == 'pinhole':
             ray = np.array([du / f, dv / f, 1.0])
         else:
-            r = math.hypot(du, dv)
-            th = r / f
-            ray = np.array([0.0, 0.0, 1.0]) if r < 1e-9 else \
-                np.array([math.sin(th) * du / r, math.sin(th) * dv / r, math.cos(th)])
+            ray = np.array(equidistant_ray(du, dv, f))
         q = Tm[:3, :3] @ ray
         return math.atan2(q[1], q[0])
 

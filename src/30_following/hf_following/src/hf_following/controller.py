@@ -14,16 +14,19 @@ the robot pose in odom. It decides
 * and stops the base (zero request) with a reason when the target is not registered, the target
   information is stale or the servo command is missing.
 
-The node (`following_node`) and the in-process evaluation call exactly this class.
+It is an explicit state machine: `State` names the states, `_transition` picks this cycle's state from
+the inputs (and records what it saw), one `_on_<state>` handler per state returns the Decision.
+docs/hf_following.md draws the diagram. The node (`following_node`) and the in-process evaluation call
+exactly this class.
 """
 import collections
+import enum
 import math
 from dataclasses import dataclass
 from typing import Optional, Tuple
 
-import numpy as np
-
 from hf_common import types as T
+from hf_common.geometry import equidistant_ray, fit_velocity
 from hf_common.params import Param, non_negative, one_of, positive, validate
 
 ACTION_MODES = ('both', 'servo_only', 'planner_only')
@@ -139,6 +142,41 @@ class ServoCommand:
     stamp: float
 
 
+class State(enum.Enum):
+    """The controller's states, one handler each (FollowingController._HANDLERS); docs/hf_following.md draws
+    the transitions. Decision.mode (FollowingState.mode) is the coarser mode that the node publishes."""
+    WAITING = 'waiting'                # no, stale or badly stamped tracking/target: stop (F_IDLE)
+    REGISTERING = 'registering'        # target not registered yet, or registering: stop (F_IDLE)
+    FOLLOW_SERVO = 'follow_servo'      # fisheye (or servo_only): the visual servo's (v, omega) (F_SERVO)
+    FOLLOW_GOAL = 'follow_goal'        # rgbd (or planner_only): a local goal short of the target (F_GOAL)
+    SERVO_BLOCKED = 'servo_blocked'    # the planner keeps cutting the servo: a local goal instead (F_GOAL)
+    SWITCH_CAMERA = 'switch_camera'    # switched camera this cycle: keep the last command or goal
+    HOLD_GOAL = 'hold_goal'            # lost on rgbd: keep the last goal for hold_goal_time (F_HOLD_GOAL)
+    LOST_GRACE = 'lost_grace'          # lost on fisheye for < lost_grace_time: keep the last command (F_SEARCH)
+    SEARCH_ROTATE = 'search_rotate'    # rotate toward the side last seen (F_SEARCH)
+    SEARCH_GOTO = 'search_goto'        # beyond the paper: drive to where the target was last seen (F_SEARCH)
+    GAVE_UP = 'gave_up'                # lost longer than give_up_time: stop (F_GAVE_UP)
+
+
+@dataclass
+class _Cycle:
+    """One control cycle's inputs and what the transition function derived from them for the handler."""
+    now: float
+    target: Optional[T.TargetInfo]
+    servo: Optional[ServoCommand]
+    odom_pose: Optional[Tuple[float, float, float]]
+    target_odom_pose: Optional[Tuple[float, float, float]]
+    cam: str                                    # the active camera (after a switch on losing the target)
+    xy: Optional[Tuple[float, float]] = None    # tracked: the target in base_link at the pose of now
+    age: float = 0.0                            # tracked: s since the target's image (capped)
+    bearing: Optional[float] = None             # tracked: rad in base_link
+    lost_for: float = 0.0                       # lost: s since last tracked
+    side: int = T.SIDE_UNKNOWN                  # lost: side where the target was last seen
+    switched: bool = False                      # lost: the camera was switched this cycle
+    search_goal: Optional[Tuple[float, float, float]] = None   # SEARCH_GOTO: the goal (odom)
+    reason: str = ''                            # WAITING: why
+
+
 def _finite(*vals):
     return all(v is not None and math.isfinite(v) for v in vals)
 
@@ -159,18 +197,11 @@ def fisheye_ground_point(box, image_w, image_h, focal, cam_height, cam_x, cx=Non
         return None
     cx = image_w / 2.0 if cx is None else cx
     cy = image_h / 2.0 if cy is None else cy
-    u = box[0] + box[2] / 2.0 - cx
-    w = box[1] + box[3] - cy
-    r = math.hypot(u, w)
-    theta = r / focal
-    if theta >= math.pi / 2 - 1e-3:
+    du, dv = box[0] + box[2] / 2.0 - cx, box[1] + box[3] - cy
+    if math.hypot(du, dv) / focal >= math.pi / 2 - 1e-3:
         return None
-    if r < 1e-9:
-        return None
-    # optical ray: x right, y down, z forward
-    s = math.sin(theta)
-    ray = (s * u / r, s * w / r, math.cos(theta))
-    if ray[1] <= 1e-3:
+    ray = equidistant_ray(du, dv, focal)      # optical: x right, y down, z forward
+    if ray[1] <= 1e-3:                        # not below the horizon
         return None
     t = cam_height / ray[1]
     fwd, left = t * ray[2], -t * ray[0]
@@ -185,6 +216,7 @@ class FollowingController:
     # ------------------------------------------------------------------ state
     def reset(self):
         self.active_camera = self.cfg['initial_camera']
+        self.state = State.WAITING             # this cycle's state (update)
         self._last_switch = -math.inf
         self._last_seen_time = None          # last cycle with state TRACKING
         self._last_goal = None
@@ -269,10 +301,7 @@ class FollowingController:
         self._tgt_odom = (now, tx_o, ty_o)
         self._tgt_vel = (0.0, 0.0)
         if len(tr) >= 3 and tr[-1][0] - tr[0][0] >= 0.25:
-            a = np.asarray(tr, float)
-            dt = a[:, 0] - a[:, 0].mean()
-            den = float(dt @ dt)
-            vx, vy = float(dt @ (a[:, 1] - a[:, 1].mean())) / den, float(dt @ (a[:, 2] - a[:, 2].mean())) / den
+            vx, vy = fit_velocity(tr)
             if math.hypot(vx, vy) <= 2.5:     # faster is not a walking person: noise
                 self._tgt_vel = (vx, vy)
         return tx_o, ty_o
@@ -369,7 +398,7 @@ class FollowingController:
     def update(self, now: float, target: Optional[T.TargetInfo], servo_cmd=None,
                odom_pose: Optional[Tuple[float, float, float]] = None,
                target_odom_pose: Optional[Tuple[float, float, float]] = None) -> Decision:
-        """One control cycle.
+        """One control cycle: the transition function picks this cycle's State, its handler decides.
 
         now: seconds (sim/ROS time); target: latest TargetInfo or None; servo_cmd: ServoCommand, a tuple
         (v, omega, stamp) or (v, omega) (taken as fresh), or None; odom_pose: (x, y, yaw) of base_link in
@@ -377,152 +406,234 @@ class FollowingController:
         time), None = odom_pose. The target's position is in base_link as it was when the image was taken:
         turning at 1.5 rad/s with 0.15 s of perception latency, the pose of now would put it 13 deg off.
         """
-        c = self.cfg
-        cam = self.active_camera
-        self._servo_request_v = None         # set again below when this cycle's request is the servo's
+        self._servo_request_v = None         # set again by FOLLOW_SERVO when this cycle's request is the servo's
+        cyc = _Cycle(now, target, self._servo(now, servo_cmd), odom_pose, target_odom_pose, self.active_camera)
+        self.state = self._transition(cyc)
+        return self._HANDLERS[self.state](self, cyc)
 
-        def stop(mode, reason):
-            self._last_cmd = (0.0, 0.0)
-            return Decision(mode, self.active_camera, (0.0, 0.0), None, reason, self._last_distance)
+    def _servo(self, now, servo_cmd):
+        """The servo request as a ServoCommand, None when missing, invalid or older than servo_timeout."""
+        if servo_cmd is None:
+            return None
+        if isinstance(servo_cmd, ServoCommand):
+            servo = servo_cmd
+        elif len(servo_cmd) == 3:
+            servo = ServoCommand(*servo_cmd)
+        else:
+            servo = ServoCommand(servo_cmd[0], servo_cmd[1], now)
+        if not _finite(servo.v, servo.omega, servo.stamp) or now - servo.stamp > self.cfg['servo_timeout']:
+            return None
+        return servo
 
+    # ------------------------------------------------------------------ transitions
+    def _transition(self, cyc) -> State:
+        """This cycle's state (docs/hf_following.md draws the diagram). Checked in order: the target
+        information (WAITING, REGISTERING), then tracked in the active camera (_tracked_state) or not
+        (_lost_state). Records what the cycle saw (target memory, camera switches, search phase) on the way."""
+        c, now, target = self.cfg, cyc.now, cyc.target
         if target is None:
-            return stop(T.F_IDLE, 'no tracking/target received')
-        if not _finite(now, target.stamp):
-            return stop(T.F_IDLE, 'invalid time stamp')
-        if now - target.stamp > c['target_timeout']:
-            return stop(T.F_IDLE, 'tracking/target is stale (%.2f s old)' % (now - target.stamp))
-        if target.state in (T.IDLE, T.REGISTERING):
-            self._last_seen_time = None
-            self._last_goal = None
-            why = 'registering the target' if target.state == T.REGISTERING else \
-                ('target not registered' + (': ' + target.message if target.message else ''))
-            return stop(T.F_IDLE, why)
+            cyc.reason = 'no tracking/target received'
+        elif not _finite(now, target.stamp):
+            cyc.reason = 'invalid time stamp'
+        elif now - target.stamp > c['target_timeout']:
+            cyc.reason = 'tracking/target is stale (%.2f s old)' % (now - target.stamp)
+        else:
+            if target.state in (T.IDLE, T.REGISTERING):
+                return State.REGISTERING
+            if target.state == T.TRACKING and target.camera == cyc.cam:
+                return self._tracked_state(cyc)
+            return self._lost_state(cyc)
+        return State.WAITING
 
-        servo = None
-        if servo_cmd is not None:
-            if isinstance(servo_cmd, ServoCommand):
-                servo = servo_cmd
-            elif len(servo_cmd) == 3:
-                servo = ServoCommand(*servo_cmd)
-            else:
-                servo = ServoCommand(servo_cmd[0], servo_cmd[1], now)
-            if not _finite(servo.v, servo.omega, servo.stamp) or now - servo.stamp > c['servo_timeout']:
-                servo = None
+    def _tracked_state(self, cyc) -> State:
+        """The target is tracked in the active camera: remember it, then switch camera, servo or goal."""
+        c = self.cfg
+        self._observe(cyc)
+        if self._camera_rules(cyc.now, cyc.target, cyc.xy, cyc.bearing):
+            return State.SWITCH_CAMERA
+        mode = c['action_mode']
+        if mode == 'servo_only' or (mode == 'both' and cyc.cam == 'fisheye'):
+            now = cyc.now
+            blocked = self._blocked_since is not None and now - self._blocked_since >= c['servo_blocked_time']
+            if mode == 'both' and cyc.xy is not None and self._odom_ok(cyc.odom_pose) \
+                    and (now < self._fallback_until or blocked):
+                return State.SERVO_BLOCKED
+            return State.FOLLOW_SERVO
+        return State.FOLLOW_GOAL
 
-        tracked = target.state == T.TRACKING and target.camera == cam
-        if tracked:
-            xy = self._target_xy(target)
-            age = min(max(0.0, now - target.stamp), c['target_timeout'])
-            if xy is not None and target_odom_pose is not None and odom_pose is not None \
-                    and _finite(*target_odom_pose) and _finite(*odom_pose) \
-                    and tuple(target_odom_pose) != tuple(odom_pose):   # same pose: keep xy bit-exact
-                xy = rebase_xy(xy, target_odom_pose, odom_pose)
-            bearing = self._bearing(target, xy)
-            # a provisional association (the tracker still checks its appearance) is followed but not
-            # remembered: if it was the interferer, the search must go to where the *target* was last seen
-            if target.provisional:
-                if self._provisional_since is None:
-                    self._provisional_since = now
-            else:
-                self._provisional_since = None
-            remember = c['trust_provisional'] or not target.provisional or \
-                now - self._provisional_since >= c['provisional_trust_time']
-            if bearing is not None and remember:
-                self._last_side = T.SIDE_LEFT if bearing > 0 else T.SIDE_RIGHT
-            if target.last_seen_side != T.SIDE_UNKNOWN and remember:
-                self._last_side = target.last_seen_side
-            self._last_distance = math.hypot(*xy) if xy is not None else T.NAN
-            self._last_seen_time = now
-            self._lost_camera = None
-            self._search = None
-            if remember:
-                self._last_bearing = bearing
-                if xy is not None and odom_pose is not None and _finite(*odom_pose):
-                    self._update_target_velocity(now, xy, odom_pose, target.stamp)
-            switched = self._camera_rules(now, target, xy, bearing)
-            if switched:
-                # the tracker needs a frame of the new camera: keep the last command for this cycle
-                d = Decision(T.F_SERVO if self._last_goal is None else T.F_HOLD_GOAL, self.active_camera,
-                             self._last_cmd if self._last_goal is None else None,
-                             self._last_goal, 'switched camera %s -> %s' % (cam, self.active_camera),
-                             self._last_distance, camera_switched=True)
-                return d
-            use_servo = (c['action_mode'] == 'servo_only'
-                         or (c['action_mode'] == 'both' and cam == 'fisheye'))
-            if use_servo and c['action_mode'] == 'both' and xy is not None and odom_pose is not None \
-                    and _finite(*odom_pose) and (now < self._fallback_until or (
-                        self._blocked_since is not None and now - self._blocked_since >= c['servo_blocked_time'])):
-                if now >= self._fallback_until:
-                    self._fallback_until = now + c['servo_fallback_time']
-                self._blocked_since = None
-                self._last_goal = self._goal_from(xy, odom_pose, now, age)
-                return Decision(T.F_GOAL, cam, None, self._last_goal,
-                                'servo blocked by obstacles: local goal on %s' % cam, self._last_distance)
-            if use_servo:
-                self._last_goal = None
-                if servo is None:
-                    return stop(T.F_SERVO, 'visual_servo/cmd_request missing or stale')
-                v = servo.v
-                if c['servo_feedforward'] > 0 and xy is not None and odom_pose is not None and _finite(*odom_pose):
-                    ff = self._servo_feedforward(xy, odom_pose)
-                    if ff > 0:
-                        v = min(v + ff, max(c['servo_feedforward_max_v'], v))
-                self._last_cmd = (v, servo.omega)
-                self._servo_request_v = v
-                return Decision(T.F_SERVO, cam, self._last_cmd, None,
-                                'servo on %s' % cam, self._last_distance)
-            if xy is None:
-                if odom_pose is not None and self._last_goal is not None:
-                    return Decision(T.F_HOLD_GOAL, cam, None, self._last_goal,
-                                    'target position unknown: keeping the last goal', self._last_distance)
-                return stop(T.F_GOAL, 'target position unknown (no depth / ground point)')
-            if odom_pose is None or not _finite(*odom_pose):
-                return stop(T.F_GOAL, 'no odom -> base_link transform')
-            self._last_goal = self._goal_from(xy, odom_pose, now, age)
-            return Decision(T.F_GOAL, cam, None, self._last_goal, 'local goal on %s' % cam,
-                            self._last_distance)
-
-        # ---------------- target not seen in the active camera: search behaviour
+    def _lost_state(self, cyc) -> State:
+        """The target is not tracked in the active camera: hold the goal, bridge a gap, search or give up."""
+        c, now = self.cfg, cyc.now
         if self._last_seen_time is None:
             self._last_seen_time = now  # never seen since registration: start the search clock now
-        lost_for = now - self._last_seen_time
-        side = target.last_seen_side if target.last_seen_side != T.SIDE_UNKNOWN else self._last_side
+        cyc.lost_for = lost_for = now - self._last_seen_time
+        cyc.side = cyc.target.last_seen_side if cyc.target.last_seen_side != T.SIDE_UNKNOWN else self._last_side
         if lost_for > c['give_up_time']:
-            return stop(T.F_GAVE_UP, 'target lost for %.1f s: gave up' % lost_for)
+            return State.GAVE_UP
         if self._lost_camera is None:
-            self._lost_camera = cam
-        switched = False
-        if cam == 'rgbd' and c['lost_switch_immediately'] and cam != c['search_camera']:
-            switched = self._switch(now, c['search_camera'])
-            cam = self.active_camera
+            self._lost_camera = cyc.cam
+        if cyc.cam == 'rgbd' and c['lost_switch_immediately'] and cyc.cam != c['search_camera']:
+            cyc.switched = self._switch(now, c['search_camera'])
+            cyc.cam = self.active_camera
         if self._lost_camera == 'rgbd' and self._last_goal is not None and lost_for <= c['hold_goal_time'] \
                 and c['action_mode'] != 'servo_only':
-            goal = self._last_goal
-            if c['hold_goal_mode'] == 'target' and self._tgt_odom is not None and odom_pose is not None:
-                k = min(lost_for, c['hold_extrapolation'])
-                tx = self._tgt_odom[1] + self._tgt_vel[0] * k
-                ty = self._tgt_odom[2] + self._tgt_vel[1] * k
-                dx, dy = tx - odom_pose[0], ty - odom_pose[1]
-                dd = math.hypot(dx, dy)
-                f = max(0.0, dd - c['hold_goal_distance']) / dd if dd > 1e-6 else 0.0
-                goal = (odom_pose[0] + dx * f, odom_pose[1] + dy * f, math.atan2(dy, dx) if dd > 1e-6 else odom_pose[2])
-            return Decision(T.F_HOLD_GOAL, cam, None, goal,
-                            'target lost %.1f s: keeping the last goal' % lost_for, self._last_distance,
-                            camera_switched=switched)
-        if cam == 'fisheye' and lost_for <= c['lost_grace_time']:
-            return Decision(T.F_SEARCH, cam, self._last_cmd, None,
-                            'target lost %.2f s: keeping the last command' % lost_for, self._last_distance)
-        if cam != c['search_camera'] and self._dwell_ok(now):
-            switched = self._switch(now, c['search_camera'])
+            return State.HOLD_GOAL
+        if cyc.cam == 'fisheye' and lost_for <= c['lost_grace_time']:
+            return State.LOST_GRACE
+        if cyc.cam != c['search_camera'] and self._dwell_ok(now):
+            cyc.switched = self._switch(now, c['search_camera'])
         self._last_goal = None
-        goal = self._search_goal(now, odom_pose)
-        if goal is not None:
-            return Decision(T.F_SEARCH, self.active_camera, None, goal,
-                            'target lost %.1f s: driving to where it was last seen' % lost_for,
-                            self._last_distance, camera_switched=switched)
-        w = c['search_omega'] * (1.0 if side == T.SIDE_LEFT else -1.0 if side == T.SIDE_RIGHT else 1.0)
+        cyc.search_goal = self._search_goal(now, cyc.odom_pose)
+        return State.SEARCH_ROTATE if cyc.search_goal is None else State.SEARCH_GOTO
+
+    @staticmethod
+    def _odom_ok(odom_pose):
+        return odom_pose is not None and _finite(*odom_pose)
+
+    def _observe(self, cyc):
+        """Target memory of a tracked cycle: position (rebased to the pose of now), bearing, side, distance,
+        velocity. A provisional association (the tracker still checks its appearance) is followed but not
+        remembered: if it was the interferer, the search must go to where the *target* was last seen."""
+        c, now, target, odom_pose = self.cfg, cyc.now, cyc.target, cyc.odom_pose
+        xy = self._target_xy(target)
+        cyc.age = min(max(0.0, now - target.stamp), c['target_timeout'])
+        tpose = cyc.target_odom_pose
+        if xy is not None and tpose is not None and odom_pose is not None and _finite(*tpose) \
+                and _finite(*odom_pose) and tuple(tpose) != tuple(odom_pose):   # same pose: keep xy bit-exact
+            xy = rebase_xy(xy, tpose, odom_pose)
+        cyc.xy = xy
+        cyc.bearing = bearing = self._bearing(target, xy)
+        if target.provisional:
+            if self._provisional_since is None:
+                self._provisional_since = now
+        else:
+            self._provisional_since = None
+        remember = c['trust_provisional'] or not target.provisional or \
+            now - self._provisional_since >= c['provisional_trust_time']
+        if bearing is not None and remember:
+            self._last_side = T.SIDE_LEFT if bearing > 0 else T.SIDE_RIGHT
+        if target.last_seen_side != T.SIDE_UNKNOWN and remember:
+            self._last_side = target.last_seen_side
+        self._last_distance = math.hypot(*xy) if xy is not None else T.NAN
+        self._last_seen_time = now
+        self._lost_camera = None
+        self._search = None
+        if remember:
+            self._last_bearing = bearing
+            if xy is not None and self._odom_ok(odom_pose):
+                self._update_target_velocity(now, xy, odom_pose, target.stamp)
+
+    # ------------------------------------------------------------------ state handlers
+    def _stop(self, mode, reason):
+        self._last_cmd = (0.0, 0.0)
+        return Decision(mode, self.active_camera, (0.0, 0.0), None, reason, self._last_distance)
+
+    def _on_waiting(self, cyc):
+        return self._stop(T.F_IDLE, cyc.reason)
+
+    def _on_registering(self, cyc):
+        self._last_seen_time = None
+        self._last_goal = None
+        target = cyc.target
+        why = 'registering the target' if target.state == T.REGISTERING else \
+            ('target not registered' + (': ' + target.message if target.message else ''))
+        return self._stop(T.F_IDLE, why)
+
+    def _on_switch_camera(self, cyc):
+        # the tracker needs a frame of the new camera: keep the last command (or goal) for this cycle
+        held = self._last_goal is not None
+        return Decision(T.F_HOLD_GOAL if held else T.F_SERVO, self.active_camera,
+                        None if held else self._last_cmd, self._last_goal,
+                        'switched camera %s -> %s' % (cyc.cam, self.active_camera),
+                        self._last_distance, camera_switched=True)
+
+    def _on_servo_blocked(self, cyc):
+        # the planner kept cutting the servo (an obstacle between robot and target): a local goal instead,
+        # for servo_fallback_time, so the planner goes round the obstacle
+        now = cyc.now
+        if now >= self._fallback_until:
+            self._fallback_until = now + self.cfg['servo_fallback_time']
+        self._blocked_since = None
+        self._last_goal = self._goal_from(cyc.xy, cyc.odom_pose, now, cyc.age)
+        return Decision(T.F_GOAL, cyc.cam, None, self._last_goal,
+                        'servo blocked by obstacles: local goal on %s' % cyc.cam, self._last_distance)
+
+    def _on_follow_servo(self, cyc):
+        c, servo = self.cfg, cyc.servo
+        self._last_goal = None
+        if servo is None:
+            return self._stop(T.F_SERVO, 'visual_servo/cmd_request missing or stale')
+        v = servo.v
+        if c['servo_feedforward'] > 0 and cyc.xy is not None and self._odom_ok(cyc.odom_pose):
+            ff = self._servo_feedforward(cyc.xy, cyc.odom_pose)
+            if ff > 0:
+                v = min(v + ff, max(c['servo_feedforward_max_v'], v))
+        self._last_cmd = (v, servo.omega)
+        self._servo_request_v = v
+        return Decision(T.F_SERVO, cyc.cam, self._last_cmd, None, 'servo on %s' % cyc.cam, self._last_distance)
+
+    def _on_follow_goal(self, cyc):
+        if cyc.xy is None:
+            if cyc.odom_pose is not None and self._last_goal is not None:
+                return Decision(T.F_HOLD_GOAL, cyc.cam, None, self._last_goal,
+                                'target position unknown: keeping the last goal', self._last_distance)
+            return self._stop(T.F_GOAL, 'target position unknown (no depth / ground point)')
+        if not self._odom_ok(cyc.odom_pose):
+            return self._stop(T.F_GOAL, 'no odom -> base_link transform')
+        self._last_goal = self._goal_from(cyc.xy, cyc.odom_pose, cyc.now, cyc.age)
+        return Decision(T.F_GOAL, cyc.cam, None, self._last_goal, 'local goal on %s' % cyc.cam,
+                        self._last_distance)
+
+    def _on_hold_goal(self, cyc):
+        """The paper: lost on rgbd, the last known target position stays the local goal for hold_goal_time
+        ('target': extrapolated by its velocity, hold_goal_distance short of it; 'last': the last goal)."""
+        c, odom_pose, lost_for = self.cfg, cyc.odom_pose, cyc.lost_for
+        goal = self._last_goal
+        if c['hold_goal_mode'] == 'target' and self._tgt_odom is not None and odom_pose is not None:
+            k = min(lost_for, c['hold_extrapolation'])
+            tx = self._tgt_odom[1] + self._tgt_vel[0] * k
+            ty = self._tgt_odom[2] + self._tgt_vel[1] * k
+            dx, dy = tx - odom_pose[0], ty - odom_pose[1]
+            dd = math.hypot(dx, dy)
+            f = max(0.0, dd - c['hold_goal_distance']) / dd if dd > 1e-6 else 0.0
+            goal = (odom_pose[0] + dx * f, odom_pose[1] + dy * f, math.atan2(dy, dx) if dd > 1e-6 else odom_pose[2])
+        return Decision(T.F_HOLD_GOAL, cyc.cam, None, goal,
+                        'target lost %.1f s: keeping the last goal' % lost_for, self._last_distance,
+                        camera_switched=cyc.switched)
+
+    def _on_lost_grace(self, cyc):
+        return Decision(T.F_SEARCH, cyc.cam, self._last_cmd, None,
+                        'target lost %.2f s: keeping the last command' % cyc.lost_for, self._last_distance)
+
+    def _on_search_goto(self, cyc):
+        return Decision(T.F_SEARCH, self.active_camera, None, cyc.search_goal,
+                        'target lost %.1f s: driving to where it was last seen' % cyc.lost_for,
+                        self._last_distance, camera_switched=cyc.switched)
+
+    def _on_search_rotate(self, cyc):
+        """The paper's search: no forward speed, rotate toward the side where the target was last seen."""
+        side = cyc.side
+        w = self.cfg['search_omega'] * (1.0 if side == T.SIDE_LEFT else -1.0 if side == T.SIDE_RIGHT else 1.0)
         self._last_cmd = (0.0, w)
+        state = cyc.target.state
         return Decision(T.F_SEARCH, self.active_camera, self._last_cmd, None,
                         'target lost %.1f s (%s): rotating %s' % (
-                            lost_for, T.STATE_NAMES[target.state] if 0 <= target.state < 5 else '?',
-                            'left' if w > 0 else 'right'), self._last_distance, camera_switched=switched)
+                            cyc.lost_for, T.STATE_NAMES[state] if 0 <= state < 5 else '?',
+                            'left' if w > 0 else 'right'), self._last_distance, camera_switched=cyc.switched)
+
+    def _on_gave_up(self, cyc):
+        return self._stop(T.F_GAVE_UP, 'target lost for %.1f s: gave up' % cyc.lost_for)
+
+    _HANDLERS = {
+        State.WAITING: _on_waiting,
+        State.REGISTERING: _on_registering,
+        State.SWITCH_CAMERA: _on_switch_camera,
+        State.SERVO_BLOCKED: _on_servo_blocked,
+        State.FOLLOW_SERVO: _on_follow_servo,
+        State.FOLLOW_GOAL: _on_follow_goal,
+        State.HOLD_GOAL: _on_hold_goal,
+        State.LOST_GRACE: _on_lost_grace,
+        State.SEARCH_ROTATE: _on_search_rotate,
+        State.SEARCH_GOTO: _on_search_goto,
+        State.GAVE_UP: _on_gave_up,
+    }

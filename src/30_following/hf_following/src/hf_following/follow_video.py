@@ -256,7 +256,7 @@ class RunSummary:
 
 def reg_match(frame: T.PersonFrame, box) -> Optional[int]:
     """Index of the detection overlapping `box` best at IoU >= 0.5, None when none does."""
-    from hf_tracking.sort_tracker import iou_matrix
+    from hf_common.geometry import iou_matrix
     if not frame.persons:
         return None
     ious = iou_matrix([box], [p.bbox for p in frame.persons])[0]

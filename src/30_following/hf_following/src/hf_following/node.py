@@ -11,6 +11,7 @@ from std_msgs.msg import String
 
 from hf_common import convert
 from hf_common import types as T
+from hf_common.geometry import yaw_from_quaternion
 from hf_common.params import Param, positive
 from hf_common.ros_params import load_private_params
 from hf_following.controller import SCHEMA as CORE_SCHEMA, FollowingController, ServoCommand
@@ -21,10 +22,6 @@ NODE_SCHEMA = {
     'base_frame': Param('base_link', str, 'robot frame'),
     'tf_timeout': Param(0.2, float, 's to wait for the odom -> base_link transform', positive),
 }
-
-
-def _yaw(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 class FollowingNode:
@@ -83,7 +80,7 @@ class FollowingNode:
                 tf2_ros.TransformException):
             return None
         t = tf.transform.translation
-        return (t.x, t.y, _yaw(tf.transform.rotation))
+        return (t.x, t.y, yaw_from_quaternion(tf.transform.rotation))
 
     def on_timer(self, _evt):
         now = rospy.get_time()

@@ -17,15 +17,12 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import String
 
 from hf_common import types as T
+from hf_common.geometry import yaw_from_quaternion
 from hf_following.evaluation import metrics as M
 
 
 class RunError(RuntimeError):
     pass
-
-
-def _yaw(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 class RunMonitor:
@@ -88,7 +85,7 @@ class RunMonitor:
             return
         self._last_t = now
         p = self.robot.pose.pose
-        rp = (p.position.x, p.position.y, _yaw(p.orientation))
+        rp = (p.position.x, p.position.y, yaw_from_quaternion(p.orientation))
         tw = self.robot.twist.twist
         speed = math.hypot(tw.linear.x, tw.linear.y)
         tgt = [q for q in self.people.people if q.role == 'target']

@@ -15,6 +15,7 @@ def _norm(v):
     return math.hypot(v[0], v[1])
 from skimage.graph import MCP_Geometric
 
+from hf_common.geometry import wrap_angle
 from hf_sim import geometry
 
 PERSON_RADIUS = 0.22      # body radius for collisions / avoidance
@@ -24,10 +25,6 @@ ROBOT_RADIUS = 0.30
 def _path_length(start, route):
     pts = [np.asarray(start, float)] + [np.asarray(p, float) for p in route]
     return float(sum(_norm(b - a) for a, b in zip(pts[:-1], pts[1:])))
-
-
-def wrap(a):
-    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 class RoutePlanner:
@@ -402,16 +399,16 @@ class Crowd:
             act = turning[k]
             old = per.yaw
             if act is not None and act.kind == 'turn':
-                per.yaw = wrap(per.yaw + act.yaw_rate * dt)
+                per.yaw = wrap_angle(per.yaw + act.yaw_rate * dt)
             elif act is not None and act.kind == 'pause' and act.final_yaw is not None:
-                per.yaw = wrap(per.yaw + float(np.clip(wrap(act.final_yaw - per.yaw), -1.5 * dt, 1.5 * dt)))
+                per.yaw = wrap_angle(per.yaw + float(np.clip(wrap_angle(act.final_yaw - per.yaw), -1.5 * dt, 1.5 * dt)))
             elif act is not None and act.kind == 'stand' and act.final_yaw is not None:
-                per.yaw = wrap(per.yaw + float(np.clip(wrap(act.final_yaw - per.yaw), -2.0 * dt, 2.0 * dt)))
+                per.yaw = wrap_angle(per.yaw + float(np.clip(wrap_angle(act.final_yaw - per.yaw), -2.0 * dt, 2.0 * dt)))
             elif float(_norm(per.vel)) > 0.25:
                 want = math.atan2(per.vel[1], per.vel[0])
                 mr = p['max_yaw_rate'] * dt
-                per.yaw = wrap(per.yaw + float(np.clip(wrap(want - per.yaw), -mr, mr)))
-            per.yaw_rate = wrap(per.yaw - old) / dt
+                per.yaw = wrap_angle(per.yaw + float(np.clip(wrap_angle(want - per.yaw), -mr, mr)))
+            per.yaw_rate = wrap_angle(per.yaw - old) / dt
             if per.stuck_time > 4.0 and per.actions and per.actions[0].kind == 'goto':
                 # give up this goal (blocked by the robot or someone else) and let the scenario pick another
                 per.done_tags.append(per.actions[0].tag + ':stuck')

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 import numpy as np
 import yaml
 
+from hf_common.geometry import wrap_angle
+
 
 def default_robot_yaml():
     """Path of hf_bringup/config/robot.yaml (source tree or installed via rospkg)."""
@@ -118,7 +120,7 @@ class DiffDrive:
         yaw_mid = self.yaw + 0.5 * wt * dt
         nx = self.x + vt * math.cos(yaw_mid) * dt
         ny = self.y + vt * math.sin(yaw_mid) * dt
-        nyaw = _wrap(self.yaw + wt * dt)
+        nyaw = wrap_angle(self.yaw + wt * dt)
         return v, w, (nx, ny, nyaw)
 
     def apply(self, v, w, new_pose, dt, blocked=False):
@@ -126,17 +128,14 @@ class DiffDrive:
             # contact: the base stops (the wheels may still turn in place)
             self.v = 0.0
             self.omega = w
-            nyaw = _wrap(self.yaw + w * self._slip_w * dt)
+            nyaw = wrap_angle(self.yaw + w * self._slip_w * dt)
             self.yaw = nyaw
-            self.oyaw = _wrap(self.oyaw + w * dt)
+            self.oyaw = wrap_angle(self.oyaw + w * dt)
             return
         self.v, self.omega = v, w
         self.x, self.y, self.yaw = new_pose
         oyaw_mid = self.oyaw + 0.5 * w * dt
         self.ox += v * math.cos(oyaw_mid) * dt
         self.oy += v * math.sin(oyaw_mid) * dt
-        self.oyaw = _wrap(self.oyaw + w * dt)
+        self.oyaw = wrap_angle(self.oyaw + w * dt)
 
-
-def _wrap(a):
-    return (a + math.pi) % (2 * math.pi) - math.pi

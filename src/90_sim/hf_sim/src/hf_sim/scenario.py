@@ -3,8 +3,9 @@ import math
 
 import numpy as np
 
+from hf_common.geometry import wrap_angle
 from hf_common.params import Param, non_negative, one_of, positive, validate
-from hf_sim.people import Action, Person, wrap
+from hf_sim.people import Action, Person
 
 SCENARIO_SCHEMA = {
     'condition': Param('markers', str, 'target behaviour after registration: markers | courses',
@@ -96,7 +97,7 @@ class Scenario:
         if self.planner.clearance_at(tpos) < 0.3:
             raise ValueError('world %s: registration spot %s (%.1f m in front of the robot start) is not free'
                              % (self.world.name, np.round(tpos, 2), d))
-        face_robot = wrap(ryaw + math.pi)
+        face_robot = wrap_angle(ryaw + math.pi)
         target = Person('target', 'target', tid, tpos, face_robot, height=float(rng.uniform(1.65, 1.85)),
                         pref_speed=float(rng.uniform(cfg['target_speed_min'], cfg['target_speed_max'])))
         target.actions = [
@@ -129,7 +130,7 @@ class Scenario:
         from hf_sim import geometry
         rx, ry, ryaw = robot_pose
         bearing = math.atan2(start[1] - ry, start[0] - rx) - ryaw
-        if abs(wrap(bearing)) > math.radians(80):
+        if abs(wrap_angle(bearing)) > math.radians(80):
             return False
         ends = np.array([[start[0], start[1], z] for z in (0.3, 1.0, 1.6)])
         return not geometry.segments_blocked(self.world, (rx, ry, 1.0), ends).all()
@@ -172,7 +173,7 @@ class Scenario:
         from hf_sim import geometry
         rx, ry, ryaw = robot_pose
         bearing = math.atan2(person.pos[1] - ry, person.pos[0] - rx) - ryaw
-        if abs(wrap(bearing)) > math.pi / 2:
+        if abs(wrap_angle(bearing)) > math.pi / 2:
             return False
         ends = np.array([[person.pos[0], person.pos[1], z] for z in (1.0, 1.5)])
         return not geometry.segments_blocked(self.world, (rx, ry, 1.0), ends).all()

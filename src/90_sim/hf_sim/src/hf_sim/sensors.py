@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hf_common.geometry import equidistant_project, equidistant_unproject
 from hf_common.types import KP, Person, PersonFrame
 from hf_sim import geometry
 from hf_sim.appearance import FACE_MODEL, TORSO_MODEL
@@ -70,26 +71,16 @@ class Camera:
             zz = np.where(ok, z, 1.0)
             u = self.cx + self.fx * x / zz
             v = self.cy + self.fy * y / zz
-        else:
-            rxy = np.hypot(x, y)
-            theta = np.arctan2(rxy, z)
-            ok = theta < self.max_theta
-            s = np.where(rxy > 1e-9, theta / np.maximum(rxy, 1e-9), 1.0 / np.maximum(z, 1e-9))
-            u = self.cx + self.fx * s * x
-            v = self.cy + self.fy * s * y
-        return np.stack([u, v], 1), ok
+            return np.stack([u, v], 1), ok
+        uv, theta = equidistant_project(pc, self.fx, self.fy, self.cx, self.cy)
+        return uv, theta < self.max_theta
 
     def unproject(self, uv):
         """Unit rays (Nx3, optical frame) through pixels (Nx2)."""
+        if self.model != 'pinhole':
+            return equidistant_unproject(uv, self.fx, self.fy, self.cx, self.cy)
         uv = np.asarray(uv, float).reshape(-1, 2)
-        mx = (uv[:, 0] - self.cx) / self.fx
-        my = (uv[:, 1] - self.cy) / self.fy
-        if self.model == 'pinhole':
-            d = np.c_[mx, my, np.ones(len(uv))]
-        else:
-            theta = np.hypot(mx, my)
-            s = np.where(theta > 1e-9, np.sin(theta) / np.maximum(theta, 1e-9), 1.0)
-            d = np.c_[mx * s, my * s, np.cos(theta)]
+        d = np.c_[(uv[:, 0] - self.cx) / self.fx, (uv[:, 1] - self.cy) / self.fy, np.ones(len(uv))]
         return d / np.linalg.norm(d, axis=1, keepdims=True)
 
     def in_image(self, uv, margin=0.0):

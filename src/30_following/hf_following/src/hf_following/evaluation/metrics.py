@@ -36,6 +36,8 @@ import math
 
 import numpy as np
 
+from hf_common.geometry import wrap_angle
+
 LOST_DISTANCE = 4.0        # m
 FOLLOW_FOV_DEG = 180.0     # deg, fisheye field of view
 LOST_TIME = 5.0            # s
@@ -49,10 +51,6 @@ METRIC_KEYS = ('trials', 'avg_speed', 'avg_follow_dist', 'avg_obstacle_dist', 'm
 CLEARANCE_KEYS = ('avg_obstacle_clearance', 'min_obstacle_clearance')   # beside the issue's schema
 WALKING_KEYS = ('avg_speed_target_walking', 'avg_follow_dist_target_walking', 'target_avg_speed',
                 'target_avg_speed_followed')  # likewise
-
-
-def _wrap(a):
-    return (a + math.pi) % (2 * math.pi) - math.pi
 
 
 def _longest_run(flags, dt):
@@ -102,7 +100,7 @@ def step_flags(rows):
     for r in rows:
         dx, dy = r['tx'] - r['rx'], r['ty'] - r['ry']
         d = math.hypot(dx, dy)
-        bearing = abs(_wrap(math.atan2(dy, dx) - r['ryaw']))
+        bearing = abs(wrap_angle(math.atan2(dy, dx) - r['ryaw']))
         followed.append(d <= LOST_DISTANCE and bearing <= half)
         w = False
         if r['tracking'] and math.isfinite(r['sx']) and r['ints']:
