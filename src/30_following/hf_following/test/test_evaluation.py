@@ -241,6 +241,14 @@ def test_check_bag_names_missing_topics():
     assert 'rgbd/depth/image_raw' in miss and 'odom' not in miss
 
 
+def test_play_bag_leaves_out_the_recorded_clock():
+    from hf_following.play_bag import main, play_topics, rosbag_play_args
+    assert play_topics(['/tf', '/clock', 'clock', '/odom', '/sim/clock']) == ['/odom', '/sim/clock', '/tf']
+    args = rosbag_play_args('/b.bag', ['/clock', '/tf'], ['--rate', '2'])
+    assert args == ['rosbag', 'play', '--clock', '--rate', '2', '/b.bag', '--topics', '/tf']
+    assert main(['/nonexistent/run.bag']) == 2
+
+
 def test_report_files(tmp_path):
     from hf_following.evaluation import report
     r = run_trial(TrialSpec('ours', 'courses', 0, 0, 'fake', record_trace=True), comps())

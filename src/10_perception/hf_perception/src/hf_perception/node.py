@@ -2,8 +2,10 @@
 
 Subscribes (relative names, docs/interfaces.md): <cam>/image_raw (fisheye) or rgbd/rgb/image_raw +
 rgbd/depth/image_raw (rgbd), the matching camera_info, tracking/need_embeddings (latched Bool),
-following/active_camera (latched String). Publishes perception/<cam>/persons, perception/<cam>/debug_image
-(only when subscribed, at most debug_image_rate), diagnostics (1 Hz).
+following/active_camera (latched String), and for the annotated image tracking/<cam>/tracks and tracking/target.
+Publishes perception/<cam>/persons, perception/<cam>/debug_image (the annotated camera image: boxes, keypoints,
+scores, track IDs and the target; drawn only when subscribed, at most debug_image_rate, scaled by
+debug_image_scale), diagnostics (1 Hz).
 Images are never queued: queue_size 1 with a large buff_size, so a slow frame makes the node skip to the
 newest one. Depth images are queued (depth_buffer) and paired with the rgb frame by stamp.
 """
@@ -15,7 +17,7 @@ from sensor_msgs.msg import CameraInfo, Image
 from std_msgs.msg import Bool, String
 
 from hf_common.convert import frame_to_msg
-from hf_msgs.msg import PersonArray
+from hf_msgs.msg import PersonArray, TargetState
 from hf_common.params import Param, ParamError, non_negative, one_of, positive
 from hf_common.ros_params import load_private_params
 from hf_perception.camera import CameraModel, CameraModelError, transform_from_xyz_quat
@@ -41,6 +43,9 @@ NODE_SCHEMA = {
                         'not arrived yet (then the nearest buffered one within depth_max_dt)', non_negative),
     'depth_buffer': Param(10, int, 'rgbd: depth images kept for pairing by stamp', positive),
     'debug_image_rate': Param(2.0, float, 'Hz cap of perception/<cam>/debug_image (0 = off)', non_negative),
+    'debug_image_scale': Param(1.0, float, 'size of perception/<cam>/debug_image relative to the camera image '
+                               '(the demo records 0.5: a quarter of the bytes)', lambda x: 0.05 <= x <= 1.0,
+                               'in [0.05, 1]'),
     'log_timing': Param(False, bool, 'log per-stage latency every 10 s'),
 }
 SCHEMA = dict(NODE_SCHEMA, **PIPELINE_SCHEMA)
@@ -78,6 +83,10 @@ class PerceptionNode:
         t = TOPICS[cam]
         rospy.Subscriber('tracking/need_embeddings', Bool, self._on_need, queue_size=1)
         rospy.Subscriber('following/active_camera', String, self._on_active, queue_size=1)
+        self.tracks = []            # [(box, track_id)] of the last tracking/<cam>/tracks, for the debug image
+        self.target = None          # (track_id, label) of the target when tracked on this camera
+        rospy.Subscriber('tracking/%s/tracks' % cam, PersonArray, self._on_tracks, queue_size=1)
+        rospy.Subscriber('tracking/target', TargetState, self._on_target, queue_size=1)
         rospy.Subscriber(t['info'], CameraInfo, self._on_info, queue_size=1)
         if 'depth' in t:
             # queued, unlike the images: the conversion is cheap, and a late rgb frame needs its own depth,
@@ -104,6 +113,18 @@ class PerceptionNode:
 
     def _on_active(self, msg):
         self.active = msg.data.strip()
+
+    def _on_tracks(self, msg):
+        self.tracks = [((p.bbox.x, p.bbox.y, p.bbox.width, p.bbox.height), p.track_id) for p in msg.persons
+                       if p.track_id >= 0]
+
+    def _on_target(self, msg):
+        if msg.camera != self.camera or msg.target_track_id < 0 or msg.state != TargetState.TRACKING:
+            self.target = None
+            return
+        sims = [('f%.2f' % v) if k == 'f' else ('t%.2f' % v) for k, v in
+                (('f', msg.face_similarity), ('t', msg.torso_similarity)) if v == v]
+        self.target = (msg.target_track_id, ' '.join(['TARGET'] + sims))
 
     def _on_info(self, msg):
         try:
@@ -212,8 +233,8 @@ class PerceptionNode:
         if rate <= 0 or self.pub_debug.get_num_connections() == 0 or now - self.last_debug < 1.0 / rate:
             return
         self.last_debug = now
-        from hf_perception.draw import draw_frame
-        img = draw_frame(bgr.copy(), frame)
+        from hf_perception.draw import annotate
+        img = annotate(bgr.copy(), frame, self.tracks, self.target, self.p['debug_image_scale'])
         m = Image(header=header, height=img.shape[0], width=img.shape[1], encoding='bgr8', is_bigendian=0,
                   step=img.shape[1] * 3, data=img.tobytes())
         self.pub_debug.publish(m)
