@@ -110,6 +110,14 @@ fi
 if [ "$(cat "$VENV/.hf_requirements.sha256" 2>/dev/null)" != "$REQ_HASH" ]; then
   say "installing pinned pip packages into the venv ($MODE: $(cd "$CFG" && echo $(basename -a "${REQS[@]}" "${NODEPS[@]}")))"
   PIP=("$VENV/bin/pip" install -q --disable-pip-version-check -c "$CFG/constraints.txt")
+  # The --no-deps packages declare dependencies that we deliberately leave out (pip's OpenCV beside Debian's
+  # cv2, a CUDA torch 2, seaborn, pynput). Any later install that resolves dependencies would list them as
+  # "ERROR: pip's dependency resolver ... conflicts" (harmless, but it reads as a failure): so take them out
+  # before the resolving installs and put them back last, where pip checks nothing. A first set-up has none.
+  mapfile -t NODEPS_NAMES < <(cat "${NODEPS[@]}" /dev/null | sed 's/#.*//; s/[=<>!~; ].*//' | sed '/^$/d')
+  if [ ${#NODEPS_NAMES[@]} -gt 0 ]; then
+    "$VENV/bin/pip" uninstall -y -q --disable-pip-version-check "${NODEPS_NAMES[@]}" > /dev/null 2>&1 || true
+  fi
   for f in "${REQS[@]}"; do "${PIP[@]}" -r "$f"; done
   for f in "${NODEPS[@]}"; do "${PIP[@]}" --no-deps -r "$f"; done
   "$VENV/bin/python3" - <<'EOF'

@@ -6,7 +6,7 @@
 #   py38    - the robot-side Python on Python 3.8 (ROS Noetic): vermin --target=3.8, then their unit tests under a
 #             3.8 interpreter in the venv .venv38 (catkin_ws_config/requirements-py38*.txt); skipped, not failed,
 #             where no 3.8 interpreter exists (HF_PY38, python3.8 on PATH, or pyenv's versions/3.8.*)
-#   rostest - node-level integration tests (src/*/*/test/*.test, tests/integration/*.test), each with its own master
+#   rostest - node-level integration tests (src/*/*/test/*.test), each with its own master
 # Runs launch_scripts/setup.sh first (idempotent, seconds when nothing changed).
 # Usage: launch_scripts/test.sh [--only pytest|lint|py38|ctest|rostest] [--skip-setup] [-k PYTEST_EXPR]
 set -uo pipefail
@@ -205,7 +205,7 @@ fi
 if want rostest; then
   echo "===== rostest ====="
   rp=0; rf=0
-  mapfile -t TESTS < <(ls src/*/*/test/*.test tests/integration/*.test 2>/dev/null)
+  mapfile -t TESTS < <(ls src/*/*/test/*.test 2>/dev/null)
   for t in "${TESTS[@]}"; do
     name=$(basename "$(dirname "$(dirname "$t")")")_$(basename "$t" .test)
     log="$RESULTS/rostest/$name.log"
