@@ -304,114 +304,134 @@ class Crowd:
                             per.pos = new
 
     def step(self, sim, now, dt, robot_xy):
-        p = self.p
+        """Advance everyone by dt: each person's current action gives a desired velocity (or a turn), the
+        social forces (people, the robot, walls) steer it, then the move keeps out of obstacles and the robot."""
         n = len(self.people)
-        forces = [np.zeros(2) for _ in range(n)]
         desired = [np.zeros(2) for _ in range(n)]
         turning = [None] * n
         for k, per in enumerate(self.people):
-            while per.actions:
-                act = per.actions[0]
-                if act.started is None:
-                    act.started = now
-                elapsed = now - act.started
-                if act.kind == 'goto':
-                    if per.speed_factor <= 0.0:
-                        # waiting (for the robot): stand, the goal's timeout does not run meanwhile
-                        act.started += dt
-                        break
-                    des, reached = self._desired(per, act, sim, now)
-                    if reached or (act.duration > 0 and elapsed > act.duration):
-                        per.done_tags.append(act.tag)
-                        per.actions.pop(0)
-                        continue
-                    desired[k] = des
-                elif act.kind in ('pause', 'turn'):
-                    if elapsed >= act.duration:
-                        per.done_tags.append(act.tag)
-                        per.actions.pop(0)
-                        continue
-                    turning[k] = act
-                elif act.kind == 'stand':
-                    turning[k] = act
-                break
+            des, turning[k] = self._current_action(per, sim, now, dt)
+            if des is not None:
+                desired[k] = des
+        forces = [self._social_force(k, per, desired[k], robot_xy) for k, per in enumerate(self.people)]
         for k, per in enumerate(self.people):
-            f = (desired[k] - per.vel) / p['tau']
-            for m, other in enumerate(self.people):
-                if m == k:
+            self._move(per, forces[k], desired[k], turning[k], dt, robot_xy)
+        self._separate(robot_xy)
+
+    def _current_action(self, per, sim, now, dt):
+        """(desired velocity or None, the pause/turn/stand action or None) of the person's first unfinished
+        action; finished ones are popped (their tags recorded)."""
+        while per.actions:
+            act = per.actions[0]
+            if act.started is None:
+                act.started = now
+            elapsed = now - act.started
+            if act.kind == 'goto':
+                if per.speed_factor <= 0.0:
+                    # waiting (for the robot): stand, the goal's timeout does not run meanwhile
+                    act.started += dt
+                    return None, None
+                des, reached = self._desired(per, act, sim, now)
+                if reached or (act.duration > 0 and elapsed > act.duration):
+                    per.done_tags.append(act.tag)
+                    per.actions.pop(0)
                     continue
-                d = per.pos - other.pos
-                dist = float(_norm(d)) + 1e-9
-                if dist < 3.0:
-                    nrm = d / dist
-                    # anisotropy: people react more to what is in front of them
-                    heading = desired[k] / (_norm(desired[k]) + 1e-9)
-                    w = 0.4 + 0.6 * (1 + float(np.dot(-nrm, heading))) / 2
-                    f += w * p['A_people'] * math.exp((per.radius + other.radius - dist) / p['B_people']) * nrm
-            d = per.pos - np.asarray(robot_xy)
+                return des, None
+            if act.kind in ('pause', 'turn'):
+                if elapsed >= act.duration:
+                    per.done_tags.append(act.tag)
+                    per.actions.pop(0)
+                    continue
+                return None, act
+            if act.kind == 'stand':
+                return None, act
+            return None, None
+        return None, None
+
+    def _social_force(self, k, per, desired, robot_xy):
+        p = self.p
+        f = (desired - per.vel) / p['tau']
+        for m, other in enumerate(self.people):
+            if m == k:
+                continue
+            d = per.pos - other.pos
             dist = float(_norm(d)) + 1e-9
             if dist < 3.0:
-                f += p['A_robot'] * math.exp((per.radius + ROBOT_RADIUS - dist) / p['B_robot']) * d / dist
-            clr = self.planner.clearance_at(per.pos)
-            if clr < 1.0:
-                g = self.planner.gradient_at(per.pos)
-                f += p['A_wall'] * math.exp((per.radius - clr) / p['B_wall']) * g
-            forces[k] = f if _norm(desired[k]) > 0 or _norm(per.vel) > 0.05 else f * 0.0
-        for k, per in enumerate(self.people):
-            if turning[k] is not None and not np.any(desired[k]):
-                per.vel = per.vel * max(0.0, 1 - dt / 0.25)   # stop quickly
-            else:
-                per.vel = per.vel + forces[k] * dt
-            sp = float(_norm(per.vel))
-            vmax = 1.3 * per.pref_speed
-            if sp > vmax:
-                per.vel *= vmax / sp
+                nrm = d / dist
+                # anisotropy: people react more to what is in front of them
+                heading = desired / (_norm(desired) + 1e-9)
+                w = 0.4 + 0.6 * (1 + float(np.dot(-nrm, heading))) / 2
+                f += w * p['A_people'] * math.exp((per.radius + other.radius - dist) / p['B_people']) * nrm
+        d = per.pos - np.asarray(robot_xy)
+        dist = float(_norm(d)) + 1e-9
+        if dist < 3.0:
+            f += p['A_robot'] * math.exp((per.radius + ROBOT_RADIUS - dist) / p['B_robot']) * d / dist
+        clr = self.planner.clearance_at(per.pos)
+        if clr < 1.0:
+            g = self.planner.gradient_at(per.pos)
+            f += p['A_wall'] * math.exp((per.radius - clr) / p['B_wall']) * g
+        return f if _norm(desired) > 0 or _norm(per.vel) > 0.05 else f * 0.0
+
+    def _move(self, per, force, desired, turning, dt, robot_xy):
+        if turning is not None and not np.any(desired):
+            per.vel = per.vel * max(0.0, 1 - dt / 0.25)   # stop quickly
+        else:
+            per.vel = per.vel + force * dt
+        sp = float(_norm(per.vel))
+        vmax = 1.3 * per.pref_speed
+        if sp > vmax:
+            per.vel *= vmax / sp
+        new = per.pos + per.vel * dt
+        if self.planner.clearance_at(new) < per.radius * 0.8:
+            # slide along the obstacle instead of entering it
+            g = self.planner.gradient_at(per.pos)
+            gn = g / (_norm(g) + 1e-9)
+            into = float(np.dot(per.vel, gn))
+            if into < 0:
+                per.vel = per.vel - into * gn
             new = per.pos + per.vel * dt
             if self.planner.clearance_at(new) < per.radius * 0.8:
-                # slide along the obstacle instead of entering it
-                g = self.planner.gradient_at(per.pos)
-                gn = g / (_norm(g) + 1e-9)
-                into = float(np.dot(per.vel, gn))
-                if into < 0:
-                    per.vel = per.vel - into * gn
-                new = per.pos + per.vel * dt
-                if self.planner.clearance_at(new) < per.radius * 0.8:
-                    new = per.pos
-                    per.vel = np.zeros(2)
-            # people do not walk into the robot (a contact is always the robot's doing): no step that
-            # brings a person closer than touching distance + 3 cm
-            dr = new - np.asarray(robot_xy, float)
-            need = per.radius + ROBOT_RADIUS + 0.03
-            if _norm(dr) < need and _norm(dr) < _norm(per.pos - np.asarray(robot_xy, float)):
-                u = dr / (_norm(dr) + 1e-9)
-                step_v = new - per.pos
-                tang = step_v - float(np.dot(step_v, u)) * u
-                new = per.pos + tang
-                inward = float(np.dot(per.vel, u))
-                if inward < 0:
-                    per.vel = per.vel - inward * u
-            if _norm(desired[k]) > 0 and _norm(new - per.pos) < 0.05 * dt:
-                per.stuck_time += dt
-            else:
-                per.stuck_time = 0.0
-            per.pos = new
-            # orientation
-            act = turning[k]
-            old = per.yaw
-            if act is not None and act.kind == 'turn':
-                per.yaw = wrap_angle(per.yaw + act.yaw_rate * dt)
-            elif act is not None and act.kind == 'pause' and act.final_yaw is not None:
-                per.yaw = wrap_angle(per.yaw + float(np.clip(wrap_angle(act.final_yaw - per.yaw), -1.5 * dt, 1.5 * dt)))
-            elif act is not None and act.kind == 'stand' and act.final_yaw is not None:
-                per.yaw = wrap_angle(per.yaw + float(np.clip(wrap_angle(act.final_yaw - per.yaw), -2.0 * dt, 2.0 * dt)))
-            elif float(_norm(per.vel)) > 0.25:
-                want = math.atan2(per.vel[1], per.vel[0])
-                mr = p['max_yaw_rate'] * dt
-                per.yaw = wrap_angle(per.yaw + float(np.clip(wrap_angle(want - per.yaw), -mr, mr)))
-            per.yaw_rate = wrap_angle(per.yaw - old) / dt
-            if per.stuck_time > 4.0 and per.actions and per.actions[0].kind == 'goto':
-                # give up this goal (blocked by the robot or someone else) and let the scenario pick another
-                per.done_tags.append(per.actions[0].tag + ':stuck')
-                per.actions.pop(0)
-                per.stuck_time = 0.0
-        self._separate(robot_xy)
+                new = per.pos
+                per.vel = np.zeros(2)
+        new = self._keep_off_robot(per, new, robot_xy)
+        if _norm(desired) > 0 and _norm(new - per.pos) < 0.05 * dt:
+            per.stuck_time += dt
+        else:
+            per.stuck_time = 0.0
+        per.pos = new
+        self._orient(per, turning, dt)
+        if per.stuck_time > 4.0 and per.actions and per.actions[0].kind == 'goto':
+            # give up this goal (blocked by the robot or someone else) and let the scenario pick another
+            per.done_tags.append(per.actions[0].tag + ':stuck')
+            per.actions.pop(0)
+            per.stuck_time = 0.0
+
+    @staticmethod
+    def _keep_off_robot(per, new, robot_xy):
+        """People do not walk into the robot (a contact is always the robot's doing): no step that brings a
+        person closer than touching distance + 3 cm; the step keeps only its tangential part."""
+        dr = new - np.asarray(robot_xy, float)
+        need = per.radius + ROBOT_RADIUS + 0.03
+        if _norm(dr) < need and _norm(dr) < _norm(per.pos - np.asarray(robot_xy, float)):
+            u = dr / (_norm(dr) + 1e-9)
+            step_v = new - per.pos
+            tang = step_v - float(np.dot(step_v, u)) * u
+            new = per.pos + tang
+            inward = float(np.dot(per.vel, u))
+            if inward < 0:
+                per.vel = per.vel - inward * u
+        return new
+
+    def _orient(self, per, act, dt):
+        old = per.yaw
+        if act is not None and act.kind == 'turn':
+            per.yaw = wrap_angle(per.yaw + act.yaw_rate * dt)
+        elif act is not None and act.kind == 'pause' and act.final_yaw is not None:
+            per.yaw = wrap_angle(per.yaw + float(np.clip(wrap_angle(act.final_yaw - per.yaw), -1.5 * dt, 1.5 * dt)))
+        elif act is not None and act.kind == 'stand' and act.final_yaw is not None:
+            per.yaw = wrap_angle(per.yaw + float(np.clip(wrap_angle(act.final_yaw - per.yaw), -2.0 * dt, 2.0 * dt)))
+        elif float(_norm(per.vel)) > 0.25:
+            want = math.atan2(per.vel[1], per.vel[0])
+            mr = self.p['max_yaw_rate'] * dt
+            per.yaw = wrap_angle(per.yaw + float(np.clip(wrap_angle(want - per.yaw), -mr, mr)))
+        per.yaw_rate = wrap_angle(per.yaw - old) / dt

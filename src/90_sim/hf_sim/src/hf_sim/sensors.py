@@ -272,11 +272,33 @@ class PersonSensor:
         vp = math.atan2(math.sin(per.yaw - to_cam), math.cos(per.yaw - to_cam))
         vp_deg = math.degrees(vp)
         # keypoints (+ head centre, head top/bottom and torso centre in one projection)
-        kp_c, kp_uv, kp_ok, kp_in = kp
+        kp_c, kp_uv, kp_ok, _ = kp
+        kps = self._keypoints(kp, vis, vp, h_px)
+        torso_bbox = _torso_box(kps)
+        face_bbox = self._face_box(kp_uv, kp_ok, vis, abs(vp_deg), dist)
+        position = self._position(cam, kp_c[20], vis, dist)
+        ident = self.ids[per.identity]
+        face_emb = torso_emb = None
+        if embeddings:
+            if face_bbox is not None:
+                face_emb = self.emb.face_embedding(rng, ident, dist, vp)
+            if torso_bbox is not None and torso_bbox[3] >= self.emb.torso_min_px * 0.5 and h_px >= self.emb.torso_min_px:
+                torso_emb = self.emb.torso_embedding(rng, ident, dist, vp)
+        return Person(bbox=bbox, score=float(min(0.99, 0.5 + 0.5 * p_det + rng.normal() * 0.03)), keypoints=kps,
+                      face_bbox=face_bbox, face_embedding=face_emb, face_model=FACE_MODEL if face_emb is not None else '',
+                      torso_bbox=torso_bbox, torso_embedding=torso_emb,
+                      torso_model=TORSO_MODEL if torso_emb is not None else '', position=position,
+                      viewpoint_deg=float(vp_deg + rng.normal() * det.viewpoint_sigma_deg))
+
+    def _keypoints(self, kp, vis, vp, h_px):
+        """COCO keypoints (17x3) with the visibility of the body samples, the viewpoint (a face seen from behind,
+        the far ear and limbs in a profile) and pixel noise."""
+        det, rng = self.det, self.rng
+        _, kp_uv, _, kp_in = kp
         kp_in = kp_in[:17]
         # keypoint occlusion approximated by the visibility sample at the nearest height
         conf = np.where(kp_in & vis[_KP_NEAR], 0.9, 0.0)
-        avp = abs(vp_deg)
+        avp = abs(math.degrees(vp))
         sv = math.sin(vp)
         if avp > 85:
             conf[_FACE_KP] = 0.0
@@ -299,44 +321,39 @@ class PersonSensor:
         on = conf > 0
         kps[on, :2] = kp_uv[:17][on] + noise[on]
         kps[on, 2] = conf[on] * jitter[on]
-        # torso box from the shoulders and hips
-        torso_bbox = None
-        tv = kps[_TORSO, 2] > 0
-        if tv.sum() >= 3:
-            t = kps[_TORSO][tv][:, :2]
-            tx0, ty0 = t.min(0)
-            tx1, ty1 = t.max(0)
-            pad = 0.1 * max(tx1 - tx0, 5.0)
-            torso_bbox = (float(tx0 - pad), float(ty0), float(tx1 - tx0 + 2 * pad), float(max(ty1 - ty0, 2.0)))
-        # face box
-        face_bbox = None
+        return kps
+
+    def _face_box(self, kp_uv, kp_ok, vis, avp, dist):
+        """The face box from the head's projection (centre, top, bottom) when the face is seen near enough."""
         if avp < self.emb.face_max_yaw_deg and vis[0] and dist <= self.emb.face_max_dist and kp_ok[17:20].all():
             fh = float(abs(kp_uv[19, 1] - kp_uv[18, 1]))
             if fh >= self.emb.face_min_px:
-                face_bbox = (float(kp_uv[17, 0] - 0.4 * fh), float(kp_uv[17, 1] - 0.5 * fh), 0.8 * fh, fh)
-        # position in the optical frame (torso centre) + noise
-        pos_c = kp_c[20]
+                return (float(kp_uv[17, 0] - 0.4 * fh), float(kp_uv[17, 1] - 0.5 * fh), 0.8 * fh, fh)
+        return None
+
+    def _position(self, cam, pos_c, vis, dist):
+        """Torso centre in the optical frame with the camera's noise (rgbd: depth, NaN beyond max_depth or when
+        the torso is hidden; fisheye: the ground-plane estimate's)."""
+        det, rng = self.det, self.rng
         if cam.name == 'rgbd':
             if dist <= cam.max_depth and vis[1:5].any():
                 s = det.rgbd_pos_sigma + det.rgbd_pos_sigma_sq * dist ** 2
                 rng_dir = pos_c / np.linalg.norm(pos_c)
                 pos = pos_c + rng_dir * rng.normal() * s + rng.normal(size=3) * det.rgbd_pos_sigma
-                position = tuple(float(v) for v in pos)
-            else:
-                position = (math.nan,) * 3
-        else:
-            s = det.fisheye_pos_sigma + det.fisheye_pos_sigma_per_m * dist
-            pos = pos_c + np.array([rng.normal() * s, 0.0, rng.normal() * s])
-            position = tuple(float(v) for v in pos)
-        ident = self.ids[per.identity]
-        face_emb = torso_emb = None
-        if embeddings:
-            if face_bbox is not None:
-                face_emb = self.emb.face_embedding(rng, ident, dist, vp)
-            if torso_bbox is not None and torso_bbox[3] >= self.emb.torso_min_px * 0.5 and h_px >= self.emb.torso_min_px:
-                torso_emb = self.emb.torso_embedding(rng, ident, dist, vp)
-        return Person(bbox=bbox, score=float(min(0.99, 0.5 + 0.5 * p_det + rng.normal() * 0.03)), keypoints=kps,
-                      face_bbox=face_bbox, face_embedding=face_emb, face_model=FACE_MODEL if face_emb is not None else '',
-                      torso_bbox=torso_bbox, torso_embedding=torso_emb,
-                      torso_model=TORSO_MODEL if torso_emb is not None else '', position=position,
-                      viewpoint_deg=float(vp_deg + rng.normal() * det.viewpoint_sigma_deg))
+                return tuple(float(v) for v in pos)
+            return (math.nan,) * 3
+        s = det.fisheye_pos_sigma + det.fisheye_pos_sigma_per_m * dist
+        pos = pos_c + np.array([rng.normal() * s, 0.0, rng.normal() * s])
+        return tuple(float(v) for v in pos)
+
+
+def _torso_box(kps):
+    """The torso box from the visible shoulders and hips (at least 3), or None."""
+    tv = kps[_TORSO, 2] > 0
+    if tv.sum() < 3:
+        return None
+    t = kps[_TORSO][tv][:, :2]
+    tx0, ty0 = t.min(0)
+    tx1, ty1 = t.max(0)
+    pad = 0.1 * max(tx1 - tx0, 5.0)
+    return (float(tx0 - pad), float(ty0), float(tx1 - tx0 + 2 * pad), float(max(ty1 - ty0, 2.0)))

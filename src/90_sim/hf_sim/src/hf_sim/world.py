@@ -205,20 +205,11 @@ def load_world(path_or_name) -> World:
 
 
 def parse_world(text, path='<string>') -> World:
+    """A World from the YAML text of a world file; WorldError naming the file, line and field otherwise."""
     ctx = _Ctx(path)
-    try:
-        doc = yaml.load(text, Loader=_Loader)
-    except WorldError as err:
-        raise WorldError('%s:%s' % (path, str(err)[5:]))
-    except yaml.YAMLError as err:
-        mark = getattr(err, 'problem_mark', None)
-        line = mark.line + 1 if mark is not None else '?'
-        raise WorldError('%s:%s: field %r: YAML syntax error: %s' % (path, line, '-', getattr(err, 'problem', err)))
-    if not isinstance(doc, dict):
-        raise WorldError('%s:1: field %r: the file must be a YAML mapping' % (path, '-'))
-    top = ['name', 'description', 'bounds', 'wall_height', 'wall_thickness', 'walls', 'obstacles', 'markers',
-           'courses', 'start']
-    ctx.check_keys(doc, top, '')
+    doc = _load_doc(text, path)
+    ctx.check_keys(doc, ['name', 'description', 'bounds', 'wall_height', 'wall_thickness', 'walls', 'obstacles',
+                         'markers', 'courses', 'start'], '')
     name, line = ctx.get(doc, 'name', 'name')
     if not isinstance(name, str) or not name:
         ctx.fail(line, 'name', 'expected a non-empty string')
@@ -231,7 +222,56 @@ def parse_world(text, path='<string>') -> World:
     wall_height = ctx.number(wh, line, 'wall_height', positive=True)
     wt, line = ctx.get(doc, 'wall_thickness', 'wall_thickness', False, 0.15)
     wall_t = ctx.number(wt, line, 'wall_thickness', positive=True)
+    obstacles = _parse_obstacles(ctx, doc, wall_height, _parse_walls(ctx, doc, wall_t, wall_height))
 
+    def inside(p):
+        return bounds[0] <= p[0] <= bounds[2] and bounds[1] <= p[1] <= bounds[3]
+
+    markers, mk = _parse_markers(ctx, doc, inside)
+    courses = _parse_courses(ctx, doc, markers, inside)
+    starts, st = _parse_starts(ctx, doc, inside)
+    world = World(name=name, path=path, bounds=bounds, wall_height=wall_height, obstacles=obstacles,
+                  markers=markers, courses=courses, robot_starts=starts['robot'],
+                  interferer_starts=starts['interferers'], description=str(desc))
+    # semantic checks: markers and starts must be free space
+    from hf_sim import geometry
+    for k, p in markers.items():
+        if geometry.clearance(world, np.array([p]))[0] < 0.35:
+            ctx.fail(mk.lines[k], 'markers.%s' % k, 'marker %r at %r is inside or within 0.35 m of an obstacle' % (k, p))
+    for j, p in enumerate(starts['robot']):
+        if geometry.clearance(world, np.array([p[:2]]))[0] < 0.40:
+            ctx.fail(st.lines['robot'], 'start.robot[%d]' % j, 'robot start %r is within 0.40 m of an obstacle' % (p,))
+    return world
+
+
+def _load_doc(text, path):
+    try:
+        doc = yaml.load(text, Loader=_Loader)
+    except WorldError as err:
+        raise WorldError('%s:%s' % (path, str(err)[5:]))
+    except yaml.YAMLError as err:
+        mark = getattr(err, 'problem_mark', None)
+        line = mark.line + 1 if mark is not None else '?'
+        raise WorldError('%s:%s: field %r: YAML syntax error: %s' % (path, line, '-', getattr(err, 'problem', err)))
+    if not isinstance(doc, dict):
+        raise WorldError('%s:1: field %r: the file must be a YAML mapping' % (path, '-'))
+    return doc
+
+
+def _solid_spans(gaps, length):
+    """(start, end) spans along a wall of `length` between its door gaps [(offset, width), ...]."""
+    segs, s = [], 0.0
+    for off, width in sorted(gaps):
+        if off > s:
+            segs.append((s, off))
+        s = max(s, off + width)
+    if s < length:
+        segs.append((s, length))
+    return segs
+
+
+def _parse_walls(ctx, doc, wall_t, wall_height):
+    """The walls as box obstacles, one per solid span between doors."""
     obstacles = []
     walls, line = ctx.get(doc, 'walls', 'walls', False, [])
     if not isinstance(walls, list):
@@ -263,25 +303,22 @@ def parse_world(text, path='<string>') -> World:
                 ctx.fail(ld, '%s.doors[%d]' % (fname, j), 'door [offset, width] %r must lie within the wall (length %.2f)'
                          % (list(dd), length))
             gaps.append(dd)
-        gaps.sort()
-        segs, s = [], 0.0
-        for off, width in gaps:
-            if off > s:
-                segs.append((s, off))
-            s = max(s, off + width)
-        if s < length:
-            segs.append((s, length))
         u = (bb - a) / length
         yaw = math.atan2(u[1], u[0])
         wname = w.get('name', 'wall%d' % i)
-        for k, (s0, s1) in enumerate(segs):
+        for k, (s0, s1) in enumerate(_solid_spans(gaps, length)):
             if s1 - s0 < 0.02:
                 continue
             c = a + u * (s0 + s1) / 2
             obstacles.append(Obstacle(name='%s_%d' % (wname, k), kind='wall', shape='box', center=(c[0], c[1]),
                                       size=(s1 - s0 + th, th), yaw=yaw, height=hh,
                                       color=COLORS['wall']))
+    return obstacles
 
+
+def _parse_obstacles(ctx, doc, wall_height, walls):
+    """The walls and the furniture (obstacles:, typed by TYPE_DEFAULTS); names must be unique."""
+    obstacles = list(walls)
     obs, line = ctx.get(doc, 'obstacles', 'obstacles', False, [])
     if not isinstance(obs, list):
         ctx.fail(line, 'obstacles', 'expected a list')
@@ -298,39 +335,42 @@ def parse_world(text, path='<string>') -> World:
             close = difflib.get_close_matches(str(kind), TYPE_DEFAULTS, n=1)
             ctx.fail(lk, fname + '.type', 'unknown type %r%s; known: %s' % (
                 kind, " (did you mean '%s'?)" % close[0] if close else '', ', '.join(TYPE_DEFAULTS)))
-        spec = TYPE_DEFAULTS[kind]
-        c, lc = ctx.get(o, 'center', fname)
-        center = ctx.vec(c, lc, fname + '.center', 2)
-        hh, lh = ctx.get(o, 'height', fname, False, spec['height'] or wall_height)
-        height = ctx.number(hh, lh, fname + '.height', positive=True)
-        col, lcol = ctx.get(o, 'color', fname, False, COLORS.get(kind, (0.6, 0.6, 0.6)))
-        color = ctx.vec(list(col), lcol, fname + '.color', 3)
         counts[kind] = counts.get(kind, 0) + 1
-        nm = o.get('name', '%s%d' % (kind, counts[kind]))
-        if spec['shape'] == 'cylinder':
-            if 'size' in o:
-                ctx.fail(o.lines['size'], fname + '.size', '%s is a cylinder: give radius, not size' % kind)
-            r, lr = ctx.get(o, 'radius', fname)
-            obstacles.append(Obstacle(nm, kind, 'cylinder', center, radius=ctx.number(r, lr, fname + '.radius', True),
-                                      height=height, color=color))
-        else:
-            if 'radius' in o:
-                ctx.fail(o.lines['radius'], fname + '.radius', '%s is a box: give size, not radius' % kind)
-            sz, ls = ctx.get(o, 'size', fname)
-            size = ctx.vec(sz, ls, fname + '.size', 2)
-            if min(size) <= 0:
-                ctx.fail(ls, fname + '.size', 'sizes must be > 0')
-            yw, ly = ctx.get(o, 'yaw', fname, False, 0.0)
-            yaw = math.radians(ctx.number(yw, ly, fname + '.yaw'))
-            obstacles.append(Obstacle(nm, kind, 'box', center, size=size, yaw=yaw, height=height, color=color))
+        obstacles.append(_parse_obstacle(ctx, o, fname, kind, o.get('name', '%s%d' % (kind, counts[kind])),
+                                         wall_height))
     names = [o.name for o in obstacles]
     if len(set(names)) != len(names):
         dup = sorted({n for n in names if names.count(n) > 1})
         ctx.fail(line, 'obstacles', 'duplicate obstacle names %s' % dup)
+    return obstacles
 
-    def inside(p):
-        return bounds[0] <= p[0] <= bounds[2] and bounds[1] <= p[1] <= bounds[3]
 
+def _parse_obstacle(ctx, o, fname, kind, nm, wall_height):
+    spec = TYPE_DEFAULTS[kind]
+    c, lc = ctx.get(o, 'center', fname)
+    center = ctx.vec(c, lc, fname + '.center', 2)
+    hh, lh = ctx.get(o, 'height', fname, False, spec['height'] or wall_height)
+    height = ctx.number(hh, lh, fname + '.height', positive=True)
+    col, lcol = ctx.get(o, 'color', fname, False, COLORS.get(kind, (0.6, 0.6, 0.6)))
+    color = ctx.vec(list(col), lcol, fname + '.color', 3)
+    if spec['shape'] == 'cylinder':
+        if 'size' in o:
+            ctx.fail(o.lines['size'], fname + '.size', '%s is a cylinder: give radius, not size' % kind)
+        r, lr = ctx.get(o, 'radius', fname)
+        return Obstacle(nm, kind, 'cylinder', center, radius=ctx.number(r, lr, fname + '.radius', True),
+                        height=height, color=color)
+    if 'radius' in o:
+        ctx.fail(o.lines['radius'], fname + '.radius', '%s is a box: give size, not radius' % kind)
+    sz, ls = ctx.get(o, 'size', fname)
+    size = ctx.vec(sz, ls, fname + '.size', 2)
+    if min(size) <= 0:
+        ctx.fail(ls, fname + '.size', 'sizes must be > 0')
+    yw, ly = ctx.get(o, 'yaw', fname, False, 0.0)
+    yaw = math.radians(ctx.number(yw, ly, fname + '.yaw'))
+    return Obstacle(nm, kind, 'box', center, size=size, yaw=yaw, height=height, color=color)
+
+
+def _parse_markers(ctx, doc, inside):
     mk, line = ctx.get(doc, 'markers', 'markers')
     if not isinstance(mk, dict) or len(mk) < 2:
         ctx.fail(line, 'markers', 'expected a mapping of at least 2 named markers: {A: [x, y], ...}')
@@ -340,6 +380,10 @@ def parse_world(text, path='<string>') -> World:
         if not inside(p):
             ctx.fail(mk.lines[k], 'markers.%s' % k, 'outside the bounds')
         markers[str(k)] = p
+    return markers, mk
+
+
+def _parse_courses(ctx, doc, markers, inside):
     cs, line = ctx.get(doc, 'courses', 'courses', False, {})
     if not isinstance(cs, dict):
         ctx.fail(line, 'courses', 'expected a mapping name -> list of [x, y]')
@@ -361,6 +405,10 @@ def parse_world(text, path='<string>') -> World:
                     ctx.fail(pl, 'courses.%s[%d]' % (k, j), 'outside the bounds')
                 pts.append(q)
         courses[str(k)] = pts
+    return courses
+
+
+def _parse_starts(ctx, doc, inside):
     st, line = ctx.get(doc, 'start', 'start')
     ctx.check_keys(st, ['robot', 'interferers'], 'start')
     starts = {}
@@ -376,15 +424,4 @@ def parse_world(text, path='<string>') -> World:
                 ctx.fail(pl, 'start.%s[%d]' % (key, j), 'outside the bounds')
             poses.append((q[0], q[1], math.radians(q[2])))
         starts[key] = poses
-    world = World(name=name, path=path, bounds=bounds, wall_height=wall_height, obstacles=obstacles,
-                  markers=markers, courses=courses, robot_starts=starts['robot'],
-                  interferer_starts=starts['interferers'], description=str(desc))
-    # semantic checks: markers and starts must be free space
-    from hf_sim import geometry
-    for k, p in markers.items():
-        if geometry.clearance(world, np.array([p]))[0] < 0.35:
-            ctx.fail(mk.lines[k], 'markers.%s' % k, 'marker %r at %r is inside or within 0.35 m of an obstacle' % (k, p))
-    for j, p in enumerate(starts['robot']):
-        if geometry.clearance(world, np.array([p[:2]]))[0] < 0.40:
-            ctx.fail(st.lines['robot'], 'start.robot[%d]' % j, 'robot start %r is within 0.40 m of an obstacle' % (p,))
-    return world
+    return starts, st

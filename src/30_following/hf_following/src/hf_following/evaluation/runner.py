@@ -328,156 +328,200 @@ def fresh_people(people, now, timeout=0.5):
 
 
 def _run(spec, comp):
-    sim, tracker, ctrl = comp.sim, comp.tracker, comp.controller
-    ry = _robot_yaml()
-    rec = M.TrialRecorder(lidar_range_offset=M.lidar_range_offset(dict(ry['robot'], sensors=ry.get('sensors', {}))))
-    trace = []
-    v_cmd = w_cmd = 0.0
-    reg_started = False
-    reg_done = False
-    info = None
-    state_counts = {}
-    interventions = 0
-    steps = 0
-    last_emb = -1e9
-    reid_latency = float(spec.overrides.get('reid_latency', REID_LATENCY))
-    sync_reid = not bool(getattr(tracker, 'cfg', {}).get('use_motion', True))
-    if not (sync_reid or spec.overrides.get('reid_latency_all', False)):
-        reid_latency = 0.0
-    in_reid = {}             # camera -> (time its frame leaves the re-id models, frame)
-    odom_hist = collections.deque()   # (t, odom pose) of the last 2 s
-    detected = {}            # camera -> (stamp, Nx2 detected people in odom) for the planner
-    scan_stamp = 0.0         # time of the latest obstacle scan
-    obs = sim.step(0.0, 0.0)
-    while True:
-        steps += 1
-        gt = _get(obs, 'truth', 'ground_truth', 'gt', default=obs)
-        phase = _get(gt, 'phase', default='walking')
-        now = float(_get(obs, 't', 'time', 'stamp'))
-        if now > spec.max_time:
-            raise RuntimeError('trial exceeded %.0f s of sim time in phase %s' % (spec.max_time, phase))
-        if phase == 'done':
-            break
-        if phase == 'registration' and not reg_started and now >= spec.registration_start:
-            tracker.start_registration(spec.registration_time, 100, 100, 'fisheye')
-            reg_started = True
-        active = ctrl.active_camera
-        tracker.set_active_camera(active)
+    return _Trial(spec, comp).run()
+
+
+class _Trial:
+    """One trial's closed loop, in lockstep: simulator step -> (perception) -> tracker -> controller -> planner
+    -> simulator step; the metrics of the walking phase are recorded on the way."""
+
+    def __init__(self, spec, comp):
+        self.spec, self.comp = spec, comp
+        self.sim, self.tracker, self.ctrl = comp.sim, comp.tracker, comp.controller
+        ry = _robot_yaml()
+        self.rec = M.TrialRecorder(
+            lidar_range_offset=M.lidar_range_offset(dict(ry['robot'], sensors=ry.get('sensors', {}))))
+        self.trace = []
+        self.v_cmd = self.w_cmd = 0.0
+        self.reg_started = False
+        self.reg_done = False
+        self.info = None
+        self.state_counts = {}
+        self.interventions = 0
+        self.steps = 0
+        self.last_emb = -1e9
+        self.reid_latency = float(spec.overrides.get('reid_latency', REID_LATENCY))
+        sync_reid = not bool(getattr(self.tracker, 'cfg', {}).get('use_motion', True))
+        if not (sync_reid or spec.overrides.get('reid_latency_all', False)):
+            self.reid_latency = 0.0
+        self.in_reid = {}             # camera -> (time its frame leaves the re-id models, frame)
+        self.odom_hist = collections.deque()   # (t, odom pose) of the last 2 s
+        self.detected = {}            # camera -> (stamp, Nx2 detected people in odom) for the planner
+        self.scan_stamp = 0.0         # time of the latest obstacle scan
+
+    def run(self):
+        spec, sim, ctrl = self.spec, self.sim, self.ctrl
+        obs = sim.step(0.0, 0.0)
+        while True:
+            self.steps += 1
+            gt = _get(obs, 'truth', 'ground_truth', 'gt', default=obs)
+            phase = _get(gt, 'phase', default='walking')
+            now = float(_get(obs, 't', 'time', 'stamp'))
+            if now > spec.max_time:
+                raise RuntimeError('trial exceeded %.0f s of sim time in phase %s' % (spec.max_time, phase))
+            if phase == 'done':
+                break
+            if phase == 'registration' and not self.reg_started and now >= spec.registration_start:
+                self.tracker.start_registration(spec.registration_time, 100, 100, 'fisheye')
+                self.reg_started = True
+            active = ctrl.active_camera
+            self.tracker.set_active_camera(active)
+            c2b = _get(obs, 'camera_to_base', default={}) or {}
+            self._track(obs, self._frames(obs, c2b, now), c2b, active, now)
+            odom = _pose3(_get(obs, 'odom'))
+            od = _get(obs, 'odom')
+            odom_v = (float(od[3]), float(od[4])) if od is not None and len(od) >= 5 else (self.v_cmd, self.w_cmd)
+            servo_cmd = self._servo_command(active, c2b, now)
+            d = ctrl.update(now, self.info, servo_cmd, odom, self._target_pose(now, odom))
+            if d.local_goal is not None:
+                request = ('goal', d.local_goal)
+            else:
+                request = ('velocity', d.cmd_request if d.cmd_request is not None else (0.0, 0.0))
+            if phase == 'registration':
+                request = ('velocity', (0.0, 0.0))
+            obstacles = self._obstacles(obs, odom)
+            if _get(obs, 'obstacle_points_new', default=True):
+                self.scan_stamp = now     # the scan's time, as the lidar cloud's header says in ROS
+            self.v_cmd, self.w_cmd, status = self.comp.planner(odom, odom_v, request, obstacles, now,
+                                                               fresh_people(self.detected, now),
+                                                               obstacles_stamp=self.scan_stamp)
+            ctrl.planner_feedback(now, self.v_cmd)
+            if _get(status, 'intervened', default=False):
+                self.interventions += 1
+            rt = _get(gt, 'robot_twist', default=(0.0, 0.0))
+            for c in _get(gt, 'collisions', default=[]) or []:   # every phase; a person walking into the
+                self.rec.add_collision(now, _get(c, 'other', default='?'), _get(c, 'kind', default='?'), rt[0])
+            if phase == 'walking':                                # stopped robot is counted apart
+                self._record(now, gt, odom, odom_v, d, request, status)
+            obs = sim.step(self.v_cmd, self.w_cmd)
+        return self._metrics()
+
+    def _frames(self, obs, c2b, now):
+        """This step's PersonFrames per camera: the simulator's (sensor mode) or perception's on its images."""
         frames = _get(obs, 'frames', default={}) or {}
-        c2b = _get(obs, 'camera_to_base', default={}) or {}
-        if comp.perception is not None:
+        if self.comp.perception is not None:
             images = _get(obs, 'images', default={}) or {}
             if images:
                 # embeddings at most at the re-id module's rate (8 Hz), as the sensor-level mode does
-                due = bool(tracker.need_embeddings) and now - last_emb >= 1.0 / 8.0 - 1e-6
+                due = bool(self.tracker.need_embeddings) and now - self.last_emb >= 1.0 / 8.0 - 1e-6
                 if due:
-                    last_emb = now
-                frames = comp.perception(images, c2b, due)
+                    self.last_emb = now
+                frames = self.comp.perception(images, c2b, due)
+        return frames
+
+    def _track(self, obs, frames, c2b, active, now):
+        """The planner's people, the re-id delay, the tracker (self.info) and the registration's result."""
+        tracker = self.tracker
         odom_now = _pose3(_get(obs, 'odom'))
         for cam, fr in frames.items():
             # the planner's people (perception/<camera>/persons in ROS), straight from perception: the
             # re-id delay below is the tracker's
             if fr is not None and cam in c2b and odom_now is not None:
-                detected[cam] = (float(fr.stamp), people_in_odom(fr, c2b[cam], odom_now))
-        if reid_latency > 0:
-            frames = _reid_delay(frames, in_reid, now, reid_latency)
+                self.detected[cam] = (float(fr.stamp), people_in_odom(fr, c2b[cam], odom_now))
+        if self.reid_latency > 0:
+            frames = _reid_delay(frames, self.in_reid, now, self.reid_latency)
         # every camera's frame goes to the tracker (the inactive camera keeps its tracks linked by bearing,
         # for the hand-over); the returned TargetInfo is always the active camera's
         for cam in sorted(frames, key=lambda c: c == active):
             if frames[cam] is not None:
-                info = tracker.update(frames[cam], np.asarray(c2b[cam], float))
-        if hasattr(sim, 'need_embeddings'):
-            sim.need_embeddings = bool(tracker.need_embeddings)
-        if reg_started and not reg_done:
+                self.info = tracker.update(frames[cam], np.asarray(c2b[cam], float))
+        if hasattr(self.sim, 'need_embeddings'):
+            self.sim.need_embeddings = bool(tracker.need_embeddings)
+        if self.reg_started and not self.reg_done:
             res = tracker.registration_result() if hasattr(tracker, 'registration_result') else None
             if res is not None:
                 ok = _get(res, 'success', default=bool(res))
                 if not ok:
                     raise RuntimeError('registration failed: %s' % _get(res, 'message', default=res))
-                reg_done = True
-        odom = _pose3(_get(obs, 'odom'))
-        od = _get(obs, 'odom')
-        odom_v = (float(od[3]), float(od[4])) if od is not None and len(od) >= 5 else (v_cmd, w_cmd)
-        servo_cmd = None
+                self.reg_done = True
+
+    def _servo_command(self, active, c2b, now):
+        info = self.info
         if info is not None and info.state == T.TRACKING and info.bbox is not None and info.camera == active:
-            r = comp.servo(info, active, c2b.get(active))
+            r = self.comp.servo(info, active, c2b.get(active))
             if r is not None:
-                servo_cmd = (float(r[0]), float(r[1]), now)
+                return (float(r[0]), float(r[1]), now)
+        return None
+
+    def _target_pose(self, now, odom):
+        """As following_node does through tf: the odom pose when the target's frame was taken (the re-id delay)."""
+        hist, info = self.odom_hist, self.info
         if odom is not None:
-            odom_hist.append((now, odom))
-            while odom_hist and odom_hist[0][0] < now - 2.0:
-                odom_hist.popleft()
-        # as following_node does through tf: the odom pose when the target's frame was taken (the re-id delay)
-        target_pose = None
-        if info is not None and odom_hist and math.isfinite(info.stamp):
-            target_pose = min(odom_hist, key=lambda h: abs(h[0] - info.stamp))[1]
-        d = ctrl.update(now, info, servo_cmd, odom, target_pose)
-        if d.local_goal is not None:
-            request = ('goal', d.local_goal)
-        else:
-            request = ('velocity', d.cmd_request if d.cmd_request is not None else (0.0, 0.0))
-        if phase == 'registration':
-            request = ('velocity', (0.0, 0.0))
+            hist.append((now, odom))
+            while hist and hist[0][0] < now - 2.0:
+                hist.popleft()
+        if info is not None and hist and math.isfinite(info.stamp):
+            return min(hist, key=lambda h: abs(h[0] - info.stamp))[1]
+        return None
+
+    def _obstacles(self, obs, odom):
         obstacles = np.asarray(_get(obs, 'obstacle_points', default=np.zeros((0, 2))), float).reshape(-1, 2)
-        excl = float(spec.overrides.get('exclude_target_radius', 0.0))
+        excl = float(self.spec.overrides.get('exclude_target_radius', 0.0))
+        info = self.info
         if excl > 0 and info is not None and info.state == T.TRACKING and odom is not None and len(obstacles):
             # experiment: the followed person is not an obstacle for the planner (points within excl of the
             # tracked target's position dropped), so goals short of the target are reachable
-            txy = ctrl._target_xy(info)
+            txy = self.ctrl._target_xy(info)
             if txy is not None:
                 c_, s_ = math.cos(odom[2]), math.sin(odom[2])
                 to = (odom[0] + c_ * txy[0] - s_ * txy[1], odom[1] + s_ * txy[0] + c_ * txy[1])
                 obstacles = obstacles[np.hypot(obstacles[:, 0] - to[0], obstacles[:, 1] - to[1]) > excl]
-        if _get(obs, 'obstacle_points_new', default=True):
-            scan_stamp = now     # the scan's time, as the lidar cloud's header says in ROS
-        v_cmd, w_cmd, status = comp.planner(odom, odom_v, request, obstacles, now, fresh_people(detected, now),
-                                            obstacles_stamp=scan_stamp)
-        ctrl.planner_feedback(now, v_cmd)
-        if _get(status, 'intervened', default=False):
-            interventions += 1
-        new_coll = _get(gt, 'collisions', default=[]) or []
-        rt = _get(gt, 'robot_twist', default=(0.0, 0.0))
-        for c in new_coll:       # every phase; a person walking into the stopped robot is counted apart
-            rec.add_collision(now, _get(c, 'other', default='?'), _get(c, 'kind', default='?'), rt[0])
-        if phase == 'walking':
-            rp = _pose3(_get(gt, 'robot_pose', 'robot'))
-            people = _get(gt, 'people', default=[])
-            tgt = [p for p in people if _get(p, 'role') == 'target']
-            ints = [p for p in people if _get(p, 'role') == 'interferer']
-            if not tgt:
-                raise RuntimeError('ground truth has no target person')
-            txy = _pose3(_get(tgt[0], 'pose', default=tgt[0]))[:2]
-            ixy = [_pose3(_get(p, 'pose', default=p))[:2] for p in ints]
-            tracking = info is not None and info.state == T.TRACKING
-            sxy = None
-            if tracking:
-                bxy = ctrl._target_xy(info)
-                if bxy is not None:
-                    sxy = _to_map(rp, odom, bxy)
-            rt = _get(gt, 'robot_twist', default=None)      # (v, omega) of the true base
-            speed = abs(float(rt[0])) if rt is not None else abs(float(odom_v[0]))
-            rec.add(now, rp[:2], rp[2], speed, txy, ixy, tracking, sxy,
-                    _get(gt, 'min_obstacle_distance', 'obstacle_distance', default=math.nan), 0)
-            state_counts[d.mode_name] = state_counts.get(d.mode_name, 0) + 1
-            if spec.record_trace:
-                trace.append(dict(t=now, robot=rp, target=txy, interferers=ixy, estimate=sxy, mode=d.mode_name,
-                                  camera=d.active_camera, state=T.STATE_NAMES[info.state] if info else 'none',
-                                  face=info.face_similarity if info else math.nan,
-                                  torso=info.torso_similarity if info else math.nan, v=v_cmd, w=w_cmd,
-                                  planner=_get(status, 'reason', default=''),
-                                  request=request[1] if request[0] == 'velocity' else None,
-                                  goal=_to_map(rp, odom, _odom_to_base(odom, request[1]))
-                                  if request[0] == 'goal' and odom is not None else None,
-                                  nominal=tuple(_get(status, 'nominal', default=(math.nan, math.nan))),
-                                  clearance=_get(status, 'min_clearance', default=math.nan),
-                                  why=d.reason, tracker=info.message if info else ''))
-        obs = sim.step(v_cmd, w_cmd)
-    m = M.trial_metrics(rec)
-    m['target_path_clearance'] = _target_path_clearance(sim, rec)
-    m['mode_steps'] = state_counts
-    m['planner_interventions'] = interventions
-    m['steps'] = steps
-    m['collision_log'] = rec.collision_log
-    if spec.record_trace:
-        m['trace'] = trace
-    return m
+        return obstacles
+
+    def _record(self, now, gt, odom, odom_v, d, request, status):
+        """One walking-phase step for the metrics (and the trace)."""
+        info = self.info
+        rp = _pose3(_get(gt, 'robot_pose', 'robot'))
+        people = _get(gt, 'people', default=[])
+        tgt = [p for p in people if _get(p, 'role') == 'target']
+        ints = [p for p in people if _get(p, 'role') == 'interferer']
+        if not tgt:
+            raise RuntimeError('ground truth has no target person')
+        txy = _pose3(_get(tgt[0], 'pose', default=tgt[0]))[:2]
+        ixy = [_pose3(_get(p, 'pose', default=p))[:2] for p in ints]
+        tracking = info is not None and info.state == T.TRACKING
+        sxy = None
+        if tracking:
+            bxy = self.ctrl._target_xy(info)
+            if bxy is not None:
+                sxy = _to_map(rp, odom, bxy)
+        rt = _get(gt, 'robot_twist', default=None)      # (v, omega) of the true base
+        speed = abs(float(rt[0])) if rt is not None else abs(float(odom_v[0]))
+        self.rec.add(now, rp[:2], rp[2], speed, txy, ixy, tracking, sxy,
+                     _get(gt, 'min_obstacle_distance', 'obstacle_distance', default=math.nan), 0)
+        self.state_counts[d.mode_name] = self.state_counts.get(d.mode_name, 0) + 1
+        if self.spec.record_trace:
+            self.trace.append(dict(
+                t=now, robot=rp, target=txy, interferers=ixy, estimate=sxy, mode=d.mode_name,
+                camera=d.active_camera, state=T.STATE_NAMES[info.state] if info else 'none',
+                face=info.face_similarity if info else math.nan,
+                torso=info.torso_similarity if info else math.nan, v=self.v_cmd, w=self.w_cmd,
+                planner=_get(status, 'reason', default=''),
+                request=request[1] if request[0] == 'velocity' else None,
+                goal=_to_map(rp, odom, _odom_to_base(odom, request[1]))
+                if request[0] == 'goal' and odom is not None else None,
+                nominal=tuple(_get(status, 'nominal', default=(math.nan, math.nan))),
+                clearance=_get(status, 'min_clearance', default=math.nan),
+                why=d.reason, tracker=info.message if info else ''))
+
+    def _metrics(self):
+        rec = self.rec
+        m = M.trial_metrics(rec)
+        m['target_path_clearance'] = _target_path_clearance(self.sim, rec)
+        m['mode_steps'] = self.state_counts
+        m['planner_interventions'] = self.interventions
+        m['steps'] = self.steps
+        m['collision_log'] = rec.collision_log
+        if self.spec.record_trace:
+            m['trace'] = self.trace
+        return m
