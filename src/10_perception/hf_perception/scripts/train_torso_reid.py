@@ -223,23 +223,16 @@ def embed_cached(model, z, bs=256):
     return np.concatenate(out)
 
 
-def train(args):
-    import torch
-    import torch.nn as nn
-    from hf_perception.reid_eval import HOLDOUT_EVERY, HOLDOUT_OFFSET, cross_camera_scores, list_crops, market_split
-    random.seed(args.seed)
-    np.random.seed(args.seed)
-    torch.manual_seed(args.seed)
-    torch.set_num_threads(args.threads)
-    rng = np.random.default_rng(args.seed)
-    os.makedirs(args.out, exist_ok=True)
+def _load_split(args, size):
+    """The Market-1501 split (held-out ids by reid_eval.market_split, written to OUT/split.json) and its crops:
+    (train ids, train crops, their labels, held-out crops, their paths)."""
+    from hf_perception.reid_eval import HOLDOUT_EVERY, HOLDOUT_OFFSET, list_crops, market_split
     train_ids, held_ids = market_split(args.data)
     tr_paths, ho_paths = list_crops(args.data, train_ids), list_crops(args.data, held_ids)
     boxes = None
     if args.crop == 'torso':
         with open(args.torso_boxes) as f:
             boxes = json.load(f)
-    size = (args.input_h, args.input_w)
     t0 = time.time()
     tr = load_crops(tr_paths, args.crop, boxes, size)
     ho = load_crops(ho_paths, args.crop, boxes, size)
@@ -250,6 +243,74 @@ def train(args):
     with open(os.path.join(args.out, 'split.json'), 'w') as f:
         json.dump({'train_ids': train_ids, 'heldout_ids': held_ids, 'rule': 'sorted ids, index %% %d == %d held out'
                    % (HOLDOUT_EVERY, HOLDOUT_OFFSET)}, f)
+    return train_ids, tr, labels, ho, ho_paths
+
+
+def _save_epoch(args, model, opt, ep, n_classes, size, ck, log_path, fields, row):
+    """The checkpoint (OUT/last.pt, written atomically, for --resume) and the epoch's row of OUT/log.csv."""
+    import torch
+    torch.save({'model': model.state_dict(), 'opt': opt.state_dict(), 'epoch': ep + 1, 'epochs': args.epochs,
+                'cycle_epochs': args.cycle_epochs,
+                'n_classes': n_classes, 'frozen': args.frozen, 'crop': args.crop, 'input_hw': size, 'seed': args.seed},
+               ck + '.tmp')
+    os.replace(ck + '.tmp', ck)
+    new = not os.path.exists(log_path)
+    with open(log_path, 'a', newline='') as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        if new:
+            w.writeheader()
+        w.writerow(row)
+
+
+def _train_epoch(args, model, opt, ce, cache, labels, batches, ep, n_batches, lr_at, rng, sched, te, t_start, first):
+    """One epoch of P x K batches on the cached stem outputs (random augmented variant, random flip); in the
+    first epoch of a --budget-min run, sizes args.epochs (and sched['total']) to the budget after 10 batches.
+    Returns the epoch's mean (loss, id loss, triplet loss, train accuracy)."""
+    import torch
+    sums = np.zeros(4)
+    for bi, idx in enumerate(batches):
+        it = ep * n_batches + bi
+        for g in opt.param_groups:
+            g['lr'] = lr_at(it) * g.get('lr_mult', 1.0)
+        z = cache[rng.integers(0, cache.shape[0], len(idx)), idx].astype(np.float32)
+        flip = rng.random(len(idx)) < 0.5   # flipping the stem output ~ flipping the image (doubles variants)
+        z[flip] = z[flip][..., ::-1]
+        x = torch.from_numpy(z).contiguous(memory_format=torch.channels_last)
+        y = torch.from_numpy(labels[idx])
+        f, logits = model.head(x)
+        l_id, l_tri = ce(logits, y), triplet_hard(f, y)
+        loss = l_id + l_tri
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        sums += [loss.item(), l_id.item(), l_tri.item(), (logits.argmax(1) == y).float().mean().item()]
+        if args.budget_min and first and bi == 9:
+            # size the run to the time budget from the speed of the first 10 batches (+10 % for evaluation)
+            per_epoch = (time.time() - te) / 10 * n_batches * 1.1
+            left = args.budget_min * 60 - (time.time() - t_start)
+            args.epochs = int(max(args.warmup + 2, min(args.epochs, left // per_epoch)))
+            args.cycle_epochs = args.epochs
+            sched['total'] = args.epochs * n_batches
+            print('train_torso_reid: ~%.0f s per epoch: %d epochs fit %.0f min' % (
+                per_epoch, args.epochs, args.budget_min), flush=True)
+        if args.verbose and bi % 10 == 0:
+            print('  epoch %d batch %d/%d loss %.3f (%.2f s/batch)' % (
+                ep + 1, bi, len(batches), loss.item(), (time.time() - te) / (bi + 1)), flush=True)
+    return sums / max(1, len(batches))
+
+
+def train(args):
+    import torch
+    import torch.nn as nn
+    from hf_perception.reid_eval import cross_camera_scores
+    random.seed(args.seed)
+    np.random.seed(args.seed)
+    torch.manual_seed(args.seed)
+    torch.set_num_threads(args.threads)
+    rng = np.random.default_rng(args.seed)
+    os.makedirs(args.out, exist_ok=True)
+    size = (args.input_h, args.input_w)
+    train_ids, tr, labels, ho, ho_paths = _load_split(args, size)
     model = build_model(len(train_ids), args.weights, args.frozen)
     model = model.to(memory_format=torch.channels_last)   # 1.5-4x faster depthwise backward on CPU
     params = [{'params': [p for n, p in model.named_parameters() if p.requires_grad and not n.startswith('classifier')]},
@@ -294,54 +355,16 @@ def train(args):
     while ep < args.epochs:   # not range(): --budget-min may change args.epochs during the first epoch
         model.train()
         te = time.time()
-        sums = np.zeros(4)
         batches = pk_batches(labels, args.P, args.K, rng)[:n_batches]
-        for bi, idx in enumerate(batches):
-            it = ep * n_batches + bi
-            for g in opt.param_groups:
-                g['lr'] = lr_at(it) * g.get('lr_mult', 1.0)
-            z = cache[rng.integers(0, cache.shape[0], len(idx)), idx].astype(np.float32)
-            flip = rng.random(len(idx)) < 0.5   # flipping the stem output ~ flipping the image (doubles variants)
-            z[flip] = z[flip][..., ::-1]
-            x = torch.from_numpy(z).contiguous(memory_format=torch.channels_last)
-            y = torch.from_numpy(labels[idx])
-            f, logits = model.head(x)
-            l_id, l_tri = ce(logits, y), triplet_hard(f, y)
-            loss = l_id + l_tri
-            opt.zero_grad()
-            loss.backward()
-            opt.step()
-            sums += [loss.item(), l_id.item(), l_tri.item(), (logits.argmax(1) == y).float().mean().item()]
-            if args.budget_min and ep == start == 0 and bi == 9:
-                # size the run to the time budget from the speed of the first 10 batches (+10 % for evaluation)
-                per_epoch = (time.time() - te) / 10 * n_batches * 1.1
-                left = args.budget_min * 60 - (time.time() - t_start)
-                args.epochs = int(max(args.warmup + 2, min(args.epochs, left // per_epoch)))
-                args.cycle_epochs = args.epochs
-                sched['total'] = args.epochs * n_batches
-                print('train_torso_reid: ~%.0f s per epoch: %d epochs fit %.0f min' % (
-                    per_epoch, args.epochs, args.budget_min), flush=True)
-            if args.verbose and bi % 10 == 0:
-                print('  epoch %d batch %d/%d loss %.3f (%.2f s/batch)' % (
-                    ep + 1, bi, len(batches), loss.item(), (time.time() - te) / (bi + 1)), flush=True)
-        sums /= max(1, len(batches))
+        sums = _train_epoch(args, model, opt, ce, cache, labels, batches, ep, n_batches, lr_at, rng, sched, te,
+                            t_start, ep == start == 0)
         score = {'rank1': float('nan'), 'mAP': float('nan')}
         if args.eval_every and ((ep + 1) % args.eval_every == 0 or ep + 1 == args.epochs):
             score = cross_camera_scores(ho_paths, embed_cached(model, ho_cache))
         row = dict(epoch=ep + 1, lr=round(lr_at((ep + 1) * n_batches - 1), 7), loss=round(sums[0], 4),
                    loss_id=round(sums[1], 4), loss_triplet=round(sums[2], 4), train_acc=round(sums[3], 4),
                    heldout_rank1=score['rank1'], heldout_mAP=score['mAP'], seconds=round(time.time() - te, 1))
-        torch.save({'model': model.state_dict(), 'opt': opt.state_dict(), 'epoch': ep + 1, 'epochs': args.epochs,
-                    'cycle_epochs': args.cycle_epochs,
-                    'n_classes': len(train_ids), 'frozen': args.frozen, 'crop': args.crop, 'input_hw': size, 'seed': args.seed},
-                   ck + '.tmp')
-        os.replace(ck + '.tmp', ck)
-        new = not os.path.exists(log_path)
-        with open(log_path, 'a', newline='') as f:
-            w = csv.DictWriter(f, fieldnames=fields)
-            if new:
-                w.writeheader()
-            w.writerow(row)
+        _save_epoch(args, model, opt, ep, len(train_ids), size, ck, log_path, fields, row)
         print('train_torso_reid: epoch %d/%d %s' % (ep + 1, args.epochs, json.dumps(row)), flush=True)
         ep += 1
     return 0

@@ -37,40 +37,65 @@ def cli(*args):
     return p.stderr
 
 
+def _video_split(tmp):
+    """The video's frames (number -> image), linked into tmp/reg (frames <= REG_LAST) and tmp/follow."""
+    reg_dir, follow_dir = os.path.join(tmp, 'reg'), os.path.join(tmp, 'follow')
+    os.makedirs(reg_dir)
+    os.makedirs(follow_dir)
+    frames = {}
+    for name in sorted(os.listdir(VIDEO)):
+        n = int(os.path.splitext(name)[0])
+        frames[n] = cv2.imread(os.path.join(VIDEO, name))
+        os.symlink(os.path.join(VIDEO, name), os.path.join(reg_dir if n <= REG_LAST else follow_dir, name))
+    return frames, reg_dir, follow_dir
+
+
+def _cli_claims(tmp, reg_dir, follow_dir):
+    """follow_video registers on the target's ground-truth boxes of the first frames, then follows: (bank file,
+    frame -> claimed box)."""
+    reg = os.path.join(tmp, 'reg.txt')
+    with open(GT) as f, open(reg, 'w') as out:
+        for line in f:
+            v = line.split(',')
+            if int(float(v[1])) == TARGET and int(float(v[0])) <= REG_LAST and v[0].strip():
+                out.write(line)
+    bank = os.path.join(tmp, 'bank.npz')
+    cli('--input', reg_dir, '--register', reg, '--out', os.path.join(tmp, 'reg_out.txt'), '--fps', str(FPS),
+        '--save-bank', bank)
+    cli_out = os.path.join(tmp, 'cli.txt')
+    cli('--input', follow_dir, '--bank', bank, '--out', cli_out, '--fps', str(FPS))
+    claims = {}
+    for line in open(cli_out):
+        v = line.split(',')
+        claims[int(v[0])] = tuple(float(x) for x in v[2:6])
+    return bank, claims
+
+
 class FollowVideoVsNodes(unittest.TestCase):
     def test_same_claims(self):
         if not (os.path.isdir(VIDEO) and os.path.isfile(GT)):
             print('follow_video_vs_nodes: shared data absent (%s): skipped' % VIDEO)
             self.skipTest('shared data absent (%s): nothing to compare' % VIDEO)
         tmp = tempfile.mkdtemp(prefix='follow_video_rostest_')
-        reg_dir, follow_dir = os.path.join(tmp, 'reg'), os.path.join(tmp, 'follow')
-        os.makedirs(reg_dir)
-        os.makedirs(follow_dir)
-        frames = {}
-        n = 0
-        for name in sorted(os.listdir(VIDEO)):
-            n = int(os.path.splitext(name)[0])
-            frames[n] = cv2.imread(os.path.join(VIDEO, name))
-            os.symlink(os.path.join(VIDEO, name), os.path.join(reg_dir if n <= REG_LAST else follow_dir, name))
+        frames, reg_dir, follow_dir = _video_split(tmp)
+        n = max(frames)
         self.assertGreater(n, REG_LAST + 20)
-        reg = os.path.join(tmp, 'reg.txt')
-        with open(GT) as f, open(reg, 'w') as out:
-            for line in f:
-                v = line.split(',')
-                if int(float(v[1])) == TARGET and int(float(v[0])) <= REG_LAST and v[0].strip():
-                    out.write(line)
-        bank = os.path.join(tmp, 'bank.npz')
-        cli('--input', reg_dir, '--register', reg, '--out', os.path.join(tmp, 'reg_out.txt'), '--fps', str(FPS),
-            '--save-bank', bank)
-        cli_out = os.path.join(tmp, 'cli.txt')
-        cli('--input', follow_dir, '--bank', bank, '--out', cli_out, '--fps', str(FPS))
-        cli_claims = {}
-        for line in open(cli_out):
-            v = line.split(',')
-            cli_claims[int(v[0])] = tuple(float(x) for x in v[2:6])
+        bank, cli_claims = _cli_claims(tmp, reg_dir, follow_dir)
         self.assertGreaterEqual(len(cli_claims), 5, 'follow_video claims too few frames to compare')
+        states = self._node_states(frames, bank, n)
+        node_claims = {k: (s.bbox.x, s.bbox.y, s.bbox.width, s.bbox.height) for k, s in states.items()
+                       if s.state == TargetState.TRACKING}
+        only_cli = sorted(set(cli_claims) - set(node_claims))
+        only_node = sorted(set(node_claims) - set(cli_claims))
+        print('follow_video claims %d frames, the nodes %d; only follow_video: %s; only the nodes: %s'
+              % (len(cli_claims), len(node_claims), only_cli, only_node))
+        self.assertLessEqual(len(only_cli) + len(only_node), TOLERANCE)
+        for k in set(cli_claims) & set(node_claims):
+            self.assertGreater(iou(cli_claims[k], node_claims[k]), 0.9, 'frame %d: different boxes' % k)
 
-        # the nodes, frame by frame (each frame waits for the tracker's answer to the one before)
+    def _node_states(self, frames, bank, n):
+        """The nodes, frame by frame (each frame waits for the tracker's answer to the one before): frame ->
+        tracking/target."""
         rospy.init_node('follow_video_tester')
         states, lock, got = {}, threading.Lock(), threading.Event()
 
@@ -110,15 +135,7 @@ class FollowVideoVsNodes(unittest.TestCase):
             with lock:
                 self.assertIn(k, states, 'no tracking/target for frame %d' % k)
             time.sleep(0.15)                 # tracking/need_embeddings reaches perception before the next frame
-        node_claims = {k: (s.bbox.x, s.bbox.y, s.bbox.width, s.bbox.height) for k, s in states.items()
-                       if s.state == TargetState.TRACKING}
-        only_cli = sorted(set(cli_claims) - set(node_claims))
-        only_node = sorted(set(node_claims) - set(cli_claims))
-        print('follow_video claims %d frames, the nodes %d; only follow_video: %s; only the nodes: %s'
-              % (len(cli_claims), len(node_claims), only_cli, only_node))
-        self.assertLessEqual(len(only_cli) + len(only_node), TOLERANCE)
-        for k in set(cli_claims) & set(node_claims):
-            self.assertGreater(iou(cli_claims[k], node_claims[k]), 0.9, 'frame %d: different boxes' % k)
+        return states
 
 
 if __name__ == '__main__':

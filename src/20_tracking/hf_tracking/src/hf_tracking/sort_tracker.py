@@ -293,7 +293,25 @@ class SortTracker:
         dt = c['dt_nominal'] if dt is None else float(dt)
         if not math.isfinite(dt) or dt <= 0:
             raise ValueError('SortTracker.update: dt must be positive and finite, got %r' % dt)
-        step = dt / c['dt_nominal']
+        det_idx, dets, det_scores = self._detections(boxes, scores)
+        self.frame_count += 1
+        self.time += dt
+        now = self.time
+        preds = self._predict(dt)
+        matched, free_high = self._associate(preds, dets, det_scores)
+        for ti, di in matched.items():
+            self.tracks[ti].update(dets[di], now, reupdate=c['oru'])
+        det_of = {id(self.tracks[ti]): di for ti, di in matched.items()}
+        for di in free_high:
+            t = KalmanBoxTrack(dets[di], self._next_id, now, c['direction_window'])
+            self._next_id += 1
+            self.tracks.append(t)
+            det_of[id(t)] = di
+        return self._outputs(now, det_idx, det_of, all_tracks)
+
+    def _detections(self, boxes, scores):
+        """(indices into `boxes`, Nx4 boxes, scores) of the valid detections scoring at least min_score."""
+        c = self.cfg
         boxes = np.asarray(boxes, float).reshape(-1, 4) if boxes is not None and len(boxes) else \
             np.zeros((0, 4))
         keep = valid_boxes_mask(boxes)
@@ -307,23 +325,26 @@ class SortTracker:
             scores = np.ones(len(boxes))
         keep &= scores >= c['min_score']
         det_idx = np.flatnonzero(keep)
-        dets = boxes[det_idx]
-        det_scores = scores[det_idx]
-        high = det_scores >= c['high_score']
-        self.frame_count += 1
-        self.time += dt
-        now = self.time
+        return det_idx, boxes[det_idx], scores[det_idx]
 
-        # predict; drop tracks whose prediction became invalid
+    def _predict(self, dt):
+        """Kalman prediction of every track by dt; tracks whose prediction became invalid are dropped.
+        Returns the predicted boxes (Nx4)."""
+        c = self.cfg
         decay = c['lost_velocity_decay'] ** dt if c['lost_velocity_decay'] < 1.0 else 1.0
         for t in self.tracks:
-            t.predict(step, decay)
+            t.predict(dt / c['dt_nominal'], decay)
         preds = _boxes_of(np.array([t.kf.x[:4] for t in self.tracks]).reshape(-1, 4))
         ok = np.all(np.isfinite(preds), axis=1)
         if not ok.all():
             self.tracks = [t for t, k in zip(self.tracks, ok) if k]
             preds = preds[ok]
+        return preds
 
+    def _associate(self, preds, dets, det_scores):
+        """The association passes; returns (track index -> detection index, high-score detections left free)."""
+        c = self.cfg
+        high = det_scores >= c['high_score']
         matched = {}                                    # track index -> detection index (into dets)
         free_high = [d for d in range(len(dets)) if high[d]]
         free_low = [d for d in range(len(dets)) if not high[d]]
@@ -357,16 +378,11 @@ class SortTracker:
                 last = np.array([self.tracks[i].last_box for i in left]).reshape(-1, 4)
                 free_high = self._match_iou(list(range(len(left))), free_high, last, dets, det_scores,
                                             c['iou_threshold'], matched, 0.0, rows_to_tracks=left)
+        return matched, free_high
 
-        for ti, di in matched.items():
-            self.tracks[ti].update(dets[di], now, reupdate=c['oru'])
-        det_of = {id(self.tracks[ti]): di for ti, di in matched.items()}
-        for di in free_high:
-            t = KalmanBoxTrack(dets[di], self._next_id, now, c['direction_window'])
-            self._next_id += 1
-            self.tracks.append(t)
-            det_of[id(t)] = di
-
+    def _outputs(self, now, det_idx, det_of, all_tracks):
+        """Deletes the tracks older than max_age; returns the confirmed (or all matched) and reported lost ones."""
+        c = self.cfg
         out = []
         survivors = []
         for t in self.tracks:

@@ -485,11 +485,7 @@ def main(argv=None):
 
 
 def _main(args):
-    from hf_common.params import ParamError
     from hf_perception.embedding_gate import EmbeddingGate
-    from hf_perception.models import ModelError
-    from hf_tracking.bank import BankError
-    from hf_tracking.target_tracker import TargetTracker
     if args.fps is not None and not (math.isfinite(args.fps) and args.fps > 0):
         raise InputError('--fps must be > 0, got %r' % args.fps)
     source = FrameSource(args.input)
@@ -502,25 +498,7 @@ def _main(args):
                              % (args.register, lines.get(outside[0], 0), outside[0], args.input,
                                 source.numbers[0], source.numbers[-1]))
     fps = args.fps or source.fps or 25.0
-    try:
-        tcfg, pcfg, gcfg = make_config(args.variant, args.param, fps)
-        tracker = TargetTracker(tcfg)
-    except (ParamError, ValueError) as err:
-        raise InputError('parameters: %s' % err)
-    if args.bank:
-        try:
-            tracker.load_bank(args.bank)
-        except BankError as err:
-            raise InputError(str(err))
-    try:
-        from hf_perception.pipeline import PerceptionPipeline
-        pipe = PerceptionPipeline(pcfg, where='follow_video')
-    except (ParamError, ModelError) as err:
-        raise InputError(str(err))
-
-    def perceive(image, stamp, emb):
-        return pipe.process(image, stamp=stamp, camera=CAMERA, frame_id='video', compute_embeddings=emb)
-
+    tracker, perceive, gcfg = _components(args, fps)
     follower = VideoFollower(tracker, perceive, EmbeddingGate(gcfg['embedding_rate'], gcfg['max_embedding_rate']),
                              fps)
     viz = Visualizer(args.viz, fps) if args.viz else None
@@ -544,6 +522,42 @@ def _main(args):
             bar.close()
         if viz is not None:
             viz.close()
+    _report(args, summ, rows, tracker)
+    return 0
+
+
+def _components(args, fps):
+    """(TargetTracker with the bank of --bank, perceive(image, stamp, embeddings) -> PersonFrame, the embedding
+    gate's parameters) of the variant and --param overrides; InputError for bad parameters or models."""
+    from hf_common.params import ParamError
+    from hf_perception.models import ModelError
+    from hf_tracking.bank import BankError
+    from hf_tracking.target_tracker import TargetTracker
+    try:
+        tcfg, pcfg, gcfg = make_config(args.variant, args.param, fps)
+        tracker = TargetTracker(tcfg)
+    except (ParamError, ValueError) as err:
+        raise InputError('parameters: %s' % err)
+    if args.bank:
+        try:
+            tracker.load_bank(args.bank)
+        except BankError as err:
+            raise InputError(str(err))
+    try:
+        from hf_perception.pipeline import PerceptionPipeline
+        pipe = PerceptionPipeline(pcfg, where='follow_video')
+    except (ParamError, ModelError) as err:
+        raise InputError(str(err))
+
+    def perceive(image, stamp, emb):
+        return pipe.process(image, stamp=stamp, camera=CAMERA, frame_id='video', compute_embeddings=emb)
+
+    return tracker, perceive, gcfg
+
+
+def _report(args, summ, rows, tracker):
+    """The registration's and the run's summary on stderr, the bank (--save-bank) and the output rows."""
+    from hf_tracking.bank import BankError
     if summ.reg_unmatched_lines and summ.reg_matched:
         print('follow_video: %s: no detection overlaps the REG box (IoU >= 0.5) on line(s) %s: those frames gave '
               'no sample' % (args.register, ','.join(str(x) for x in summ.reg_unmatched_lines)), file=sys.stderr)
@@ -566,7 +580,6 @@ def _main(args):
           % (summ.frames, summ.seconds, summ.frames / max(summ.seconds, 1e-9),
              1000 * summ.perception_s / max(summ.frames, 1), 1000 * summ.tracking_s / max(summ.frames, 1),
              summ.embedding_frames, summ.tracking_frames, summ.follow_frames, args.out), file=sys.stderr)
-    return 0
 
 
 def _bin_names():

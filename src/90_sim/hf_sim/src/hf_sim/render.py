@@ -111,6 +111,24 @@ class Renderer:
         return out
 
     def _mjcf(self):
+        """The MJCF model of the world, the people's view billboards and the robot with its cameras; returns
+        (xml, person index -> {view: body name})."""
+        w = self.world
+        x0, y0, x1, y1 = w.bounds
+        cxw, cyw = (x0 + x1) / 2, (y0 + y1) / 2
+        assets, geoms = self._room_xml()
+        bodies, person_bodies = self._people_xml(assets)
+        bodies.append(self._robot_xml())
+        xml = ('<mujoco model="hf_%s"><compiler angle="radian" balanceinertia="true" boundmass="0.001" boundinertia="0.0001"/>'
+               '<visual><global offwidth="1280" offheight="1280"/><quality shadowsize="0" offsamples="0"/>'
+               '<map znear="0.02" zfar="60"/><headlight ambient=".45 .45 .45" diffuse=".35 .35 .35" specular="0 0 0"/>'
+               '</visual><asset>%s</asset><worldbody>'
+               '<light directional="true" pos="%g %g 6" dir="0.3 0.2 -1" diffuse=".5 .5 .5" castshadow="false"/>'
+               '%s%s</worldbody></mujoco>') % (w.name, ''.join(assets), cxw, cyw, ''.join(geoms), ''.join(bodies))
+        return xml, person_bodies
+
+    def _room_xml(self):
+        """(assets, geoms) of the floor, the ceiling and the obstacles."""
         w = self.world
         x0, y0, x1, y1 = w.bounds
         cxw, cyw = (x0 + x1) / 2, (y0 + y1) / 2
@@ -135,6 +153,11 @@ class Renderer:
             else:
                 geoms.append('<geom name="%s" type="cylinder" pos="%g %g %g" size="%g %g"%s group="0"/>'
                              % (o.name, o.center[0], o.center[1], o.height / 2, o.radius, o.height / 2, mat))
+        return assets, geoms
+
+    def _people_xml(self, assets):
+        """(bodies, person index -> {view: body name}) of the people's textured view billboards (one mocap body
+        per view) and their ray-cast cylinders; their textures and meshes are appended to `assets`."""
         bodies = []
         person_bodies = {}
         used = sorted(set(self.tex_of.values()))
@@ -166,7 +189,10 @@ class Renderer:
                           % (k, p.radius, p.height / 2, p.height / 2))
             views['col'] = 'person%d_col' % k
             person_bodies[k] = views
-        # robot with its cameras (MuJoCo cameras look along -z, x right, y up)
+        return bodies, person_bodies
+
+    def _robot_xml(self):
+        """The robot's body with its cameras (MuJoCo cameras look along -z, x right, y up)."""
         cams = []
         for name, cam in self.cameras.items():
             pos = cam.T_base_cam[:3, 3]
@@ -180,16 +206,9 @@ class Renderer:
                     cams.append('<camera name="fe%d" pos="%g %g %g" xyaxes="%s" fovy="118"/>'
                                 % (j, pos[0], pos[1], pos[2], _fmt(np.r_[R[:, 0], -R[:, 1]])))
         r = self.robot_cfg['robot']
-        bodies.append('<body name="robot" mocap="true"><geom type="cylinder" size="%g 0.25" pos="0 0 0.25" '
-                      'rgba=".2 .2 .25 1" contype="0" conaffinity="0" group="2"/>%s</body>'
-                      % (r['footprint_radius'], ''.join(cams)))
-        xml = ('<mujoco model="hf_%s"><compiler angle="radian" balanceinertia="true" boundmass="0.001" boundinertia="0.0001"/>'
-               '<visual><global offwidth="1280" offheight="1280"/><quality shadowsize="0" offsamples="0"/>'
-               '<map znear="0.02" zfar="60"/><headlight ambient=".45 .45 .45" diffuse=".35 .35 .35" specular="0 0 0"/>'
-               '</visual><asset>%s</asset><worldbody>'
-               '<light directional="true" pos="%g %g 6" dir="0.3 0.2 -1" diffuse=".5 .5 .5" castshadow="false"/>'
-               '%s%s</worldbody></mujoco>') % (w.name, ''.join(assets), cxw, cyw, ''.join(geoms), ''.join(bodies))
-        return xml, person_bodies
+        return ('<body name="robot" mocap="true"><geom type="cylinder" size="%g 0.25" pos="0 0 0.25" '
+                'rgba=".2 .2 .25 1" contype="0" conaffinity="0" group="2"/>%s</body>'
+                % (r['footprint_radius'], ''.join(cams)))
 
     def _update(self, T_map_base, people):
         d = self.data

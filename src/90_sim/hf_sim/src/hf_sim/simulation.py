@@ -158,6 +158,8 @@ class Simulation:
 
     # ------------------------------------------------------------------ stepping
     def step(self, v=0.0, omega=0.0) -> Observation:
+        """One control period: validate the command, move the people, drive the robot tick by tick (contacts),
+        then the sensors that are due."""
         rejected = None
         try:
             self._cmd = validate_command(v, omega, self.p['max_cmd_v'], self.p['max_cmd_omega'])
@@ -166,15 +168,36 @@ class Simulation:
             log.warning('%s: braking instead', rejected)
             self._cmd = (0.0, 0.0)
         k0 = self._tick
-        n_ticks = int(round(CONTROL_PERIOD / TICK))
-        new_contacts = []
-        odom_samples = []
-        truth_samples = []
         # people move once per control period (their dynamics are slow); the target first adapts its
         # pace to the robot (scenario target_adapt)
         self.scenario.adapt_target(self, self.t, CONTROL_PERIOD)
         self.crowd.step(self, self.t, CONTROL_PERIOD, self.robot.pose[:2])
         self.scenario.update(self, self.t + CONTROL_PERIOD)
+        new_contacts, odom_samples, truth_samples = self._drive()
+        t = self.t
+        self._count_crossings()
+        self.phase = self.scenario.phase(t)
+        Tmb = self.T_map_base()
+        frames, images = self._cameras(k0, t, Tmb)
+        lidar = None
+        lidar_due = self._crossed(k0, self._tick, self.lidar_rate)
+        if lidar_due:
+            self._obstacle_points = self._scan(Tmb)
+            if self.mode == 'rendered' and self.p['render_lidar']:
+                lidar = self.renderer.render_lidar(Tmb @ self.T_base_lidar, self.people)
+        truth = self._truth(new_contacts)
+        ox, oy, oyaw = self.robot.odom_pose
+        return Observation(t=t, frames=frames, obstacle_points=self._obstacle_points, obstacle_points_new=lidar_due,
+                           odom=(ox, oy, oyaw, self.robot.v, self.robot.omega), odom_samples=odom_samples,
+                           camera_to_base=self.camera_to_base(), truth=truth, cmd_rejected=rejected,
+                           truth_samples=truth_samples,
+                           images=images, lidar_points=lidar)
+
+    def _drive(self):
+        """The robot's ticks of one control period with the current command; returns (new contacts, odom
+        samples, true poses) (samples every 2 ticks)."""
+        n_ticks = int(round(CONTROL_PERIOD / TICK))
+        new_contacts, odom_samples, truth_samples = [], [], []
         pc, pr = self._people_circles()
         # contacts are only possible this step when something is within reach (cheap pre-check)
         xy0 = np.array(self.robot.pose[:2])
@@ -200,43 +223,33 @@ class Simulation:
                 ox, oy, oyaw = self.robot.odom_pose
                 odom_samples.append((self.t, ox, oy, oyaw, self.robot.v, self.robot.omega))
                 truth_samples.append(self.robot.pose)
-        t = self.t
-        self._count_crossings()
-        self.phase = self.scenario.phase(t)
-        # sensors
-        frames, images, lidar = {}, {}, None
-        Tmb = self.T_map_base()
+        return new_contacts, odom_samples, truth_samples
+
+    def _cameras(self, k0, t, Tmb):
+        """(PersonFrames, images) of the cameras due since tick k0: sensor mode simulates the detections
+        (embeddings at most at embedding_rate per camera), rendered mode renders the images."""
+        frames, images = {}, {}
         cams_due = [n for n, c in self.cameras.items() if self._crossed(k0, self._tick, c.rate)]
-        if cams_due:
-            if self.mode == 'sensor':
-                cams_due = [n for n in cams_due if n in self.cameras_enabled]
-                emb = {}
-                for n in cams_due:
-                    # token bucket per camera: on average at most embedding_rate frames/s carry embeddings
-                    tok = min(1.5, self._emb_tokens[n] + (t - self._last_emb[n]) * self.p['embedding_rate'])
-                    self._last_emb[n] = t
-                    emb[n] = bool(self.need_embeddings) and tok >= 1.0 - 1e-9
-                    self._emb_tokens[n] = tok - 1.0 if emb[n] else tok
-                with_emb = [n for n in cams_due if emb[n]]
-                without = [n for n in cams_due if not emb[n]]
-                if with_emb:
-                    frames.update(self.sensor.observe(self.world, with_emb, t, Tmb, self.people, None, True))
-                if without:
-                    frames.update(self.sensor.observe(self.world, without, t, Tmb, self.people, None, False))
-            elif self.p['render_cameras']:
-                images = self.renderer.render_cameras(Tmb, self.people, cams_due, t)
-        lidar_due = self._crossed(k0, self._tick, self.lidar_rate)
-        if lidar_due:
-            self._obstacle_points = self._scan(Tmb)
-            if self.mode == 'rendered' and self.p['render_lidar']:
-                lidar = self.renderer.render_lidar(Tmb @ self.T_base_lidar, self.people)
-        truth = self._truth(new_contacts)
-        ox, oy, oyaw = self.robot.odom_pose
-        return Observation(t=t, frames=frames, obstacle_points=self._obstacle_points, obstacle_points_new=lidar_due,
-                           odom=(ox, oy, oyaw, self.robot.v, self.robot.omega), odom_samples=odom_samples,
-                           camera_to_base=self.camera_to_base(), truth=truth, cmd_rejected=rejected,
-                           truth_samples=truth_samples,
-                           images=images, lidar_points=lidar)
+        if not cams_due:
+            return frames, images
+        if self.mode == 'sensor':
+            cams_due = [n for n in cams_due if n in self.cameras_enabled]
+            emb = {}
+            for n in cams_due:
+                # token bucket per camera: on average at most embedding_rate frames/s carry embeddings
+                tok = min(1.5, self._emb_tokens[n] + (t - self._last_emb[n]) * self.p['embedding_rate'])
+                self._last_emb[n] = t
+                emb[n] = bool(self.need_embeddings) and tok >= 1.0 - 1e-9
+                self._emb_tokens[n] = tok - 1.0 if emb[n] else tok
+            with_emb = [n for n in cams_due if emb[n]]
+            without = [n for n in cams_due if not emb[n]]
+            if with_emb:
+                frames.update(self.sensor.observe(self.world, with_emb, t, Tmb, self.people, None, True))
+            if without:
+                frames.update(self.sensor.observe(self.world, without, t, Tmb, self.people, None, False))
+        elif self.p['render_cameras']:
+            images = self.renderer.render_cameras(Tmb, self.people, cams_due, t)
+        return frames, images
 
     def _contacts_at(self, xy, pc, pr, margin=0.0):
         out = []
