@@ -19,7 +19,7 @@ CFG = os.path.join(ROOT, 'catkin_ws_config')
 ROS_PY = {'rospy', 'rostest', 'rosunit', 'rosbag', 'roslaunch', 'rosgraph', 'rosnode', 'rostopic', 'tf2_ros',
           'tf2_geometry_msgs', 'actionlib', 'cv_bridge', 'message_filters', 'dynamic_reconfigure', 'genpy',
           'std_msgs', 'geometry_msgs', 'sensor_msgs', 'nav_msgs', 'visualization_msgs', 'diagnostic_msgs',
-          'actionlib_msgs', 'rosgraph_msgs', 'std_srvs'}
+          'actionlib_msgs', 'rosgraph_msgs', 'std_srvs', 'tf2_msgs'}
 # Python module -> rosdep key (a system package on Debian 12 and on Ubuntu 20.04 / Noetic).
 ROSDEP_PY = {'numpy': 'python3-numpy', 'cv2': 'python3-opencv', 'scipy': 'python3-scipy', 'yaml': 'python3-yaml',
              'matplotlib': 'python3-matplotlib', 'skimage': 'python3-skimage', 'rospkg': 'python3-rospkg'}

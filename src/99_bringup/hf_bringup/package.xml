@@ -18,6 +18,13 @@
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rviz</exec_depend>
   <test_depend>rospy</test_depend>
+  <test_depend>hf_common</test_depend>
+  <test_depend>geometry_msgs</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>sensor_msgs</test_depend>
+  <test_depend>tf2_msgs</test_depend>
+  <test_depend>tf2_ros</test_depend>
+  <test_depend>python3-numpy</test_depend>
   <test_depend>python3-rospkg</test_depend>
   <test_depend>rostest</test_depend>
 </package>

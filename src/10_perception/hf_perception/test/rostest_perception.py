@@ -52,15 +52,9 @@ class PerceptionNodesTest(unittest.TestCase):
         cls.need.publish(Bool(True))
         # base_link -> fisheye_optical_frame as in robot.yaml (x 0.2, z 0.9, optical z = base x)
         import tf2_ros
-        from geometry_msgs.msg import TransformStamped
+        from hf_common.ros_testing import optical_tf
         cls.tf_pub = tf2_ros.StaticTransformBroadcaster()
-        t = TransformStamped()
-        t.header.stamp = rospy.Time.now()
-        t.header.frame_id, t.child_frame_id = 'base_link', 'fisheye_optical_frame'
-        t.transform.translation.x, t.transform.translation.z = 0.2, 0.9
-        t.transform.rotation.x, t.transform.rotation.y = -0.5, 0.5
-        t.transform.rotation.z, t.transform.rotation.w = -0.5, 0.5
-        cls.tf_pub.sendTransform(t)
+        cls.tf_pub.sendTransform(optical_tf())
         cls.img = scene()
         deadline = time.time() + 30
         while time.time() < deadline and any(p.get_num_connections() == 0 for p in cls.pubs.values()):

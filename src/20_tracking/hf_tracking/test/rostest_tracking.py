@@ -9,7 +9,6 @@ import numpy as np
 import rospy
 import rostest
 import tf2_ros
-from geometry_msgs.msg import TransformStamped
 from hf_msgs.msg import PersonArray, RegisterAction, RegisterGoal, TargetState
 from hf_msgs.srv import ClearBank, LoadBank, SaveBank
 from std_msgs.msg import Bool, String
@@ -17,6 +16,7 @@ from std_msgs.msg import Bool, String
 import synthetic as S
 from hf_common import convert
 from hf_common import types as T
+from hf_common.ros_testing import optical_tf
 
 BANK = '/tmp/hf_tracking_rostest_bank.npz'
 
@@ -64,14 +64,7 @@ class TrackingNodeTest(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node('tracking_node_test')
         cls.tfb = tf2_ros.StaticTransformBroadcaster()
-        tf = TransformStamped()
-        tf.header.stamp = rospy.Time.now()
-        tf.header.frame_id, tf.child_frame_id = 'base_link', 'fisheye_optical_frame'
-        tf.transform.translation.x, tf.transform.translation.z = 0.2, 0.9
-        # optical (z forward, x right, y down) -> base (x forward, y left, z up)
-        tf.transform.rotation.x, tf.transform.rotation.y = -0.5, 0.5
-        tf.transform.rotation.z, tf.transform.rotation.w = -0.5, 0.5
-        cls.tfb.sendTransform(tf)
+        cls.tfb.sendTransform(optical_tf())      # base_link -> fisheye_optical_frame of robot.yaml
         if os.path.exists(BANK):
             os.unlink(BANK)
         cls.targets = []

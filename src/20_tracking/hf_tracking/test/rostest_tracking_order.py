@@ -13,12 +13,12 @@ import unittest
 import rospy
 import rostest
 import tf2_ros
-from geometry_msgs.msg import TransformStamped
 from hf_msgs.msg import PersonArray, TargetState
 from std_msgs.msg import String
 
 import synthetic as S
 from hf_common import convert
+from hf_common.ros_testing import optical_tf
 
 CAMS = ('fisheye', 'rgbd')
 SYNC_WAIT = 1.5        # tracking_node_order.test
@@ -30,16 +30,7 @@ class OrderTest(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node('tracking_node_order_test')
         cls.tfb = tf2_ros.StaticTransformBroadcaster()
-        tfs = []
-        for cam in CAMS:
-            tf = TransformStamped()
-            tf.header.stamp = rospy.Time.now()
-            tf.header.frame_id, tf.child_frame_id = 'base_link', cam + '_optical_frame'
-            tf.transform.translation.x, tf.transform.translation.z = 0.2, 0.9
-            tf.transform.rotation.x, tf.transform.rotation.y = -0.5, 0.5
-            tf.transform.rotation.z, tf.transform.rotation.w = -0.5, 0.5
-            tfs.append(tf)
-        cls.tfb.sendTransform(tfs)
+        cls.tfb.sendTransform([optical_tf(cam + '_optical_frame') for cam in CAMS])
         cls.lock = threading.Lock()
         cls.got = []                       # (what, stamp, wall time of arrival)
         for cam in CAMS:
