@@ -340,3 +340,28 @@ def test_target_position_is_taken_at_the_pose_of_its_image_not_of_now():
     d = c.update(0.1, tgt(0.0, camera='rgbd', pos=(3.0, 0.0, 0)), None, now_pose, None)
     assert d.local_goal[0] == pytest.approx(0.2 + 2.0 * math.cos(0.5), abs=1e-6)
     assert d.local_goal[1] == pytest.approx(2.0 * math.sin(0.5), abs=1e-6)
+
+
+def test_state_machine_names_each_cycle():
+    from hf_following.controller import State
+    c = FollowingController({'min_dwell_time': 0.0, 'give_up_time': 3.0, 'search_goto_last_seen': False})
+    assert set(c._HANDLERS) == set(State)                       # one handler per state
+    c.update(0.0, None)
+    assert c.state == State.WAITING
+    c.update(0.1, tgt(0.1, state=T.REGISTERING))
+    assert c.state == State.REGISTERING
+    c.update(0.2, tgt(0.2, box=(290, 20, 80, 400)), (0.3, 0.0, 0.2), (0, 0, 0))
+    assert c.state == State.FOLLOW_SERVO
+    c.update(0.3, tgt(0.3, state=T.REIDENTIFYING), None, (0, 0, 0))
+    assert c.state == State.LOST_GRACE                          # fisheye, lost 0.1 s
+    d = c.update(1.0, tgt(1.0, state=T.REIDENTIFYING), None, (0, 0, 0))
+    assert c.state == State.SEARCH_ROTATE and d.mode == T.F_SEARCH and d.cmd_request[0] == 0.0
+    d = c.update(4.0, tgt(4.0, state=T.REIDENTIFYING), None, (0, 0, 0))
+    assert c.state == State.GAVE_UP and d.mode == T.F_GAVE_UP
+    # small centred box, 3 m away: the switch cycle, then goals on rgbd; lost there: the goal is held
+    c.update(5.0, tgt(5.0, box=(305, 150, 30, 150), pos=(3.0, 0.0, 0.0)), (0.3, 0.0, 5.0), (0, 0, 0))
+    assert c.state == State.SWITCH_CAMERA and c.active_camera == 'rgbd'
+    c.update(5.1, tgt(5.1, camera='rgbd', pos=(3.0, 0.0, 0.0)), None, (0, 0, 0))
+    assert c.state == State.FOLLOW_GOAL
+    d = c.update(5.5, tgt(5.5, state=T.REIDENTIFYING, camera='rgbd'), None, (0, 0, 0))
+    assert c.state == State.HOLD_GOAL and d.mode == T.F_HOLD_GOAL and d.local_goal is not None
