@@ -229,7 +229,11 @@ class PerceptionNode:
 
     def _debug(self, bgr, frame, header):
         rate = self.p['debug_image_rate']
-        now = time.time()
+        # ROS time: in a simulation slower than real time a recorded run keeps debug_image_rate per simulated
+        # second (and per second on replay); on the robot it is the wall clock
+        now = rospy.get_time()
+        if now < self.last_debug:
+            self.last_debug = -1e9            # time went back (a restarted simulation)
         if rate <= 0 or self.pub_debug.get_num_connections() == 0 or now - self.last_debug < 1.0 / rate:
             return
         self.last_debug = now
