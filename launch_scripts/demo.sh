@@ -3,9 +3,11 @@
 # with a 360-degree turn (tracking/register action), then walks a course while an interferer crosses;
 # the robot follows. Writes a report folder:
 #   metrics.json (results.json metric names), paths.png (robot/target/interferer over the map),
-#   timeline.png (state / camera / similarity), run.bag (the run), status.json, launch.log
+#   timeline.png (state / camera / similarity), run.bag (the run, with the annotated camera images; no /clock:
+#   replay it with replay.launch stack:=false, docs/setup.md), status.json, launch.log
 # Usage: launch_scripts/demo.sh [--out DIR] [--world NAME] [--seed N] [--mode rendered|sensor]
 #                               [--condition courses|markers] [--timeout S] [--registration S] [--record-images] [--no-setup]
+#   --record-images: also the raw camera images (large: ~200 MB per minute)
 set -euo pipefail
 HF_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 OUT=demo_output WORLD=office_a SEED=3 MODE=rendered CONDITION=courses TIMEOUT=900 RECORD_IMAGES=false REG=20 SKIP_SETUP=0
@@ -21,7 +23,7 @@ while [ $# -gt 0 ]; do
     --record-images) RECORD_IMAGES=true; shift ;;
     --setup) shift ;;                     # kept for compatibility: set-up always runs
     --no-setup) SKIP_SETUP=1; shift ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,10p' "$0"; exit 0 ;;
     *) echo "demo.sh: unknown option '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
