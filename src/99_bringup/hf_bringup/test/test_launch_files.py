@@ -43,6 +43,12 @@ def test_follow_launch_static_tfs_and_remaps():
 
 @pytest.mark.parametrize('stack', ['true', 'false'])
 def test_replay_launch(stack):
-    nodes, _ = nodes_of('replay.launch', ['bag:=/tmp/x.bag', 'stack:=' + stack, 'rviz:=false'])
-    assert 'check_bag' in types(nodes) and 'play' in types(nodes)
+    nodes, cfg = nodes_of('replay.launch', ['bag:=/tmp/x.bag', 'stack:=' + stack, 'rviz:=false'])
+    # one clock: rosbag play --clock of the sensor topics (no /clock among them), or play_bag (every topic but
+    # a /clock recorded in the bag)
+    assert 'check_bag' in types(nodes) and ('play' if stack == 'true' else 'play_bag') in types(nodes)
+    play = [n for n in cfg.nodes if n.type in ('play', 'play_bag')]
+    assert len(play) == 1
+    if stack == 'true':
+        assert '--clock' in play[0].args and '/clock' not in play[0].args.split('--topics')[1].split()
     assert ('following_node' in types(nodes)) == (stack == 'true')
