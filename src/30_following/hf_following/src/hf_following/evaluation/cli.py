@@ -10,14 +10,19 @@ same seed for every variant (paired comparison): trial i runs with seed S*1000 +
 import argparse
 import json
 import math
-import multiprocessing as mp
 import os
 import sys
 import time
 
-from hf_following.evaluation import metrics as M
+from hf_following.evaluation import distribute, metrics as M
 from hf_following.evaluation.paper import CONDITIONS, LABELS, PAPER, PAPER_TRIALS, VARIANTS
 from hf_following.evaluation.runner import TrialSpec, check_overrides, run_trial
+
+
+def fail(msg):
+    """Bad input or an unusable backend: the message alone (no traceback) and exit status 2."""
+    print(msg, file=sys.stderr, flush=True)
+    raise SystemExit(2)
 
 
 def _csv(s):
@@ -35,6 +40,9 @@ def parse_args(argv=None):
     ap.add_argument('--world', default='', help='world name(s), comma list; default: every world of hf_sim')
     ap.add_argument('--mode', default='sensor', choices=('sensor', 'rendered'))
     ap.add_argument('--jobs', type=int, default=max(1, (os.cpu_count() or 2)))
+    ap.add_argument('--ray', default='', metavar='ADDRESS|local',
+                    help='run every trial as a Ray task: on the running cluster at ADDRESS (HOST:PORT of '
+                    '`ray start --head`), or "local" to start one of --jobs CPUs for this run')
     ap.add_argument('--out', default='eval_output')
     ap.add_argument('--max-time', type=float, default=240.0, help='sim-time cap per trial (s)')
     ap.add_argument('--override', default='{}', help='JSON overrides for experiments, e.g. '
@@ -96,11 +104,6 @@ def make_specs(args, worlds):
     specs.sort(key=lambda s: (s.trial / float(args.trials[s.condition] or PAPER_TRIALS[s.condition]),
                               s.condition, s.variant))
     return specs
-
-
-def _worker(spec):
-    os.environ.setdefault('OMP_NUM_THREADS', '1')
-    return run_trial(spec)
 
 
 def fmt(x, nd=2):
@@ -194,12 +197,17 @@ def main(argv=None):
         except ImportError as err:
             raise SystemExit('evaluate: hf_sim is not importable (%s)' % err)
         except Exception as err:
-            raise SystemExit('evaluate: world %r: %s' % (args.world, err))
+            fail('evaluate: world %r does not load: %s' % (args.world, err))
     os.makedirs(args.out, exist_ok=True)
     if args.aggregate_only:
         return write_outputs(args, [json.loads(l) for l in open(os.path.join(args.out, 'trials.jsonl'))
                                     if l.strip()], None, argv)
     specs = make_specs(args, worlds)
+    if args.ray and args.ray != 'local':
+        try:   # before any trial: an unreachable head is a message, not a hang
+            distribute.check_reachable(args.ray)
+        except distribute.BackendError as err:
+            fail('evaluate: %s' % err)
     # preflight: every real core must import and build (clear message instead of 630 failed trials)
     from hf_following.evaluation.runner import make_components
     try:
@@ -212,9 +220,9 @@ def main(argv=None):
                          '(launch_scripts/setup.sh) and source launch_scripts/env.bash' % err)
     except Exception as err:
         raise SystemExit('evaluate: cannot build the cores: %s: %s' % (type(err).__name__, err))
-    print('evaluate: %d trials (%s x %s, worlds %s, mode %s) on %d job(s) -> %s' % (
+    print('evaluate: %d trials (%s x %s, worlds %s, mode %s) on %s -> %s' % (
         len(specs), ','.join(args.variants), ','.join(args.condition), ','.join(worlds), args.mode,
-        args.jobs, args.out), flush=True)
+        ('Ray at %s' % args.ray) if args.ray else '%d job(s)' % args.jobs, args.out), flush=True)
     try:
         from tqdm import tqdm
     except ImportError:
@@ -222,12 +230,10 @@ def main(argv=None):
     t0 = time.time()
     trials = []
     with open(os.path.join(args.out, 'trials.jsonl'), 'w') as log:
-        if args.jobs == 1:
-            it = map(_worker, specs)
-            pool = None
-        else:
-            pool = mp.get_context('fork').Pool(args.jobs, maxtasksperchild=20)
-            it = pool.imap_unordered(_worker, specs, chunksize=1)
+        try:
+            it = distribute.run_trials(specs, args.jobs, args.ray or None)
+        except distribute.BackendError as err:
+            fail('evaluate: %s' % err)
         bar = tqdm(total=len(specs), unit='trial', file=sys.stderr) if tqdm else None
         try:
             for r in it:
@@ -239,22 +245,16 @@ def main(argv=None):
                     bar.set_postfix_str('%s/%s #%d %s' % (r['variant'], r['condition'], r['trial'],
                                                           'ok' if r['ok'] else 'FAILED'))
                 if not r['ok']:
-                    print('\nevaluate: trial %s/%s #%d failed: %s' % (r['variant'], r['condition'], r['trial'],
-                                                                     r['error']), file=sys.stderr, flush=True)
+                    print('\nevaluate: trial %s/%s #%d (seed %d) failed: %s' % (
+                        r['variant'], r['condition'], r['trial'], r['seed'], r['error']), file=sys.stderr, flush=True)
                     if r['error'].startswith('ImportError'):
                         raise SystemExit('evaluate: aborting: a core stopped importing mid-run (%s)' % r['error'])
-        except BaseException:
-            if pool is not None:
-                pool.terminate()
-                pool.join()
-                pool = None
-            raise
+        except distribute.BackendError as err:
+            fail('evaluate: %s' % err)
         finally:
+            it.close()
             if bar:
                 bar.close()
-            if pool is not None:
-                pool.close()
-                pool.join()
     return write_outputs(args, trials, time.time() - t0, argv)
 
 
@@ -263,7 +263,9 @@ def write_outputs(args, trials, wall, argv):
     results = {}
     for v in args.variants:
         for c in args.condition:
-            ok = [t for t in trials if t['ok'] and t['variant'] == v and t['condition'] == c]
+            # in trial order: the same figures whichever backend ran them and in whatever order they finished
+            ok = sorted((t for t in trials if t['ok'] and t['variant'] == v and t['condition'] == c),
+                        key=lambda t: t['trial'])
             if ok:
                 results.setdefault(v, {})[c] = M.aggregate(ok)
     with open(os.path.join(args.out, 'results.json'), 'w') as f:
