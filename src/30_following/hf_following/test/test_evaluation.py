@@ -32,7 +32,8 @@ def rows_rec(n=200, dt=0.05, dist=1.5, tracking=True, stack_on='target', behind_
 def test_metrics_follow_ok():
     m = M.trial_metrics(rows_rec())
     assert m['avg_speed'] == pytest.approx(1.0)
-    assert m['avg_follow_dist'] == pytest.approx(1.5)
+    assert m['avg_follow_dist_centre'] == pytest.approx(1.5)
+    assert m['avg_follow_dist'] == pytest.approx(1.5 - M.PERSON_RADIUS)
     assert not m['lost'] and not m['wrong_person']
     assert m['min_obstacle_dist'] == pytest.approx(0.7, abs=0.02)
     assert m['min_obstacle_clearance'] == pytest.approx(0.7, abs=0.02)
@@ -56,8 +57,8 @@ def test_obstacle_distance_is_the_lidar_range_and_clearance_is_kept():
 
 def test_target_walking_figures_leave_out_the_standing():
     """The target walks 1.2 m/s for 5 s with the robot 1.5 m behind at its speed, then both stand 5 s,
-    the robot 1.0 m from it: the paper's averages count the standing, the *_target_walking ones do not."""
-    rec = M.TrialRecorder()
+    the robot 1.0 m from it: the headline speed counts only the walking, the all-steps reading the standing too."""
+    rec = M.TrialRecorder(person_radius=0.2)
     dt = 0.05
     for i in range(200):
         t = i * dt
@@ -66,17 +67,37 @@ def test_target_walking_figures_leave_out_the_standing():
         v = 1.2 if t <= 5.0 else 0.0
         rec.add(t, (rx, 0.0), 0.0, v, (tx, 0.0), [(0.0, 5.0)], True, (tx, 0.0), 1.0)
     m = M.trial_metrics(rec)
-    assert m['avg_speed'] == pytest.approx(0.6, abs=0.02)
-    assert m['avg_follow_dist'] == pytest.approx(1.25, abs=0.02)
-    assert m['avg_speed_target_walking'] == pytest.approx(1.2, abs=1e-6)
-    assert m['avg_follow_dist_target_walking'] == pytest.approx(1.5, abs=1e-6)
+    assert m['avg_speed'] == pytest.approx(1.2, abs=1e-6)
+    assert m['avg_speed_all_steps'] == pytest.approx(0.6, abs=0.02)
+    assert m['avg_follow_dist_centre'] == pytest.approx(1.25, abs=0.02)
+    assert m['avg_follow_dist'] == pytest.approx(1.05, abs=0.02)           # to the body's surface
+    assert m['avg_follow_dist_target_walking'] == pytest.approx(1.3, abs=1e-6)
     assert m['target_avg_speed'] == pytest.approx(1.2, abs=0.02)
-    # the ceiling of avg_speed: the target's own speed over the same steps (it stands half the trial)
+    assert m['target_avg_speed_walking'] == pytest.approx(1.2, abs=0.02)
+    assert m['speed_ratio_walking'] == pytest.approx(1.0, abs=0.02)
+    # the target's own speed over all followed steps (it stands half the trial)
     assert m['target_avg_speed_followed'] == pytest.approx(0.6, abs=0.03)
     a = M.aggregate([m, m])
-    assert a['avg_speed_target_walking'] == pytest.approx(1.2, abs=1e-6)
+    assert a['avg_speed'] == pytest.approx(1.2, abs=1e-6)
+    assert a['speed_ratio_walking'] == pytest.approx(1.0, abs=0.02)
     row = table_markdown({'ours': {'markers': a}}, ['ours'], ['markers']).strip().splitlines()[-1]
-    assert row.endswith('| 1.20 / %.2f, 1.50 | %.2f |' % (a['target_avg_speed'], a['target_avg_speed_followed']))
+    assert row.startswith('| Ours | 1.20 / ') and row.endswith('| %.2f | %.2f | 1.30 | %.2f | %.2f |' % (
+        a['speed_ratio_walking'], a['target_avg_speed_walking'], a['avg_speed_all_steps'],
+        a['avg_follow_dist_centre']))
+
+
+def test_follow_distance_is_the_lidar_range_to_the_body():
+    """An off-centre lidar 0.2 m ahead and a 0.25 m body: 2.0 m centre to centre reads 1.55 m."""
+    rec = M.TrialRecorder(lidar_xy=(0.2, 0.0), person_radius=0.25)
+    for i in range(40):
+        t = 0.05 * i
+        rec.add(t, (t, 0.0), 0.0, 1.0, (t + 2.0, 0.0), [], True, (t + 2.0, 0.0), 1.0)
+    m = M.trial_metrics(rec)
+    assert m['avg_follow_dist'] == pytest.approx(1.55)
+    assert m['avg_follow_dist_centre'] == pytest.approx(2.0)
+    # facing away (yaw pi): the mount is 0.2 m behind the centre, the range grows
+    assert M.sensor_ranges([dict(rx=0.0, ry=0.0, ryaw=math.pi, tx=2.0, ty=0.0)], (0.2, 0.0), 0.25)[0] == \
+        pytest.approx(1.95)
 
 
 def test_metrics_lost_and_wrong():
@@ -91,7 +112,7 @@ def test_metrics_lost_and_wrong():
 def test_aggregate_and_table():
     a = M.aggregate([M.trial_metrics(rows_rec()), M.trial_metrics(rows_rec(stack_on='interferer'))])
     assert a['trials'] == 2 and a['wrong_person'] == 1 and a['lost'] == 0
-    assert set(a) == set(M.METRIC_KEYS) | set(M.CLEARANCE_KEYS) | set(M.WALKING_KEYS)
+    assert set(a) == set(M.METRIC_KEYS) | set(M.SECOND_READING_KEYS) | set(M.CLEARANCE_KEYS) | set(M.WALKING_KEYS)
     md = table_markdown({'ours': {'markers': a}}, ['ours'], ['markers'])
     assert '| Ours |' in md and '/ 0.92' in md
     json.dumps(a)
@@ -245,7 +266,8 @@ def test_report_files(tmp_path):
     from hf_following.evaluation import report
     r = run_trial(TrialSpec('ours', 'courses', 0, 0, 'fake', record_trace=True), comps())
     out = report.write_metrics(str(tmp_path / 'metrics.json'), r)
-    assert set(out['ours']['courses']) == set(M.METRIC_KEYS) | set(M.CLEARANCE_KEYS) | set(M.WALKING_KEYS)
+    assert set(out['ours']['courses']) == (set(M.METRIC_KEYS) | set(M.SECOND_READING_KEYS) | set(M.CLEARANCE_KEYS)
+                                           | set(M.WALKING_KEYS))
     report.plot_paths(str(tmp_path / 'p.png'), r['trace'])
     report.plot_timeline(str(tmp_path / 't.png'), r['trace'])
     assert (tmp_path / 'p.png').stat().st_size > 1000 and (tmp_path / 't.png').stat().st_size > 1000

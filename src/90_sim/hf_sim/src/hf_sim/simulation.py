@@ -295,7 +295,7 @@ class Simulation:
         name = geometry.nearest_obstacle(self.world, (x, y))[0] if clr < 1.0 else ''
         people = [{'name': p.name, 'role': p.role, 'identity': p.identity, 'x': float(p.pos[0]),
                    'y': float(p.pos[1]), 'yaw': float(p.yaw), 'vx': float(p.vel[0]), 'vy': float(p.vel[1]),
-                   'yaw_rate': float(p.yaw_rate), 'height': p.height} for p in self.people]
+                   'yaw_rate': float(p.yaw_rate), 'height': p.height, 'radius': float(p.radius)} for p in self.people]
         return GroundTruth(robot_pose=(x, y, yaw), robot_twist=(self.robot.v, self.robot.omega), people=people,
                            collisions=new_contacts, phase=self.phase, min_obstacle_distance=float(clr),
                            nearest_obstacle=name or '', in_contact=sorted(self._contacts))

@@ -115,12 +115,13 @@ def table_markdown(results, variants, conditions):
     for cond in conditions:
         lines.append('\n### %s (%s)\n' % ('Target walking to random markers' if cond == 'markers'
                                           else 'Target following courses', cond))
-        lines.append('| Variant | Avg. speed (m/s) ours / paper | Avg. following dist. (m) ours / paper | '
-                     'Avg. dist. to obstacles, lidar range (m) ours / paper | Footprint clearance avg / min (m) | '
-                     'Collisions | # losing target ours / paper | # following wrong person ours / paper | '
-                     'While the target walks: robot speed / target speed (m/s), following dist. (m) | '
-                     "Target's own avg. speed, same steps as ours (m/s) |")
-        lines.append('|---|---|---|---|---|---|---|---|---|---|')
+        lines.append('| Variant | Avg. speed while the target walks (m/s) ours / paper | Avg. following dist., '
+                     'lidar range to the body (m) ours / paper | Avg. dist. to obstacles, lidar range (m) ours / '
+                     'paper | Footprint clearance avg / min (m) | Collisions | # losing target ours / paper | '
+                     '# following wrong person ours / paper | Speed ratio to the target while it walks | '
+                     "Target's speed while walking (m/s) | Following dist. while walking (m) | "
+                     'Avg. speed, all followed steps (m/s) | Centre distance (m) |')
+        lines.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|')
         for v in [x for x in VARIANTS if x in variants]:
             r = results.get(v, {}).get(cond)
             p = PAPER[cond][v]
@@ -128,15 +129,15 @@ def table_markdown(results, variants, conditions):
             if r is None:
                 continue
             n = r['trials']
+            g = lambda k: fmt(r.get(k, math.nan))  # noqa: E731
             lines.append('| %s | %s / %.2f | %s / %.1f | %s / %.2f | %s / %s | %d | %d/%d / %d/%d | %d/%d / %d/%d | '
-                         '%s / %s, %s | %s |' % (
-                LABELS[v], fmt(r['avg_speed']), p[0], fmt(r['avg_follow_dist']), p[1],
-                fmt(r['avg_obstacle_dist']), p[2], fmt(r.get('avg_obstacle_clearance', math.nan)),
-                fmt(r.get('min_obstacle_clearance', math.nan)), r['collisions'],
-                r['lost'], n, p[3], pt, r['wrong_person'], n, p[4], pt,
-                fmt(r.get('avg_speed_target_walking', math.nan)), fmt(r.get('target_avg_speed', math.nan)),
-                fmt(r.get('avg_follow_dist_target_walking', math.nan)),
-                fmt(r.get('target_avg_speed_followed', math.nan))))
+                         '%s | %s | %s | %s | %s |' % (
+                             LABELS[v], g('avg_speed'), p[0], g('avg_follow_dist'), p[1],
+                             g('avg_obstacle_dist'), p[2], g('avg_obstacle_clearance'), g('min_obstacle_clearance'),
+                             r['collisions'], r['lost'], n, p[3], pt, r['wrong_person'], n, p[4], pt,
+                             g('speed_ratio_walking'), g('target_avg_speed_walking'),
+                             g('avg_follow_dist_target_walking'), g('avg_speed_all_steps'),
+                             g('avg_follow_dist_centre')))
     return '\n'.join(lines) + '\n'
 
 
@@ -145,7 +146,8 @@ def plots(results, trials, variants, conditions, out):
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     vs = [x for x in VARIANTS if x in variants]
-    keys = [('avg_speed', 'avg. speed (m/s)', 0), ('avg_follow_dist', 'avg. following distance (m)', 1),
+    keys = [('avg_speed', 'avg. speed, target walking (m/s)', 0),
+            ('avg_follow_dist', 'avg. following distance, lidar range (m)', 1),
             ('avg_obstacle_dist', 'avg. distance to obstacles (m)', 2), ('lost', '# lost', 3),
             ('wrong_person', '# wrong person', 4)]
     for cond in conditions:
@@ -161,7 +163,7 @@ def plots(results, trials, variants, conditions, out):
             ax.bar([i - 0.2 for i in x], ours, 0.4, label='simulation')
             ax.bar([i + 0.2 for i in x], paper, 0.4, label='paper')
             if k == 'avg_speed':     # the target's own speed over the same steps: no follower gets above it
-                ceiling = [results.get(v, {}).get(cond, {}).get('target_avg_speed_followed', math.nan) for v in vs]
+                ceiling = [results.get(v, {}).get(cond, {}).get('target_avg_speed_walking', math.nan) for v in vs]
                 ax.scatter([i - 0.2 for i in x], ceiling, marker='_', s=300, color='k', zorder=3,
                            label="target's own speed")
             ax.set_xticks(list(x))

@@ -12,22 +12,25 @@ Definitions (constants below):
 * lost trial: followed(t) is false for more than LOST_TIME seconds in a row (or at the end of the
   walking phase, the target is not followed).
 * wrong_person trial: wrong(t) holds for more than WRONG_TIME seconds in a row.
-* avg_speed: mean true robot speed over the steps where followed(t) and not wrong(t).
-* avg_follow_dist: mean robot-target centre distance over the same steps.
+* avg_speed (headline): the paper's "average speed when following the target person", read as the robot's
+  mean true speed over the steps in which the target walks (ground-truth speed > TARGET_WALKING_SPEED) and is
+  followed (followed(t) and not wrong(t)): a person standing at the start or at a marker is not being followed
+  anywhere. avg_speed_all_steps: the same over every followed step (standing included).
+* avg_follow_dist (headline): the robot's own range to the person it follows, as its sensors measure it and as
+  the obstacle column reads obstacles: from the lidar (robot pose + lidar mount offset) to the nearest point
+  of the target's body (centre distance - body radius), mean over the followed steps.
+  avg_follow_dist_centre: the robot-target centre distance over the same steps.
 * avg_obstacle_dist / min_obstacle_dist: the paper's figure, "the average distance to obstacles according
   to the Livox Mid-360 lidar": mean / minimum range from the lidar to the nearest static obstacle over the
   walking phase, from ground truth (footprint clearance + `lidar_range_offset`, the footprint radius minus
   the lidar's horizontal offset from the base centre; 0.30 m on our robot, whose lidar sits on the centre).
 * avg_obstacle_clearance / min_obstacle_clearance: the same from the robot footprint (0 = contact), the
   stricter figure, reported beside the paper's.
-* avg_speed_target_walking / avg_follow_dist_target_walking: the same two averages over the steps where
-  the target itself walks (ground-truth speed > TARGET_WALKING_SPEED), beside the paper's figures: they leave
-  out the standing before the target sets off and after it arrives, where a good follower is still, so they
-  show how well the robot keeps up; target_avg_speed is the walker's own mean speed over those steps, the
-  ceiling of the robot's.
-* target_avg_speed_followed: the target's own mean speed over the steps avg_speed averages, the ceiling of
-  avg_speed: a follower that ends the trial near its target covers about the target's path in the same
-  time, so no follower's avg_speed can exceed it by more than the catching up at the start.
+* avg_follow_dist_target_walking: the sensor range over the steps avg_speed averages (target walking and
+  followed); target_avg_speed_walking: the target's own mean speed over those steps, the ceiling of avg_speed,
+  and speed_ratio_walking = avg_speed / target_avg_speed_walking (1.0: the robot keeps the walker's pace).
+  target_avg_speed: the walker's mean speed over all its walking steps.
+* target_avg_speed_followed: the target's own mean speed over the steps avg_speed_all_steps averages.
 * collisions: new contacts of the robot with a static obstacle, or with a person while the robot moves
   (|v| > MOVING_SPEED); a person walking into the stopped robot is counted apart
   (person_contacts_robot_stopped, per trial in trials.jsonl), not as a robot collision.
@@ -46,9 +49,11 @@ TARGET_WALKING_SPEED = 0.3  # m/s: the target walks (for the *_target_walking fi
 
 METRIC_KEYS = ('trials', 'avg_speed', 'avg_follow_dist', 'avg_obstacle_dist', 'min_obstacle_dist',
                'collisions', 'lost', 'wrong_person')
+SECOND_READING_KEYS = ('avg_speed_all_steps', 'avg_follow_dist_centre')   # the headline's other readings
 CLEARANCE_KEYS = ('avg_obstacle_clearance', 'min_obstacle_clearance')   # beside the issue's schema
-WALKING_KEYS = ('avg_speed_target_walking', 'avg_follow_dist_target_walking', 'target_avg_speed',
-                'target_avg_speed_followed')  # likewise
+WALKING_KEYS = ('avg_follow_dist_target_walking', 'target_avg_speed_walking', 'speed_ratio_walking',
+                'target_avg_speed', 'target_avg_speed_followed')  # likewise
+PERSON_RADIUS = 0.22        # m: the simulated body's radius (hf_sim.people.PERSON_RADIUS; the runner passes it)
 
 
 def _wrap(a):
@@ -66,8 +71,10 @@ def _longest_run(flags, dt):
 class TrialRecorder:
     """Rows of ground truth and stack claims, one per walking-phase control step."""
 
-    def __init__(self, lidar_range_offset=0.0):
+    def __init__(self, lidar_range_offset=0.0, lidar_xy=(0.0, 0.0), person_radius=PERSON_RADIUS):
         self.lidar_range_offset = float(lidar_range_offset)
+        self.lidar_xy = (float(lidar_xy[0]), float(lidar_xy[1]))    # lidar mount in base_link
+        self.person_radius = float(person_radius)
         self.rows = []
         self.collisions = 0
         self.person_contacts_stopped = 0
@@ -113,6 +120,21 @@ def step_flags(rows):
     return followed, wrong
 
 
+def _mean(x, mask):
+    return float(x[mask].mean()) if mask.any() else math.nan
+
+
+def sensor_ranges(rows, lidar_xy, person_radius):
+    """Per-row range from the lidar to the nearest point of the target's body (a disc of person_radius)."""
+    out = np.empty(len(rows))
+    for i, r in enumerate(rows):
+        c, s = math.cos(r['ryaw']), math.sin(r['ryaw'])
+        lx = r['rx'] + c * lidar_xy[0] - s * lidar_xy[1]
+        ly = r['ry'] + s * lidar_xy[0] + c * lidar_xy[1]
+        out[i] = max(0.0, math.hypot(r['tx'] - lx, r['ty'] - ly) - person_radius)
+    return out
+
+
 def trial_metrics(rec: TrialRecorder):
     rows = rec.rows
     if not rows:
@@ -124,6 +146,7 @@ def trial_metrics(rec: TrialRecorder):
     ok = followed & ~wrong
     v = np.array([abs(r['v']) for r in rows])
     fd = np.array([math.hypot(r['tx'] - r['rx'], r['ty'] - r['ry']) for r in rows])
+    sr = sensor_ranges(rows, rec.lidar_xy, rec.person_radius)
     od = np.array([r['od'] for r in rows])
     od = od[np.isfinite(od)]        # footprint clearance
     rng = od + rec.lidar_range_offset
@@ -138,12 +161,15 @@ def trial_metrics(rec: TrialRecorder):
     wrong_run = _longest_run(wrong, dt)
     return {
         'duration': float(t[-1] - t[0]),
-        'avg_speed': float(v[ok].mean()) if ok.any() else math.nan,
-        'avg_follow_dist': float(fd[ok].mean()) if ok.any() else math.nan,
-        'avg_speed_target_walking': float(v[okw].mean()) if okw.any() else math.nan,
-        'avg_follow_dist_target_walking': float(fd[okw].mean()) if okw.any() else math.nan,
-        'target_avg_speed': float(tv[walking].mean()) if walking.any() else math.nan,
-        'target_avg_speed_followed': float(tv[ok].mean()) if ok.any() else math.nan,
+        'avg_speed': _mean(v, okw),
+        'avg_speed_all_steps': _mean(v, ok),
+        'avg_follow_dist': _mean(sr, ok),
+        'avg_follow_dist_centre': _mean(fd, ok),
+        'avg_follow_dist_target_walking': _mean(sr, okw),
+        'target_avg_speed_walking': _mean(tv, okw),
+        'speed_ratio_walking': _mean(v, okw) / _mean(tv, okw) if okw.any() and _mean(tv, okw) > 0 else math.nan,
+        'target_avg_speed': _mean(tv, walking),
+        'target_avg_speed_followed': _mean(tv, ok),
         'avg_obstacle_dist': float(rng.mean()) if od.size else math.nan,
         'min_obstacle_dist': float(rng.min()) if od.size else math.nan,
         'avg_obstacle_clearance': float(od.mean()) if od.size else math.nan,
@@ -175,13 +201,18 @@ def aggregate(trials):
     return {
         'trials': len(trials),
         'avg_speed': mean('avg_speed'),
+        'avg_speed_all_steps': mean('avg_speed_all_steps'),
         'avg_follow_dist': mean('avg_follow_dist'),
+        'avg_follow_dist_centre': mean('avg_follow_dist_centre'),
         'avg_obstacle_dist': mean('avg_obstacle_dist'),
         'min_obstacle_dist': minimum('min_obstacle_dist'),
         'avg_obstacle_clearance': mean('avg_obstacle_clearance'),
         'min_obstacle_clearance': minimum('min_obstacle_clearance'),
-        'avg_speed_target_walking': mean('avg_speed_target_walking'),
         'avg_follow_dist_target_walking': mean('avg_follow_dist_target_walking'),
+        'target_avg_speed_walking': mean('target_avg_speed_walking'),
+        # the ratio of the means (pooled over trials), not the mean of per-trial ratios
+        'speed_ratio_walking': (mean('avg_speed') / mean('target_avg_speed_walking')
+                                if mean('target_avg_speed_walking') > 0 else math.nan),
         'target_avg_speed': mean('target_avg_speed'),
         'target_avg_speed_followed': mean('target_avg_speed_followed'),
         'collisions': int(sum(x['collisions'] for x in trials)),

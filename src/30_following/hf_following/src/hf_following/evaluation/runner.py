@@ -330,7 +330,8 @@ def fresh_people(people, now, timeout=0.5):
 def _run(spec, comp):
     sim, tracker, ctrl = comp.sim, comp.tracker, comp.controller
     ry = _robot_yaml()
-    rec = M.TrialRecorder(lidar_range_offset=M.lidar_range_offset(dict(ry['robot'], sensors=ry.get('sensors', {}))))
+    rec = M.TrialRecorder(lidar_range_offset=M.lidar_range_offset(dict(ry['robot'], sensors=ry.get('sensors', {}))),
+                          lidar_xy=ry.get('sensors', {}).get('lidar', {}).get('xyz', [0.0, 0.0])[:2])
     trace = []
     v_cmd = w_cmd = 0.0
     reg_started = False
@@ -447,6 +448,7 @@ def _run(spec, comp):
             if not tgt:
                 raise RuntimeError('ground truth has no target person')
             txy = _pose3(_get(tgt[0], 'pose', default=tgt[0]))[:2]
+            rec.person_radius = float(_get(tgt[0], 'radius', default=M.PERSON_RADIUS))  # range to its surface
             ixy = [_pose3(_get(p, 'pose', default=p))[:2] for p in ints]
             tracking = info is not None and info.state == T.TRACKING
             sxy = None
