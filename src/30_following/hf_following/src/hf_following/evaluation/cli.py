@@ -10,14 +10,19 @@ same seed for every variant (paired comparison): trial i runs with seed S*1000 +
 import argparse
 import json
 import math
-import multiprocessing as mp
 import os
 import sys
 import time
 
-from hf_following.evaluation import metrics as M
+from hf_following.evaluation import distribute, metrics as M
 from hf_following.evaluation.paper import CONDITIONS, LABELS, PAPER, PAPER_TRIALS, VARIANTS
 from hf_following.evaluation.runner import TrialSpec, check_overrides, run_trial
+
+
+def fail(msg):
+    """Bad input or an unusable backend: the message alone (no traceback) and exit status 2."""
+    print(msg, file=sys.stderr, flush=True)
+    raise SystemExit(2)
 
 
 def _csv(s):
@@ -35,6 +40,9 @@ def parse_args(argv=None):
     ap.add_argument('--world', default='', help='world name(s), comma list; default: every world of hf_sim')
     ap.add_argument('--mode', default='sensor', choices=('sensor', 'rendered'))
     ap.add_argument('--jobs', type=int, default=max(1, (os.cpu_count() or 2)))
+    ap.add_argument('--ray', default='', metavar='ADDRESS|local',
+                    help='run every trial as a Ray task: on the running cluster at ADDRESS (HOST:PORT of '
+                    '`ray start --head`), or "local" to start one of --jobs CPUs for this run')
     ap.add_argument('--out', default='eval_output')
     ap.add_argument('--max-time', type=float, default=240.0, help='sim-time cap per trial (s)')
     ap.add_argument('--override', default='{}', help='JSON overrides for experiments, e.g. '
@@ -98,11 +106,6 @@ def make_specs(args, worlds):
     return specs
 
 
-def _worker(spec):
-    os.environ.setdefault('OMP_NUM_THREADS', '1')
-    return run_trial(spec)
-
-
 def fmt(x, nd=2):
     return '–' if x is None or (isinstance(x, float) and not math.isfinite(x)) else ('%.*f' % (nd, x))
 
@@ -112,12 +115,13 @@ def table_markdown(results, variants, conditions):
     for cond in conditions:
         lines.append('\n### %s (%s)\n' % ('Target walking to random markers' if cond == 'markers'
                                           else 'Target following courses', cond))
-        lines.append('| Variant | Avg. speed (m/s) ours / paper | Avg. following dist. (m) ours / paper | '
-                     'Avg. dist. to obstacles, lidar range (m) ours / paper | Footprint clearance avg / min (m) | '
-                     'Collisions | # losing target ours / paper | # following wrong person ours / paper | '
-                     'While the target walks: robot speed / target speed (m/s), following dist. (m) | '
-                     "Target's own avg. speed, same steps as ours (m/s) |")
-        lines.append('|---|---|---|---|---|---|---|---|---|---|')
+        lines.append('| Variant | Avg. speed while the target walks (m/s) ours / paper | Avg. following dist., '
+                     'lidar range to the body (m) ours / paper | Avg. dist. to obstacles, lidar range (m) ours / '
+                     'paper | Footprint clearance avg / min (m) | Collisions | # losing target ours / paper | '
+                     '# following wrong person ours / paper | Speed ratio to the target while it walks | '
+                     "Target's speed while walking (m/s) | Following dist. while walking (m) | "
+                     'Avg. speed, all followed steps (m/s) | Centre distance (m) |')
+        lines.append('|---|---|---|---|---|---|---|---|---|---|---|---|---|')
         for v in [x for x in VARIANTS if x in variants]:
             r = results.get(v, {}).get(cond)
             p = PAPER[cond][v]
@@ -125,15 +129,15 @@ def table_markdown(results, variants, conditions):
             if r is None:
                 continue
             n = r['trials']
+            g = lambda k: fmt(r.get(k, math.nan))  # noqa: E731
             lines.append('| %s | %s / %.2f | %s / %.1f | %s / %.2f | %s / %s | %d | %d/%d / %d/%d | %d/%d / %d/%d | '
-                         '%s / %s, %s | %s |' % (
-                LABELS[v], fmt(r['avg_speed']), p[0], fmt(r['avg_follow_dist']), p[1],
-                fmt(r['avg_obstacle_dist']), p[2], fmt(r.get('avg_obstacle_clearance', math.nan)),
-                fmt(r.get('min_obstacle_clearance', math.nan)), r['collisions'],
-                r['lost'], n, p[3], pt, r['wrong_person'], n, p[4], pt,
-                fmt(r.get('avg_speed_target_walking', math.nan)), fmt(r.get('target_avg_speed', math.nan)),
-                fmt(r.get('avg_follow_dist_target_walking', math.nan)),
-                fmt(r.get('target_avg_speed_followed', math.nan))))
+                         '%s | %s | %s | %s | %s |' % (
+                             LABELS[v], g('avg_speed'), p[0], g('avg_follow_dist'), p[1],
+                             g('avg_obstacle_dist'), p[2], g('avg_obstacle_clearance'), g('min_obstacle_clearance'),
+                             r['collisions'], r['lost'], n, p[3], pt, r['wrong_person'], n, p[4], pt,
+                             g('speed_ratio_walking'), g('target_avg_speed_walking'),
+                             g('avg_follow_dist_target_walking'), g('avg_speed_all_steps'),
+                             g('avg_follow_dist_centre')))
     return '\n'.join(lines) + '\n'
 
 
@@ -142,7 +146,8 @@ def plots(results, trials, variants, conditions, out):
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     vs = [x for x in VARIANTS if x in variants]
-    keys = [('avg_speed', 'avg. speed (m/s)', 0), ('avg_follow_dist', 'avg. following distance (m)', 1),
+    keys = [('avg_speed', 'avg. speed, target walking (m/s)', 0),
+            ('avg_follow_dist', 'avg. following distance, lidar range (m)', 1),
             ('avg_obstacle_dist', 'avg. distance to obstacles (m)', 2), ('lost', '# lost', 3),
             ('wrong_person', '# wrong person', 4)]
     for cond in conditions:
@@ -158,7 +163,7 @@ def plots(results, trials, variants, conditions, out):
             ax.bar([i - 0.2 for i in x], ours, 0.4, label='simulation')
             ax.bar([i + 0.2 for i in x], paper, 0.4, label='paper')
             if k == 'avg_speed':     # the target's own speed over the same steps: no follower gets above it
-                ceiling = [results.get(v, {}).get(cond, {}).get('target_avg_speed_followed', math.nan) for v in vs]
+                ceiling = [results.get(v, {}).get(cond, {}).get('target_avg_speed_walking', math.nan) for v in vs]
                 ax.scatter([i - 0.2 for i in x], ceiling, marker='_', s=300, color='k', zorder=3,
                            label="target's own speed")
             ax.set_xticks(list(x))
@@ -194,12 +199,17 @@ def main(argv=None):
         except ImportError as err:
             raise SystemExit('evaluate: hf_sim is not importable (%s)' % err)
         except Exception as err:
-            raise SystemExit('evaluate: world %r: %s' % (args.world, err))
+            fail('evaluate: world %r does not load: %s' % (args.world, err))
     os.makedirs(args.out, exist_ok=True)
     if args.aggregate_only:
         return write_outputs(args, [json.loads(l) for l in open(os.path.join(args.out, 'trials.jsonl'))
                                     if l.strip()], None, argv)
     specs = make_specs(args, worlds)
+    if args.ray and args.ray != 'local':
+        try:   # before any trial: an unreachable head is a message, not a hang
+            distribute.check_reachable(args.ray)
+        except distribute.BackendError as err:
+            fail('evaluate: %s' % err)
     # preflight: every real core must import and build (clear message instead of 630 failed trials)
     from hf_following.evaluation.runner import make_components
     try:
@@ -212,9 +222,9 @@ def main(argv=None):
                          '(launch_scripts/setup.sh) and source launch_scripts/env.bash' % err)
     except Exception as err:
         raise SystemExit('evaluate: cannot build the cores: %s: %s' % (type(err).__name__, err))
-    print('evaluate: %d trials (%s x %s, worlds %s, mode %s) on %d job(s) -> %s' % (
+    print('evaluate: %d trials (%s x %s, worlds %s, mode %s) on %s -> %s' % (
         len(specs), ','.join(args.variants), ','.join(args.condition), ','.join(worlds), args.mode,
-        args.jobs, args.out), flush=True)
+        ('Ray at %s' % args.ray) if args.ray else '%d job(s)' % args.jobs, args.out), flush=True)
     try:
         from tqdm import tqdm
     except ImportError:
@@ -222,12 +232,10 @@ def main(argv=None):
     t0 = time.time()
     trials = []
     with open(os.path.join(args.out, 'trials.jsonl'), 'w') as log:
-        if args.jobs == 1:
-            it = map(_worker, specs)
-            pool = None
-        else:
-            pool = mp.get_context('fork').Pool(args.jobs, maxtasksperchild=20)
-            it = pool.imap_unordered(_worker, specs, chunksize=1)
+        try:
+            it = distribute.run_trials(specs, args.jobs, args.ray or None)
+        except distribute.BackendError as err:
+            fail('evaluate: %s' % err)
         bar = tqdm(total=len(specs), unit='trial', file=sys.stderr) if tqdm else None
         try:
             for r in it:
@@ -239,22 +247,16 @@ def main(argv=None):
                     bar.set_postfix_str('%s/%s #%d %s' % (r['variant'], r['condition'], r['trial'],
                                                           'ok' if r['ok'] else 'FAILED'))
                 if not r['ok']:
-                    print('\nevaluate: trial %s/%s #%d failed: %s' % (r['variant'], r['condition'], r['trial'],
-                                                                     r['error']), file=sys.stderr, flush=True)
+                    print('\nevaluate: trial %s/%s #%d (seed %d) failed: %s' % (
+                        r['variant'], r['condition'], r['trial'], r['seed'], r['error']), file=sys.stderr, flush=True)
                     if r['error'].startswith('ImportError'):
                         raise SystemExit('evaluate: aborting: a core stopped importing mid-run (%s)' % r['error'])
-        except BaseException:
-            if pool is not None:
-                pool.terminate()
-                pool.join()
-                pool = None
-            raise
+        except distribute.BackendError as err:
+            fail('evaluate: %s' % err)
         finally:
+            it.close()
             if bar:
                 bar.close()
-            if pool is not None:
-                pool.close()
-                pool.join()
     return write_outputs(args, trials, time.time() - t0, argv)
 
 
@@ -263,7 +265,9 @@ def write_outputs(args, trials, wall, argv):
     results = {}
     for v in args.variants:
         for c in args.condition:
-            ok = [t for t in trials if t['ok'] and t['variant'] == v and t['condition'] == c]
+            # in trial order: the same figures whichever backend ran them and in whatever order they finished
+            ok = sorted((t for t in trials if t['ok'] and t['variant'] == v and t['condition'] == c),
+                        key=lambda t: t['trial'])
             if ok:
                 results.setdefault(v, {})[c] = M.aggregate(ok)
     with open(os.path.join(args.out, 'results.json'), 'w') as f:

@@ -340,7 +340,8 @@ class _Trial:
         self.sim, self.tracker, self.ctrl = comp.sim, comp.tracker, comp.controller
         ry = _robot_yaml()
         self.rec = M.TrialRecorder(
-            lidar_range_offset=M.lidar_range_offset(dict(ry['robot'], sensors=ry.get('sensors', {}))))
+            lidar_range_offset=M.lidar_range_offset(dict(ry['robot'], sensors=ry.get('sensors', {}))),
+            lidar_xy=ry.get('sensors', {}).get('lidar', {}).get('xyz', [0.0, 0.0])[:2])
         self.trace = []
         self.v_cmd = self.w_cmd = 0.0
         self.reg_started = False
@@ -488,6 +489,7 @@ class _Trial:
         if not tgt:
             raise RuntimeError('ground truth has no target person')
         txy = _pose3(_get(tgt[0], 'pose', default=tgt[0]))[:2]
+        self.rec.person_radius = float(_get(tgt[0], 'radius', default=M.PERSON_RADIUS))  # range to its surface
         ixy = [_pose3(_get(p, 'pose', default=p))[:2] for p in ints]
         tracking = info is not None and info.state == T.TRACKING
         sxy = None
