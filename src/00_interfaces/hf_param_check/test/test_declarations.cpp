@@ -36,13 +36,13 @@ const Declarations<Params>& decl() {
   static const Declarations<Params> d = [] {
     Declarations<Params> t("test_node");
     t.add("gain", &Params::gain, 1.5, 0.0, 4.0, "1/s, a gain").live();
-    t.add("samples", &Params::samples, 21, Range::closed(1, 201), "samples per window");
+    t.add("samples", &Params::samples, 21, 1, 201, "samples per window");
     t.add("enabled", &Params::enabled, true, "switch");
     t.add("frame", &Params::frame, std::string("odom"), "frame | of things");
     t.add("mode", &Params::mode, "safe", {{"fast", Mode::Fast}, {"safe", Mode::Safe}}, "mode");
     t.add("xyz", &Params::xyz, {{0.2, 0.0, 0.9}}, Range::any(), "m, mount");
-    t.add("decel", &Params::decel, 0.0, Range::offOrClosed(0.5, 20.0), "m/s^2");
-    t.add("max_v", [](Params& p) -> double& { return p.limits.max_v; }, 1.6, Range::positive(), "m/s");
+    t.add("decel", &Params::decel, 0, Range::offOrClosed(0.5, 20.0), "m/s^2");
+    t.add("max_v", &Params::limits, &Limits::max_v, 1.6, Range::positive(), "m/s");
     t.check([](const Params& p) { return p.gain <= p.limits.max_v * 3 ? "" : "gain must be <= 3 max_v"; });
     return t;
   }();
@@ -145,6 +145,9 @@ TEST(Declarations, MarkdownRowsAndDocsCheck) {
   auto fewer = rows;
   fewer.pop_back();
   EXPECT_NE(hf_param_check::docsTableDiff(md, "test_node", fewer).find("undeclared row"), std::string::npos);
+  const std::string rewritten = hf_param_check::rewriteDocsRows(stale, "test_node", rows);
+  EXPECT_EQ(rewritten, md);
+  EXPECT_EQ(hf_param_check::rewriteDocsRows("no table\n", "test_node", rows), "");
   EXPECT_NE(decl().yaml().find("frame: 'odom'  # frame | of things\n"), std::string::npos);
 }
 

@@ -4,6 +4,7 @@
 //   hf_param_check::Declarations<ServoParams> d("hf_visual_servo");
 //   d.add("gain_v", &ServoParams::gain_v, 1.5, Range::atLeast(0), "1/s, forward gain").live();
 //   d.add("max_v", &ServoParams::max_v, 1.5, 0.0, 3.0, "m/s forward limit");        // closed range [0, 3]
+//   d.add("max_acc", &P::limits, &Limits::max_acc, 1.2, Range::positive(), "m/s^2");  // a nested struct's member
 //   d.add("mode", &P::mode, "safer", {{"safer", Mode::SAFER}, {"passthrough", Mode::PASSTHROUGH}}, "...");
 //   d.check([](const P& p) { return p.a < p.b ? "" : "a must be below b"; });    // cross-parameter rule
 //   P p = d.load(values, "/planner");    // strict: unknown key (did you mean ...?), type and range errors
@@ -63,6 +64,7 @@ struct Range {
   static Range above(double lo) { return make(lo, kInf, true, false); }                 // (lo, inf)
   static Range atMost(double hi) { return make(-kInf, hi, false, false); }              // (-inf, hi]
   static Range openClosed(double lo, double hi) { return make(lo, hi, true, false); }   // (lo, hi]
+  static Range open(double lo, double hi) { return make(lo, hi, true, true); }          // (lo, hi)
   static Range positive() { return above(0.0); }
   static Range nonNegative() { return atLeast(0.0); }
   // "0 (off) or in [lo, hi]"
@@ -170,7 +172,13 @@ struct Declaration {
   }
   // "must be ..." for the docs and errors; "" when any value of the type is accepted.
   std::string constraint() const {
-    if (type == Type::Int || type == Type::Double) return range.describe();
+    if (type == Type::Int) {  // "finite" goes without saying for an int
+      std::string s = range.describe();
+      const std::string f = "finite and ";
+      const auto at = s.find(f);
+      return at == std::string::npos ? s : s.erase(at, f.size());
+    }
+    if (type == Type::Double) return range.describe();
     if (type == Type::DoubleList) {
       std::string s = list_size ? "must be a list of " + std::to_string(list_size) + " numbers" : "";
       return s;
@@ -184,6 +192,15 @@ struct Declaration {
   }
 };
 
+template <class T>
+struct NoDeduceT {
+  using type = T;
+};
+template <class T>
+using NoDeduce = typename NoDeduceT<T>::type;  // a default's type follows the member's (1 for a double is fine)
+template <class M>
+using EnableIfNumber = std::enable_if_t<std::is_same<M, double>::value || std::is_same<M, int>::value>;
+
 template <class P>
 class Declarations {
  public:
@@ -192,26 +209,28 @@ class Declarations {
   explicit Declarations(std::string owner = "") : owner_(std::move(owner)) {}
 
   // --- declaring -------------------------------------------------------------------------------------------
-  // A number bound to a member (double or int), or through an accessor for nested members:
-  //   d.add("max_v", [](P& p) -> double& { return p.limits.max_v; }, 1.6, Range::positive(), "...").
-  template <class M, class = std::enable_if_t<std::is_same<M, double>::value || std::is_same<M, int>::value>>
-  Decl& add(const std::string& name, M P::*member, M def, Range range, const std::string& doc) {
-    return addNumber<M>(name, [member](P& p) -> M& { return p.*member; }, def, range, doc);
+  // A number (double or int member), with a Range or a closed [lo, hi]:
+  //   d.add("samples_v", &P::samples_v, 21, Range::closed(1, 201), "samples along v");
+  //   d.add("max_v", &P::max_v, 0.6, 0.0, 2.0, "m/s");
+  template <class M, class = EnableIfNumber<M>>
+  Decl& add(const std::string& name, M P::*member, NoDeduce<M> def, Range range, const std::string& doc) {
+    return addNumber<M>(name, [member](auto& p) -> auto& { return p.*member; }, def, range, doc);
   }
-  template <class M, class = std::enable_if_t<std::is_same<M, double>::value || std::is_same<M, int>::value>>
-  Decl& add(const std::string& name, M P::*member, M def, double lo, double hi, const std::string& doc) {
+  template <class M, class = EnableIfNumber<M>>
+  Decl& add(const std::string& name, M P::*member, NoDeduce<M> def, double lo, double hi, const std::string& doc) {
     return add(name, member, def, Range::closed(lo, hi), doc);
   }
-  template <class F, class M = std::decay_t<std::invoke_result_t<F, P&>>,
-            class = std::enable_if_t<std::is_same<M, double>::value || std::is_same<M, int>::value>>
-  Decl& add(const std::string& name, F accessor, M def, Range range, const std::string& doc) {
-    return addNumber<M>(name, accessor, def, range, doc);
+  // A number or a bool of a nested struct: d.add("max_v", &P::limits, &Limits::max_v, 1.6, Range::positive(), "").
+  template <class S, class M, class = EnableIfNumber<M>>
+  Decl& add(const std::string& name, S P::*sub, M S::*member, NoDeduce<M> def, Range range, const std::string& doc) {
+    return addNumber<M>(name, [sub, member](auto& p) -> auto& { return (p.*sub).*member; }, def, range, doc);
+  }
+  template <class S>
+  Decl& add(const std::string& name, S P::*sub, bool S::*member, bool def, const std::string& doc) {
+    return addBool(name, [sub, member](auto& p) -> auto& { return (p.*sub).*member; }, def, doc);
   }
   Decl& add(const std::string& name, bool P::*member, bool def, const std::string& doc) {
-    Decl& d = push(name, Type::Bool, def, doc);
-    d.set = [member](P& p, const Value& v) { p.*member = std::get<bool>(v); };
-    d.get = [member](const P& p) -> Value { return p.*member; };
-    return d;
+    return addBool(name, [member](auto& p) -> auto& { return p.*member; }, def, doc);
   }
   Decl& add(const std::string& name, std::string P::*member, const std::string& def, const std::string& doc,
             std::vector<std::string> choices = {}) {
@@ -326,7 +345,7 @@ class Declarations {
                              : typeName(d.type);
       std::string meaning = d.doc;
       const std::string c = d.constraint();
-      if (!c.empty()) meaning += " (" + c + ")";
+      if (!c.empty() && c != "must be finite") meaning += " (" + c + ")";
       if (d.tunable) meaning += "; live";
       rows.push_back("| " + node + " | `" + d.name + "` | " + type + " | `" + formatValue(d.default_value) +
                      "` | " + escapeBars(meaning) + " |");
@@ -363,6 +382,14 @@ class Declarations {
     d.doc = doc;
     return d;
   }
+  // `accessor` is a generic lambda giving the member of a P& or a const P&.
+  template <class F>
+  Decl& addBool(const std::string& name, F accessor, bool def, const std::string& doc) {
+    Decl& d = push(name, Type::Bool, def, doc);
+    d.set = [accessor](P& p, const Value& v) { accessor(p) = std::get<bool>(v); };
+    d.get = [accessor](const P& p) -> Value { return accessor(p); };
+    return d;
+  }
   template <class M, class F>
   Decl& addNumber(const std::string& name, F accessor, M def, Range range, const std::string& doc) {
     Decl& d = push(name, std::is_same<M, int>::value ? Type::Int : Type::Double, def, doc);
@@ -371,7 +398,7 @@ class Declarations {
       accessor(p) = std::holds_alternative<int>(v) ? static_cast<M>(std::get<int>(v))
                                                    : static_cast<M>(std::get<double>(v));
     };
-    d.get = [accessor](const P& p) -> Value { return accessor(const_cast<P&>(p)); };
+    d.get = [accessor](const P& p) -> Value { return accessor(p); };
     return d;
   }
   // Why `v` does not fit `d`: a wrong type, or a value out of its range / choices / length ("" = fits).
@@ -392,7 +419,7 @@ class Declarations {
         return {};
       case Type::Int:
         if (!is_int) return wrongType(d, v);
-        return {false, d.range.contains(std::get<int>(v)) ? "" : d.range.describe()};
+        return {false, d.range.contains(std::get<int>(v)) ? "" : d.constraint()};
       case Type::Double:
         if (!is_int && !is_double) return wrongType(d, v);
         if (is_int) v = static_cast<double>(std::get<int>(v));

@@ -14,9 +14,8 @@
 #include <string>
 #include <vector>
 
-#include <boost/thread/recursive_mutex.hpp>
 #include <dynamic_reconfigure/Config.h>
-#include <dynamic_reconfigure/server.h>
+#include <dynamic_reconfigure/server.h>  // boost::recursive_mutex too
 #include <ros/console.h>
 #include <ros/node_handle.h>
 

@@ -3,11 +3,12 @@
 //
 //   const P p = hf_param_check::loadPrivate(declarations(), pnh);   // throws ParamError naming pnh's namespace
 //
-// and, in main() before ros::init, `--print-params` for the docs table (hf_param_check/README.md):
+// and, in main() before ros::init, `--print-params` / `--write-docs FILE` for the docs table (README.md):
 //   if (const int rc = hf_param_check::printParamsIfAsked(argc, argv, declarations(), "servo_node"); rc >= 0)
 //     return rc;
 #pragma once
 
+#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -15,6 +16,7 @@
 #include <ros/node_handle.h>
 
 #include "hf_param_check/declarations.h"
+#include "hf_param_check/docs_table.h"
 
 namespace hf_param_check {
 
@@ -61,23 +63,38 @@ P loadPrivate(const Declarations<P>& decl, const ros::NodeHandle& pnh) {
   return decl.load(readNamespace(pnh), pnh.getNamespace());
 }
 
-// `NODE --print-params [markdown|yaml]` prints the declarations (markdown: the docs table rows) and returns 0;
-// -1 when the flag is absent (run the node), 2 for an unknown format.
+// Before ros::init: `NODE --print-params [markdown|yaml]` prints the declarations (markdown: the docs table),
+// `NODE --write-docs FILE` rewrites NODE's rows of FILE's parameter table; they return the exit code (0, or
+// 2 with a message), -1 when neither flag is given (run the node).
 template <class P>
 int printParamsIfAsked(int argc, char** argv, const Declarations<P>& decl, const std::string& node) {
   for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]) != "--print-params") continue;
-    const std::string format = i + 1 < argc ? argv[i + 1] : "markdown";
-    if (format == "markdown") {
-      std::cout << "| node | parameter | type | default | meaning |\n|---|---|---|---|---|\n";
-      for (const auto& row : decl.markdownRows(node)) std::cout << row << "\n";
-    } else if (format == "yaml") {
-      std::cout << decl.yaml();
-    } else {
-      std::cerr << node << ": --print-params takes 'markdown' or 'yaml', got '" << format << "'\n";
-      return 2;
+    const std::string flag = argv[i];
+    const std::string arg = i + 1 < argc ? argv[i + 1] : "";
+    if (flag == "--print-params") {
+      if (arg.empty() || arg == "markdown") {
+        std::cout << "| node | parameter | type | default | meaning |\n|---|---|---|---|---|\n";
+        for (const auto& row : decl.markdownRows(node)) std::cout << row << "\n";
+      } else if (arg == "yaml") {
+        std::cout << decl.yaml();
+      } else {
+        std::cerr << node << ": --print-params takes 'markdown' or 'yaml', got '" << arg << "'\n";
+        return 2;
+      }
+      return 0;
     }
-    return 0;
+    if (flag == "--write-docs") {
+      const std::string text = readFile(arg);
+      const std::string updated = rewriteDocsRows(text, node, decl.markdownRows(node));
+      if (updated.empty()) {
+        std::cerr << node << ": " << (text.empty() ? "cannot read '" + arg + "'" : arg + " has no row of " + node)
+                  << "\n";
+        return 2;
+      }
+      std::ofstream(arg) << updated;
+      std::cout << arg << ": " << decl.all().size() << " rows of " << node << "\n";
+      return 0;
+    }
   }
   return -1;
 }
