@@ -6,7 +6,8 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)   # the core is linked into the pybind11
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-find_package(catkin REQUIRED COMPONENTS hf_param_check roscpp geometry_msgs sensor_msgs diagnostic_msgs hf_msgs tf2 tf2_ros tf2_eigen)
+find_package(catkin REQUIRED COMPONENTS hf_geometry hf_param_check dynamic_reconfigure roscpp geometry_msgs sensor_msgs
+  diagnostic_msgs hf_msgs tf2 tf2_ros tf2_eigen)
 find_package(VISP REQUIRED COMPONENTS visp_core visp_vs visp_visual_features)
 find_package(Eigen3 REQUIRED)
 # Nothing the robot starts uses the pybind11 module servo_core (the nodes are C++): the evaluation harness and the
@@ -17,47 +18,47 @@ if(HF_WITH_HARNESS)
 endif()
 
 catkin_python_setup()
+# The gains, targets and limits that are safe to tune live (declared live() in src/params.cpp).
+generate_dynamic_reconfigure_options(cfg/ServoGains.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS hf_param_check roscpp geometry_msgs sensor_msgs diagnostic_msgs hf_msgs tf2 tf2_ros tf2_eigen
+  CATKIN_DEPENDS hf_geometry hf_param_check dynamic_reconfigure roscpp geometry_msgs sensor_msgs diagnostic_msgs
+    hf_msgs tf2 tf2_ros tf2_eigen
   DEPENDS VISP)
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 
-# ROS-free core library (ViSP + Eigen)
-add_library(${PROJECT_NAME}_core src/camera_model.cpp src/visual_servo.cpp)
+# ROS-free core library (ViSP + Eigen; hf_geometry's camera model, hf_param_check's declarations)
+add_library(${PROJECT_NAME}_core src/camera_model.cpp src/visual_servo.cpp src/params.cpp)
 target_include_directories(${PROJECT_NAME}_core SYSTEM PRIVATE ${VISP_INCLUDE_DIRS})   # the headers forward-declare ViSP
 target_link_libraries(${PROJECT_NAME}_core ${VISP_LIBRARIES})
 
 # Thin ROS node
 add_executable(servo_node src/servo_node.cpp)
 target_link_libraries(servo_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(servo_node ${catkin_EXPORTED_TARGETS})
+add_dependencies(servo_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 # pybind11 module: from hf_visual_servo import servo_core (devel and install python paths)
 if(HF_WITH_HARNESS)
-  pybind11_add_module(servo_core MODULE src/python_module.cpp)
-  target_link_libraries(servo_core PRIVATE ${PROJECT_NAME}_core)
-  set_target_properties(servo_core PROPERTIES
-    LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+  hf_add_pybind11_module(servo_core src/python_module.cpp LIBRARIES ${PROJECT_NAME}_core)
 endif()
 
 install(TARGETS ${PROJECT_NAME}_core servo_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-if(HF_WITH_HARNESS)
-  # catkin_lint does not know pybind11_add_module() targets when checking install().
-  #catkin_lint: ignore_once undefined_target
-  install(TARGETS servo_core LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
-endif()
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_${PROJECT_NAME}_servo test/test_servo.cpp)
-  target_link_libraries(test_${PROJECT_NAME}_servo ${PROJECT_NAME}_core)
+  hf_add_gtest(test_${PROJECT_NAME}_servo test/test_servo.cpp LIBRARIES ${PROJECT_NAME}_core)
+  hf_add_gtest(test_${PROJECT_NAME}_params test/test_params.cpp LIBRARIES ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  if(TARGET test_${PROJECT_NAME}_params)
+    add_dependencies(test_${PROJECT_NAME}_params ${PROJECT_NAME}_gencfg)
+    target_compile_definitions(test_${PROJECT_NAME}_params PRIVATE
+      HF_DOCS_FILE="${CMAKE_CURRENT_SOURCE_DIR}/../../../docs/${PROJECT_NAME}.md")
+  endif()
   find_package(rostest REQUIRED)
   add_rostest(test/visual_servo.test)
 endif()

@@ -6,7 +6,9 @@
   <maintainer email="dev@example.com">hf developers</maintainer>
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>hf_geometry</depend>
   <depend>hf_param_check</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>roscpp</depend>
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>

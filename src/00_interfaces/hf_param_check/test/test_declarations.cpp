@@ -151,6 +151,23 @@ TEST(Declarations, MarkdownRowsAndDocsCheck) {
   EXPECT_NE(decl().yaml().find("frame: 'odom'  # frame | of things\n"), std::string::npos);
 }
 
+TEST(Declarations, IncludeACoreTable) {
+  struct Node {
+    std::string frame = "base_link";
+    Params core;
+  };
+  Declarations<Node> d("node");
+  d.add("node_frame", &Node::frame, "base_link", "frame");
+  d.include(&Node::core, decl());
+  EXPECT_EQ(d.all().size(), decl().all().size() + 1);
+  EXPECT_TRUE(d.isLive("gain"));
+  const Node n = d.load({{"gain", 2.0}, {"node_frame", std::string("x")}});
+  EXPECT_DOUBLE_EQ(n.core.gain, 2.0);
+  EXPECT_DOUBLE_EQ(n.core.limits.max_v, 1.6);  // the core's default
+  EXPECT_EQ(n.frame, "x");
+  EXPECT_THROW(d.load({{"gain", 4.0}, {"max_v", 1.0}}), ParamError);  // the core's rule
+}
+
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();

@@ -24,6 +24,7 @@ CameraModel::CameraModel(const std::string& model, double fx, double fy, double 
       throw std::invalid_argument("equidistant model needs 4 distortion coefficients (k1..k4), got " +
                                   std::to_string(D_.size()));
     D_.resize(4, 0.0);
+    fisheye_.emplace(fx, fy, cx, cy, std::array<double, 4>{{D_[0], D_[1], D_[2], D_[3]}});
   } else {
     for (std::size_t i = 5; i < D_.size(); ++i)
       if (D_[i] != 0.0) throw std::invalid_argument("pinhole model supports k1 k2 p1 p2 k3 only (rational model?)");
@@ -32,28 +33,9 @@ CameraModel::CameraModel(const std::string& model, double fx, double fy, double 
 }
 
 Eigen::Vector3d CameraModel::pixelToRay(double u, double v) const {
-  if (type_ == Type::Equidistant) {
-    // Distorted normalised coordinates m = ((u - cx)/fx, (v - cy)/fy); |m| = theta_d; invert
-    // theta_d = theta (1 + k1 theta^2 + ...) by Newton; the ray is (sin theta * m/|m|, cos theta).
-    const double mx = (u - cx_) / fx_, my = (v - cy_) / fy_;
-    const double theta_d = std::hypot(mx, my);
-    if (theta_d < 1e-12) return Eigen::Vector3d(0, 0, 1);
-    double theta = theta_d;
-    const double k1 = D_[0], k2 = D_[1], k3 = D_[2], k4 = D_[3];
-    if (k1 != 0 || k2 != 0 || k3 != 0 || k4 != 0) {
-      for (int i = 0; i < 20; ++i) {
-        const double t2 = theta * theta;
-        const double f = theta * (1 + t2 * (k1 + t2 * (k2 + t2 * (k3 + t2 * k4)))) - theta_d;
-        const double df = 1 + t2 * (3 * k1 + t2 * (5 * k2 + t2 * (7 * k3 + t2 * 9 * k4)));
-        if (std::abs(df) < 1e-9) break;
-        const double step = f / df;
-        theta -= step;
-        if (std::abs(step) < 1e-12) break;
-      }
-    }
-    theta = std::min(std::max(theta, 0.0), M_PI);
-    const double s = std::sin(theta) / theta_d;
-    return Eigen::Vector3d(s * mx, s * my, std::cos(theta));
+  if (fisheye_) {
+    const hf_geometry::Vec3 r = fisheye_->pixelToRay(u, v);
+    return Eigen::Vector3d(r[0], r[1], r[2]);
   }
   double x, y;
   if (D_[0] == 0 && D_[1] == 0 && D_[2] == 0 && D_[3] == 0 && D_[4] == 0) {

@@ -1,4 +1,5 @@
 // pybind11 module hf_visual_servo.servo_core: the same C++ core as servo_node, for the in-process harness.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -6,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "hf_visual_servo/params.h"
 #include "hf_visual_servo/visual_servo.h"
 
 namespace py = pybind11;
@@ -16,28 +18,46 @@ using hf_visual_servo::VisualServo;
 
 namespace {
 
+// A Python dict -> the core's declarations (the same strict table as servo_node's private namespace).
 ServoParams paramsFromDict(const py::dict& d) {
-  ServoParams p;
+  hf_param_check::ValueMap values;
   for (const auto& item : d) {
     const std::string key = py::str(item.first);
     const py::handle v = item.second;
-    if (py::isinstance<py::bool_>(v)) throw std::invalid_argument("hf_visual_servo: " + key + " must be a number, got a bool");
-    if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) {
-      p.set(key, v.cast<double>());
-    } else if (py::isinstance<py::str>(v)) {
-      throw std::invalid_argument("hf_visual_servo: " + key + " must be a number, got a string");
-    } else {
-      std::vector<double> vec;
+    if (py::isinstance<py::bool_>(v)) values[key] = v.cast<bool>();
+    else if (py::isinstance<py::int_>(v)) values[key] = v.cast<int>();
+    else if (py::isinstance<py::float_>(v)) values[key] = v.cast<double>();
+    else if (py::isinstance<py::str>(v)) values[key] = v.cast<std::string>();
+    else {
       try {
-        vec = v.cast<std::vector<double>>();
+        values[key] = v.cast<std::vector<double>>();
       } catch (const py::cast_error&) {
-        throw std::invalid_argument("hf_visual_servo: " + key + " has an unsupported type");
+        values[key] = hf_param_check::Unsupported{std::string(py::str(v.get_type().attr("__name__")))};
       }
-      p.setVector(key, vec);
     }
   }
-  p.validate();
-  return p;
+  return hf_visual_servo::servoDeclarations().load(values);
+}
+
+py::object toPython(const hf_param_check::Value& v) {
+  if (std::holds_alternative<bool>(v)) return py::bool_(std::get<bool>(v));
+  if (std::holds_alternative<int>(v)) return py::int_(std::get<int>(v));
+  if (std::holds_alternative<double>(v)) return py::float_(std::get<double>(v));
+  if (std::holds_alternative<std::string>(v)) return py::str(std::get<std::string>(v));
+  if (std::holds_alternative<hf_param_check::DoubleList>(v)) return py::cast(std::get<hf_param_check::DoubleList>(v));
+  return py::none();
+}
+
+py::dict paramsToDict(const ServoParams& p) {
+  py::dict d;
+  for (const auto& kv : hf_visual_servo::servoDeclarations().toMap(p)) d[py::str(kv.first)] = toPython(kv.second);
+  return d;
+}
+
+std::vector<std::string> knownParams() {
+  std::vector<std::string> k = hf_visual_servo::servoDeclarations().names();
+  std::sort(k.begin(), k.end());
+  return k;
 }
 
 Eigen::Isometry3d toIsometry(const py::object& m) {
@@ -92,26 +112,6 @@ py::dict resultToDict(const ServoResult& r) {
   return d;
 }
 
-py::dict paramsToDict(const ServoParams& p) {
-  py::dict d;
-  d["gain_v"] = p.gain_v;
-  d["gain_omega"] = p.gain_omega;
-  d["desired_height_fraction"] = p.desired_height_fraction;
-  d["desired_height_fraction_pinhole"] = p.desired_height_fraction_pinhole;
-  d["desired_bearing"] = p.desired_bearing;
-  d["person_height"] = p.person_height;
-  d["max_v"] = p.max_v;
-  d["max_reverse"] = p.max_reverse;
-  d["max_omega"] = p.max_omega;
-  d["deadband_bearing"] = p.deadband_bearing;
-  d["deadband_height"] = p.deadband_height;
-  d["turn_slowdown_angle"] = p.turn_slowdown_angle;
-  d["min_box_height_px"] = p.min_box_height_px;
-  d["camera_xyz"] = std::vector<double>(p.camera_xyz.begin(), p.camera_xyz.end());
-  d["camera_rpy"] = std::vector<double>(p.camera_rpy.begin(), p.camera_rpy.end());
-  return d;
-}
-
 }  // namespace
 
 PYBIND11_MODULE(servo_core, m) {
@@ -151,5 +151,5 @@ PYBIND11_MODULE(servo_core, m) {
           "dict: ok, reason, v, omega, v_law, omega_law, bearing(_desired), alpha(_desired), range_estimate, "
           "error_bearing, error_height, saturated")
       .def_property_readonly("params", [](const PyServo& s) { return paramsToDict(s.servo.params()); });
-  m.def("known_params", &ServoParams::keys);
+  m.def("known_params", &knownParams);
 }

@@ -1,76 +1,37 @@
 // servo_node: thin ROS wrapper around hf_visual_servo::VisualServo.
 //   tracking/target (hf_msgs/TargetState) + fisheye/camera_info + rgbd/rgb/camera_info
 //   -> visual_servo/cmd_request (geometry_msgs/Twist), only while state == TRACKING and the box is usable.
-#include <hf_param_check/closest_key.h>
-#include <algorithm>
-#include <cmath>
-#include <vector>
+// Parameters: params.h (declared once); the live ones through dynamic_reconfigure (cfg/ServoGains.cfg).
+// `servo_node --print-params` prints the docs table.
 #include <map>
 #include <memory>
-#include <set>
 #include <string>
+#include <vector>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/Twist.h>
 #include <hf_msgs/TargetState.h>
+#include <hf_param_check/dynamic_params.h>
+#include <hf_param_check/ros_params.h>
+#include <hf_visual_servo/ServoGainsConfig.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/transform_listener.h>
 
+#include "hf_visual_servo/params.h"
 #include "hf_visual_servo/visual_servo.h"
 
 namespace hf_visual_servo {
 
 class ServoNode {
  public:
-  ServoNode(ros::NodeHandle& nh, ros::NodeHandle& pnh) : tf_listener_(tf_buffer_) {
-    ServoParams sp;
-    XmlRpc::XmlRpcValue all;
-    std::vector<std::string> known = ServoParams::keys();
-    known.insert(known.end(), {"base_frame", "tf_timeout", "max_target_age"});
-    if (pnh.getParam(pnh.getNamespace(), all) && all.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
-      for (auto it = all.begin(); it != all.end(); ++it) {
-        const std::string& key = it->first;
-        if (std::find(known.begin(), known.end(), key) == known.end()) {
-          std::string msg = pnh.getNamespace() + ": unknown parameter '" + key + "'";
-          const std::string best = hf_param_check::closestKey(key, known);
-          if (!best.empty()) msg += " (did you mean '" + best + "'?)";
-          std::sort(known.begin(), known.end());
-          msg += "; known:";
-          for (const auto& k : known) msg += " " + k;
-          throw std::invalid_argument(msg);
-        }
-        XmlRpc::XmlRpcValue& v = it->second;
-        const auto t = v.getType();
-        if (key == "base_frame") {
-          if (t != XmlRpc::XmlRpcValue::TypeString) throw std::invalid_argument("base_frame must be a string");
-          base_frame_ = static_cast<std::string>(v);
-        } else if (key == "tf_timeout" || key == "max_target_age") {
-          if (t != XmlRpc::XmlRpcValue::TypeDouble && t != XmlRpc::XmlRpcValue::TypeInt)
-            throw std::invalid_argument(key + " must be a number");
-          const double x = t == XmlRpc::XmlRpcValue::TypeDouble ? static_cast<double>(v) : static_cast<int>(v);
-          if (!(std::isfinite(x) && x >= 0)) throw std::invalid_argument(key + " must be finite and >= 0");
-          (key == "tf_timeout" ? tf_timeout_ : max_target_age_) = x;
-        } else if (t == XmlRpc::XmlRpcValue::TypeDouble) {
-          sp.set(key, static_cast<double>(v));
-        } else if (t == XmlRpc::XmlRpcValue::TypeInt) {
-          sp.set(key, static_cast<int>(v));
-        } else if (t == XmlRpc::XmlRpcValue::TypeArray) {
-          std::vector<double> vec;
-          for (int i = 0; i < v.size(); ++i) {
-            if (v[i].getType() == XmlRpc::XmlRpcValue::TypeDouble) vec.push_back(static_cast<double>(v[i]));
-            else if (v[i].getType() == XmlRpc::XmlRpcValue::TypeInt) vec.push_back(static_cast<int>(v[i]));
-            else throw std::invalid_argument(key + " must be a list of numbers");
-          }
-          sp.setVector(key, vec);
-        } else {
-          sp.set(key, 0.0);  // unknown key -> error naming the closest key; known key -> type error below
-          throw std::invalid_argument(key + " must be a number");
-        }
-      }
-    }
-    servo_ = std::make_unique<VisualServo>(sp);  // validates
+  ServoNode(ros::NodeHandle& nh, const ros::NodeHandle& pnh)
+      : p_(hf_param_check::loadPrivate(nodeDeclarations(), pnh)), tf_listener_(tf_buffer_), servo_(p_.servo) {
+    dyn_ = std::make_unique<Dynamic>(nodeDeclarations(), pnh, p_, [this](const NodeParams& p) {
+      servo_.setParams(p.servo);  // the table validated it: setParams cannot throw here
+      p_ = p;
+    });
     pub_cmd_ = nh.advertise<geometry_msgs::Twist>("visual_servo/cmd_request", 5);
     pub_diag_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("diagnostics", 5);
     sub_target_ = nh.subscribe("tracking/target", 5, &ServoNode::onTarget, this);
@@ -92,14 +53,14 @@ class ServoNode {
     auto it = camera_pose_.find(frame);
     if (it != camera_pose_.end()) return it->second;  // static mount: looked up once
     try {
-      const auto t = tf_buffer_.lookupTransform(base_frame_, frame, ros::Time(0), ros::Duration(tf_timeout_));
+      const auto t = tf_buffer_.lookupTransform(p_.base_frame, frame, ros::Time(0), ros::Duration(p_.tf_timeout));
       const Eigen::Isometry3d T = tf2::transformToEigen(t);
       camera_pose_[frame] = T;
       return T;
     } catch (const tf2::TransformException& e) {
-      ROS_WARN_THROTTLE(5.0, "hf_visual_servo: no tf %s <- %s (%s); using camera_xyz/camera_rpy", base_frame_.c_str(),
+      ROS_WARN_THROTTLE(5.0, "hf_visual_servo: no tf %s <- %s (%s); using camera_xyz/camera_rpy", p_.base_frame.c_str(),
                         frame.c_str(), e.what());
-      return servo_->params().defaultCameraToBase();
+      return servo_.params().defaultCameraToBase();
     }
   }
 
@@ -119,8 +80,8 @@ class ServoNode {
     if (it == info_.end() || !it->second) return skip("no camera_info for " + msg.camera + " yet", true);
     const sensor_msgs::CameraInfo& info = *it->second;
     const ros::Time now = ros::Time::now();
-    if (max_target_age_ > 0 && !now.isZero() && !msg.header.stamp.isZero() &&
-        (now - msg.header.stamp).toSec() > max_target_age_)
+    if (p_.max_target_age > 0 && !now.isZero() && !msg.header.stamp.isZero() &&
+        (now - msg.header.stamp).toSec() > p_.max_target_age)
       return skip("stale target (older than max_target_age)", true);
     int iw = static_cast<int>(msg.image_width), ih = static_cast<int>(msg.image_height);
     if (iw == 0 || ih == 0) {
@@ -132,7 +93,7 @@ class ServoNode {
     const CameraModel cam(info.distortion_model, info.K[0], info.K[4], info.K[2], info.K[5],
                           std::vector<double>(info.D.begin(), info.D.end()));
     const Eigen::Isometry3d T = cameraToBase(info.header.frame_id);
-    const ServoResult r = servo_->compute(msg.bbox.x, msg.bbox.y, msg.bbox.width, msg.bbox.height, iw, ih, cam, &T);
+    const ServoResult r = servo_.compute(msg.bbox.x, msg.bbox.y, msg.bbox.width, msg.bbox.height, iw, ih, cam, &T);
     if (!r.ok) return skip(r.reason, true);
     geometry_msgs::Twist cmd;
     cmd.linear.x = r.v;
@@ -171,11 +132,12 @@ class ServoNode {
     pub_diag_.publish(arr);
   }
 
+  using Dynamic = hf_param_check::DynamicParams<NodeParams, ServoGainsConfig>;
+  NodeParams p_;
   tf2_ros::Buffer tf_buffer_;
   tf2_ros::TransformListener tf_listener_;
-  std::unique_ptr<VisualServo> servo_;
-  std::string base_frame_ = "base_link";
-  double tf_timeout_ = 0.05, max_target_age_ = 0.5;
+  VisualServo servo_;
+  std::unique_ptr<Dynamic> dyn_;
   ros::Publisher pub_cmd_, pub_diag_;
   ros::Subscriber sub_target_, sub_fisheye_, sub_rgbd_;
   ros::Timer diag_timer_;
@@ -190,6 +152,8 @@ class ServoNode {
 }  // namespace hf_visual_servo
 
 int main(int argc, char** argv) {
+  const int printed = hf_param_check::printParamsIfAsked(argc, argv, hf_visual_servo::nodeDeclarations(), "servo_node");
+  if (printed >= 0) return printed;
   ros::init(argc, argv, "visual_servo");
   ros::NodeHandle nh, pnh("~");
   try {

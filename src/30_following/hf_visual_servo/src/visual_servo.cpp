@@ -2,12 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
-#include <map>
 #include <stdexcept>
 
 #include <visp3/core/vpHomogeneousMatrix.h>
-#include <hf_param_check/closest_key.h>
 #include <visp3/core/vpMatrix.h>
 #include <visp3/core/vpVelocityTwistMatrix.h>
 #include <visp3/visual_features/vpGenericFeature.h>
@@ -16,32 +13,6 @@
 namespace hf_visual_servo {
 
 namespace {
-
-
-std::map<std::string, double ServoParams::*> scalarFields() {
-  return {{"gain_v", &ServoParams::gain_v},
-          {"gain_omega", &ServoParams::gain_omega},
-          {"desired_height_fraction", &ServoParams::desired_height_fraction},
-          {"desired_height_fraction_pinhole", &ServoParams::desired_height_fraction_pinhole},
-          {"desired_bearing", &ServoParams::desired_bearing},
-          {"person_height", &ServoParams::person_height},
-          {"max_v", &ServoParams::max_v},
-          {"max_reverse", &ServoParams::max_reverse},
-          {"max_omega", &ServoParams::max_omega},
-          {"deadband_bearing", &ServoParams::deadband_bearing},
-          {"deadband_height", &ServoParams::deadband_height},
-          {"turn_slowdown_angle", &ServoParams::turn_slowdown_angle},
-          {"min_box_height_px", &ServoParams::min_box_height_px}};
-}
-
-[[noreturn]] void unknownKey(const std::string& key) {
-  const std::string best = hf_param_check::closestKey(key, ServoParams::keys());
-  std::string msg = "hf_visual_servo: unknown parameter '" + key + "'";
-  if (!best.empty()) msg += " (did you mean '" + best + "'?)";
-  msg += "; known:";
-  for (const auto& k : ServoParams::keys()) msg += " " + k;
-  throw std::invalid_argument(msg);
-}
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("hf_visual_servo: " + what);
@@ -54,36 +25,6 @@ double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 }  // namespace
-
-std::vector<std::string> ServoParams::keys() {
-  std::vector<std::string> k;
-  for (const auto& kv : scalarFields()) k.push_back(kv.first);
-  k.push_back("camera_xyz");
-  k.push_back("camera_rpy");
-  std::sort(k.begin(), k.end());
-  return k;
-}
-
-void ServoParams::set(const std::string& key, double value) {
-  const auto f = scalarFields();
-  auto it = f.find(key);
-  if (it == f.end()) {
-    if (key == "camera_xyz" || key == "camera_rpy")
-      throw std::invalid_argument("hf_visual_servo: " + key + " must be a list of 3 numbers");
-    unknownKey(key);
-  }
-  this->*(it->second) = value;
-}
-
-void ServoParams::setVector(const std::string& key, const std::vector<double>& value) {
-  if (key != "camera_xyz" && key != "camera_rpy") {
-    if (scalarFields().count(key)) throw std::invalid_argument("hf_visual_servo: " + key + " must be a number");
-    unknownKey(key);
-  }
-  require(value.size() == 3, key + " must have 3 elements");
-  auto& dst = key == "camera_xyz" ? camera_xyz : camera_rpy;
-  for (int i = 0; i < 3; ++i) dst[i] = value[i];
-}
 
 void ServoParams::validate() const {
   require(finitePos(gain_v) && finitePos(gain_omega), "gain_v and gain_omega must be finite and > 0");
@@ -137,14 +78,32 @@ VisualServo::~VisualServo() {
   if (task_) task_->kill();
 }
 
+void VisualServo::setParams(const ServoParams& params) {
+  params.validate();
+  params_ = params;
+}
+
 ServoResult VisualServo::compute(double box_x, double box_y, double box_w, double box_h, int image_w, int image_h,
                                  const CameraModel& camera, const Eigen::Isometry3d* camera_to_base) {
   ServoResult r;
-  auto reject = [&r](const std::string& why) {
+  Eigen::Vector3d d;
+  const bool ok = boxFeatures(box_x, box_y, box_w, box_h, image_w, image_h, camera, &r, &d) &&
+                  controlLaw(d, camera_to_base ? *camera_to_base : params_.defaultCameraToBase(), &r);
+  if (!ok) {
     r.ok = false;
-    r.reason = why;
     r.v = r.omega = 0.0;
     return r;
+  }
+  shapeCommand(&r);
+  r.ok = true;
+  return r;
+}
+
+bool VisualServo::boxFeatures(double box_x, double box_y, double box_w, double box_h, int image_w, int image_h,
+                              const CameraModel& camera, ServoResult* r, Eigen::Vector3d* centre_ray) const {
+  auto reject = [r](const std::string& why) {
+    r->reason = why;
+    return false;
   };
   if (!(std::isfinite(box_x) && std::isfinite(box_y) && std::isfinite(box_w) && std::isfinite(box_h)))
     return reject("box has NaN/inf");
@@ -162,32 +121,34 @@ ServoResult VisualServo::compute(double box_x, double box_y, double box_w, doubl
   const double frac = camera.type() == CameraModel::Type::Equidistant ? params_.desired_height_fraction
                                                                       : params_.desired_height_fraction_pinhole;
   const double half = 0.5 * frac * image_h;
-  const double alpha_d = angleBetween(camera.pixelToRay(camera.cx(), camera.cy() - half),
-                                      camera.pixelToRay(camera.cx(), camera.cy() + half));
-  r.alpha = angleBetween(d_top, d_bot);
-  r.alpha_desired = alpha_d;
-  if (!(r.alpha > 1e-6) || !(alpha_d > 1e-6)) return reject("degenerate angular box height");
-  const double h2 = d.x() * d.x() + d.z() * d.z();
-  if (h2 < 1e-6) return reject("box centre straight above/below the camera");
-  r.bearing = std::atan2(d.x(), d.z());
-  r.bearing_desired = params_.desired_bearing;
-  const double a = std::min(r.alpha, 3.0);  // < pi: person_height / (2 tan(a/2)) stays > 0
-  r.range_estimate = std::min(20.0, std::max(0.2, params_.person_height / (2.0 * std::tan(0.5 * a))));
-  const double rho = r.range_estimate;
-
+  r->alpha = angleBetween(d_top, d_bot);
+  r->alpha_desired = angleBetween(camera.pixelToRay(camera.cx(), camera.cy() - half),
+                                  camera.pixelToRay(camera.cx(), camera.cy() + half));
+  if (!(r->alpha > 1e-6) || !(r->alpha_desired > 1e-6)) return reject("degenerate angular box height");
+  if (d.x() * d.x() + d.z() * d.z() < 1e-6) return reject("box centre straight above/below the camera");
+  r->bearing = std::atan2(d.x(), d.z());
+  r->bearing_desired = params_.desired_bearing;
+  const double a = std::min(r->alpha, 3.0);  // < pi: person_height / (2 tan(a/2)) stays > 0
+  r->range_estimate = std::min(20.0, std::max(0.2, params_.person_height / (2.0 * std::tan(0.5 * a))));
   // Errors with dead-bands (a feature inside its band is treated as at its desired value).
-  double e1 = r.bearing - r.bearing_desired;
-  double e2 = std::log(r.alpha / alpha_d);
+  double e1 = r->bearing - r->bearing_desired;
+  double e2 = std::log(r->alpha / r->alpha_desired);
   if (std::abs(e1) < params_.deadband_bearing) e1 = 0.0;
   if (std::abs(e2) < params_.deadband_height) e2 = 0.0;
-  r.error_bearing = e1;
-  r.error_height = e2;
+  r->error_bearing = e1;
+  r->error_height = e2;
+  *centre_ray = d;
+  return true;
+}
 
+bool VisualServo::controlLaw(const Eigen::Vector3d& d, const Eigen::Isometry3d& camera_to_base, ServoResult* r) {
+  const double rho = r->range_estimate, h2 = d.x() * d.x() + d.z() * d.z();
+  const double log_alpha_d = std::log(r->alpha_desired);
   vpColVector s(2), sd(2);
-  s[0] = r.bearing_desired + e1;
-  s[1] = std::log(alpha_d) + e2;
-  sd[0] = r.bearing_desired;
-  sd[1] = std::log(alpha_d);
+  s[0] = r->bearing_desired + r->error_bearing;
+  s[1] = log_alpha_d + r->error_height;
+  sd[0] = r->bearing_desired;
+  sd[1] = log_alpha_d;
   vpMatrix L(2, 6, 0.0);
   L[0][0] = -d.z() / (rho * h2);
   L[0][2] = d.x() / (rho * h2);
@@ -202,8 +163,7 @@ ServoResult VisualServo::compute(double box_x, double box_y, double box_w, doubl
   sd_->set_s(sd);
   sd_->setInteractionMatrix(L);
 
-  const Eigen::Isometry3d bTc = camera_to_base ? *camera_to_base : params_.defaultCameraToBase();
-  const Eigen::Isometry3d cTb = bTc.inverse();
+  const Eigen::Isometry3d cTb = camera_to_base.inverse();
   vpHomogeneousMatrix cMe;
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) cMe[i][j] = cTb.matrix()(i, j);
@@ -213,27 +173,34 @@ ServoResult VisualServo::compute(double box_x, double box_y, double box_w, doubl
   try {
     q = task_->computeControlLaw();
   } catch (const std::exception& e) {
-    return reject(std::string("ViSP control law failed: ") + e.what());
+    r->reason = std::string("ViSP control law failed: ") + e.what();
+    return false;
   }
-  if (q.size() != 2 || !std::isfinite(q[0]) || !std::isfinite(q[1])) return reject("ViSP control law not finite");
-  r.v_law = q[0];
-  r.omega_law = q[1];
+  if (q.size() != 2 || !std::isfinite(q[0]) || !std::isfinite(q[1])) {
+    r->reason = "ViSP control law not finite";
+    return false;
+  }
+  r->v_law = q[0];
+  r->omega_law = q[1];
+  return true;
+}
 
-  double v = params_.gain_v * q[0];
-  double w = params_.gain_omega * q[1];
+void VisualServo::shapeCommand(ServoResult* r) const {
+  double v = params_.gain_v * r->v_law;
+  const double w = params_.gain_omega * r->omega_law;
   // Sign rules: the coupling between the two features must never drive backwards when the person is too far,
   // or forwards when too close.
+  const double e2 = r->error_height;
   if (e2 < 0) v = std::max(v, 0.0);
   else if (e2 > 0) v = std::min(v, 0.0);
   else v = 0.0;
-  if (v > 0 && params_.turn_slowdown_angle > 0) v *= std::max(0.0, 1.0 - std::abs(e1) / params_.turn_slowdown_angle);
+  if (v > 0 && params_.turn_slowdown_angle > 0)
+    v *= std::max(0.0, 1.0 - std::abs(r->error_bearing) / params_.turn_slowdown_angle);
   const double vc = std::min(params_.max_v, std::max(-params_.max_reverse, v));
   const double wc = std::min(params_.max_omega, std::max(-params_.max_omega, w));
-  r.saturated = vc != v || wc != w;
-  r.v = vc;
-  r.omega = wc;
-  r.ok = true;
-  return r;
+  r->saturated = vc != v || wc != w;
+  r->v = vc;
+  r->omega = wc;
 }
 
 }  // namespace hf_visual_servo

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "hf_visual_servo/camera_model.h"
+#include "hf_visual_servo/params.h"
 #include "hf_visual_servo/visual_servo.h"
 
 using namespace hf_visual_servo;
@@ -195,20 +196,28 @@ TEST(ServoLaw, RejectsBadBoxes) {
 }
 
 TEST(ServoParams, StrictKeysAndValues) {
-  ServoParams p;
+  const auto& d = hf_visual_servo::servoDeclarations();
   try {
-    p.set("gain_omgea", 1.0);
+    d.load({{"gain_omgea", 1.0}});
     FAIL() << "misspelled key accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("gain_omega"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(did you mean 'gain_omega'?)"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(p.setVector("camera_xyz", {1.0, 2.0}), std::invalid_argument);
-  EXPECT_THROW(p.set("camera_xyz", 1.0), std::invalid_argument);
+  EXPECT_THROW(d.load({{"camera_xyz", hf_param_check::DoubleList{1.0, 2.0}}}), std::invalid_argument);
+  EXPECT_THROW(d.load({{"camera_xyz", 1.0}}), std::invalid_argument);
+  ServoParams p;
   p.max_v = -1;
   EXPECT_THROW(VisualServo{p}, std::invalid_argument);
   p = ServoParams{};
   p.desired_height_fraction = std::nan("");
   EXPECT_THROW(VisualServo{p}, std::invalid_argument);
+  VisualServo servo{ServoParams{}};
+  EXPECT_THROW(servo.setParams(p), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(servo.params().desired_height_fraction, ServoParams{}.desired_height_fraction);  // kept
+  p = ServoParams{};
+  p.gain_v = 3.0;
+  servo.setParams(p);
+  EXPECT_DOUBLE_EQ(servo.params().gain_v, 3.0);
 }
 
 TEST(ServoLaw, ClosedLoopConvergesOnStandingPerson) {

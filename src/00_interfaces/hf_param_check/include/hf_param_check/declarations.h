@@ -281,6 +281,22 @@ class Declarations {
   }
   // A rule over several parameters, run after every load/update: returns "" or the error (without prefix).
   void check(std::function<std::string(const P&)> rule) { rules_.push_back(std::move(rule)); }
+  // Every declaration and rule of a core's table, for the member `sub` of P (a node's parameters = its own
+  // keys + its core's): d.include(&NodeParams::servo, servoDeclarations()).
+  template <class S>
+  void include(S P::*sub, const Declarations<S>& core) {
+    for (const auto& c : core.all()) {
+      Decl& d = push(c.name, c.type, c.default_value, c.doc);
+      d.range = c.range;
+      d.list_size = c.list_size;
+      d.choices = c.choices;
+      d.tunable = c.tunable;
+      d.set = [sub, set = c.set](P& p, const Value& v) { set(p.*sub, v); };
+      d.get = [sub, get = c.get](const P& p) { return get(p.*sub); };
+    }
+    for (const auto& rule : core.rules()) rules_.push_back([sub, rule](const P& p) { return rule(p.*sub); });
+  }
+  const std::vector<std::function<std::string(const P&)>>& rules() const { return rules_; }
 
   // --- reading ---------------------------------------------------------------------------------------------
   const std::deque<Decl>& all() const { return decls_; }

@@ -1,13 +1,15 @@
 // ROS-free camera models for the servo: pixel -> unit viewing ray in the optical frame (z forward, x right,
-// y down). Equidistant fisheye (OpenCV fisheye / ROS 'equidistant': r = f * theta_d,
-// theta_d = theta (1 + k1 theta^2 + k2 theta^4 + k3 theta^6 + k4 theta^8)) and pinhole / plumb_bob
-// (k1, k2, p1, p2, k3). ViSP's ROS bridge only converts plumb_bob, so the fisheye is handled here.
+// y down), by camera_info's distortion_model. Equidistant fisheye: hf_geometry::EquidistantCamera (the one
+// C++ home of that model; ViSP's ROS bridge only converts plumb_bob); pinhole / plumb_bob (k1, k2, p1, p2, k3):
+// ViSP's pixel -> metre conversion, or a fixed-point undistortion.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <hf_geometry/equidistant_camera.h>
 
 namespace hf_visual_servo {
 
@@ -35,6 +37,7 @@ class CameraModel {
   Type type_;
   double fx_, fy_, cx_, cy_;
   std::vector<double> D_;
+  std::optional<hf_geometry::EquidistantCamera> fisheye_;  // the equidistant model
 };
 
 }  // namespace hf_visual_servo

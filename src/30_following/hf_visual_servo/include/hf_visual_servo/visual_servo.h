@@ -27,7 +27,6 @@ class vpGenericFeature;
 
 namespace hf_visual_servo {
 
-
 struct ServoParams {
   double gain_v = 1.5;                      // 1/s, forward gain (v = gain_v * (law's v))
   double gain_omega = 2.0;                  // 1/s, rotation gain
@@ -45,11 +44,9 @@ struct ServoParams {
   std::array<double, 3> camera_xyz{{0.20, 0.0, 0.90}};  // camera body pose on base_link (robot.yaml)
   std::array<double, 3> camera_rpy{{0.0, 0.0, 0.0}};    // rad; the optical frame is rotated from the body
 
-  // Strict setters (unknown key -> std::invalid_argument naming the closest key).
-  void set(const std::string& key, double value);
-  void setVector(const std::string& key, const std::vector<double>& value);
-  static std::vector<std::string> keys();
-  void validate() const;  // throws std::invalid_argument
+  // Keys, defaults, ranges and docs: servoDeclarations() (params.h). validate() holds the rules the core
+  // relies on; throws std::invalid_argument.
+  void validate() const;
   // base_link <- optical frame for camera_xyz / camera_rpy.
   Eigen::Isometry3d defaultCameraToBase() const;
 };
@@ -73,6 +70,9 @@ class VisualServo {
   VisualServo(const VisualServo&) = delete;
   VisualServo& operator=(const VisualServo&) = delete;
   const ServoParams& params() const { return params_; }
+  // New gains / targets / limits for the next compute() (dynamic_reconfigure); validates, throws
+  // std::invalid_argument and keeps the old ones on bad values.
+  void setParams(const ServoParams& params);
 
   // Box: top-left (x, y), width, height in pixels of an image_w x image_h image. camera_to_base: base_link <-
   // optical frame (default: from the parameters). Never throws for a bad box (ok = false, reason); throws
@@ -81,6 +81,14 @@ class VisualServo {
                       const CameraModel& camera, const Eigen::Isometry3d* camera_to_base = nullptr);
 
  private:
+  // The box's features (clipped to the image): bearing, angular height and their desired values; false with
+  // r->reason set when the box is unusable.
+  bool boxFeatures(double box_x, double box_y, double box_w, double box_h, int image_w, int image_h,
+                   const CameraModel& camera, ServoResult* r, Eigen::Vector3d* centre_ray) const;
+  // ViSP's law for the features of r at the centre ray d; false with r->reason on failure.
+  bool controlLaw(const Eigen::Vector3d& d, const Eigen::Isometry3d& camera_to_base, ServoResult* r);
+  // Gains, sign rules, turn slow-down and limits on r's law output.
+  void shapeCommand(ServoResult* r) const;
   ServoParams params_;
   std::unique_ptr<vpServo> task_;
   std::unique_ptr<vpGenericFeature> s_, sd_;
