@@ -10,4 +10,5 @@
   <exec_depend>hf_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>dynamic_reconfigure</exec_depend>
 </package>

@@ -7,6 +7,7 @@
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>hf_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>std_msgs</depend>

@@ -5,6 +5,7 @@ import threading
 import unittest
 
 import actionlib
+import dynamic_reconfigure.client
 import numpy as np
 import rospy
 import rostest
@@ -149,6 +150,20 @@ class TrackingNodeTest(unittest.TestCase):
         self.assertTrue(r.success, r.message)
         self.assertGreater(r.torso_samples, 0)
         self.wait_for(lambda m: m.state == TargetState.TRACKING and m.bbox.x < 200, 10.0, 'TRACKING after load')
+
+    def test_live_reid_thresholds(self):
+        """The re-id thresholds change on the running node (~core, ~core/thresholds), the schema's checks hold."""
+        core = dynamic_reconfigure.client.Client('tracking_node/core', timeout=20)
+        th = dynamic_reconfigure.client.Client('tracking_node/core/thresholds', timeout=20)
+        before, th_before = core.get_configuration(timeout=5), th.get_configuration(timeout=5)
+        try:
+            self.assertEqual(core.update_configuration({'reid_confirmations': 4})['reid_confirmations'], 4)
+            self.assertEqual(rospy.get_param('/tracking_node/core/reid_confirmations'), 4)
+            self.assertAlmostEqual(th.update_configuration({'sim_torso_v1': 0.75})['sim_torso_v1'], 0.75)
+            self.assertAlmostEqual(rospy.get_param('/tracking_node/core/thresholds/sim_torso_v1'), 0.75)
+        finally:
+            core.update_configuration({'reid_confirmations': before['reid_confirmations']})
+            th.update_configuration({'sim_torso_v1': th_before['sim_torso_v1']})
 
 
 if __name__ == '__main__':

@@ -4,6 +4,7 @@ import math
 import time
 import unittest
 
+import dynamic_reconfigure.client
 import rospy
 import rostest
 from geometry_msgs.msg import PoseStamped, Twist
@@ -90,6 +91,20 @@ class NodeIO(unittest.TestCase):
         self.cmd = None
         self.assertTrue(self.wait(lambda: self.state.mode == FollowingState.IDLE and 'stale' in self.state.reason
                                   and self.cmd is not None and self.cmd.linear.x == 0.0))
+
+    def test_live_camera_switch_thresholds(self):
+        """dynamic_reconfigure changes a threshold on the running node; a value the schema rejects
+        (switch_to_rgbd_box_fraction must be > 0; the slider allows 0) leaves the one in effect."""
+        client = dynamic_reconfigure.client.Client('following_node', timeout=20)
+        before = client.get_configuration(timeout=5)
+        self.assertAlmostEqual(before['min_dwell_time'], 0.5)   # the launch file's value, not the .cfg default
+        try:
+            self.assertAlmostEqual(client.update_configuration({'min_dwell_time': 0.7})['min_dwell_time'], 0.7)
+            self.assertAlmostEqual(rospy.get_param('/following_node/min_dwell_time'), 0.7)
+            answer = client.update_configuration({'switch_to_rgbd_box_fraction': 0.0})
+            self.assertAlmostEqual(answer['switch_to_rgbd_box_fraction'], before['switch_to_rgbd_box_fraction'])
+        finally:
+            client.update_configuration({'min_dwell_time': before['min_dwell_time']})
 
 
 if __name__ == '__main__':

@@ -4,6 +4,7 @@ import math
 import threading
 import unittest
 
+import dynamic_reconfigure.client
 import rospy
 import rostest
 import tf2_ros
@@ -127,6 +128,21 @@ class TestServoNode(unittest.TestCase):
         self.assertIn('NaN', text)
         self.assertIn('empty box', text)
         self.assertIn('unknown camera', text)
+
+    def test_live_limits_through_dynamic_reconfigure(self):
+        """A live change (max_v) applies to the next commands; a change the declarations reject (gain_v = 0,
+        allowed by the .cfg slider) leaves the values in effect."""
+        client = dynamic_reconfigure.client.Client('visual_servo', timeout=20)
+        before = client.get_configuration(timeout=5)
+        try:
+            client.update_configuration({'max_v': 0.3})
+            cmds = self.commands_for(self.target((400.0, 180.0, 30.0, 100.0)))
+            self.assertGreaterEqual(len(cmds), 3)
+            self.assertTrue(all(0.0 < c.linear.x <= 0.3 + 1e-9 for c in cmds), [c.linear.x for c in cmds])
+            answer = client.update_configuration({'gain_v': 0.0})
+            self.assertAlmostEqual(answer['gain_v'], before['gain_v'])
+        finally:
+            client.update_configuration({'max_v': before['max_v'], 'gain_v': before['gain_v']})
 
 
 if __name__ == '__main__':

@@ -125,12 +125,16 @@ class DynamicParams {
   void onReconfigure(Config& c) {
     try {
       const P next = decl_.update(current_, configToMap(c), where_);
-      if (decl_.toMap(next) == decl_.toMap(current_)) return;  // the server's first call: nothing changed
+      const ValueMap before = decl_.toMap(current_), after = decl_.toMap(next);
+      std::string changed;
+      for (const auto& kv : after)
+        if (!(before.at(kv.first) == kv.second)) changed += " " + kv.first + "=" + formatValue(kv.second);
+      if (changed.empty()) return;  // e.g. the server's first call
       current_ = next;
       on_change_(current_);
-      ROS_INFO("%s: parameters changed by dynamic_reconfigure", where_.c_str());
+      ROS_INFO("%s: dynamic_reconfigure:%s", where_.c_str(), changed.c_str());
     } catch (const ParamError& e) {
-      ROS_ERROR("%s: dynamic_reconfigure change rejected: %s", where_.c_str(), e.what());
+      ROS_ERROR("dynamic_reconfigure change rejected: %s", e.what());
       c = mapToConfig(c, decl_.toMap(current_));  // the server publishes what is in effect
     }
   }

@@ -14,9 +14,11 @@ from std_msgs.msg import Bool, String
 
 from hf_common import convert
 from hf_common import types as T
+from hf_common.dynamic_params import DynamicParams
 from hf_common.params import Param, ParamError, non_negative, positive, validate
 from hf_tracking.bank import BankError
-from hf_tracking.target_tracker import TargetTracker
+from hf_tracking.cfg import ReidConfig, ReidThresholdsConfig
+from hf_tracking.target_tracker import SCHEMA as CORE_SCHEMA, TargetTracker
 
 NODE_SCHEMA = {
     'core': Param({}, dict, 'TargetTracker parameters (see the core table)'),
@@ -58,6 +60,7 @@ class TrackingNode:
         # lets an active-camera frame wait (sync_wait) for the other cameras' frames of its stamp.
         self.lock = threading.RLock()
         self.cv = threading.Condition(self.lock)
+        self._start_reconfigure()
         self._done_stamp = {}           # camera -> stamp of its last frame given to the core
         self._sync_timeouts = 0         # active frames that stopped waiting for another camera
         self.bank_file = os.path.expanduser(self.p['bank_file'])
@@ -92,6 +95,23 @@ class TrackingNode:
         rospy.loginfo('tracking_node: use_reid=%s use_motion=%s use_face=%s use_torso=%s, cameras %s',
                       self.core.cfg['use_reid'], self.core.cfg['use_motion'], self.core.cfg['use_face'],
                       self.core.cfg['use_torso'], ', '.join(self.p['subscribe_cameras']))
+
+    def _start_reconfigure(self):
+        """The re-id decision thresholds (~core, cfg/Reid.cfg) and the cosine thresholds per model
+        (~core/thresholds, cfg/ReidThresholds.cfg), live; each change is validated by the core's schema."""
+        where = rospy.get_name() + '/core'
+        thresholds = self.core.cfg['thresholds']
+        th_schema = {k: Param(v, float, 'cosine threshold', lambda x: -1.0 <= x <= 1.0)
+                     for k, v in thresholds.items()}
+
+        def apply(target):
+            def on_change(changed):
+                with self.lock:
+                    target.update(changed)
+            return on_change
+        self.dyn = [DynamicParams(ReidConfig, CORE_SCHEMA, self.core.cfg, apply(self.core.cfg), '~core', where),
+                    DynamicParams(ReidThresholdsConfig, th_schema, thresholds, apply(thresholds), '~core/thresholds',
+                                  where + '/thresholds')]
 
     # ------------------------------------------------------------------ inputs
     def camera_to_base(self, frame_id):

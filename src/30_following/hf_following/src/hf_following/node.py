@@ -11,8 +11,10 @@ from std_msgs.msg import String
 
 from hf_common import convert
 from hf_common import types as T
+from hf_common.dynamic_params import DynamicParams
 from hf_common.params import Param, positive
 from hf_common.ros_params import load_private_params
+from hf_following.cfg import CameraSwitchConfig
 from hf_following.controller import SCHEMA as CORE_SCHEMA, FollowingController, ServoCommand
 
 NODE_SCHEMA = {
@@ -37,6 +39,9 @@ class FollowingNode:
         self.target = None
         self.servo = None
         self.lock = threading.Lock()        # the core is driven by the timer and the cmd_vel feedback
+        # the camera-switch thresholds, live (cfg/CameraSwitch.cfg; validated by the core's schema)
+        self.dyn = DynamicParams(CameraSwitchConfig, CORE_SCHEMA, self.core.cfg, self.on_reconfigure,
+                                 where=rospy.get_name())
         self.tf_buffer = tf2_ros.Buffer(rospy.Duration(5.0))
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.pub_camera = rospy.Publisher('following/active_camera', String, queue_size=1, latch=True)
@@ -55,6 +60,10 @@ class FollowingNode:
         self.timer = rospy.Timer(rospy.Duration(1.0 / self.p['rate']), self.on_timer)
         rospy.loginfo('following_node: action_mode=%s, initial camera %s', self.core.action_mode,
                       self.core.active_camera)
+
+    def on_reconfigure(self, changed):
+        with self.lock:
+            self.core.cfg.update(changed)
 
     def on_target(self, msg):
         self.target = convert.target_from_msg(msg)
