@@ -63,8 +63,10 @@ if(CATKIN_ENABLE_TESTING)
   hf_add_gtest(test_${PROJECT_NAME}_filter test/test_filter.cpp LIBRARIES ${PROJECT_NAME}_core)
   hf_add_gtest(test_${PROJECT_NAME}_map test/test_map.cpp LIBRARIES ${PROJECT_NAME}_test_utils ${PROJECT_NAME}_core)
   hf_add_gtest(test_${PROJECT_NAME}_params test/test_params.cpp LIBRARIES ${PROJECT_NAME}_core)
-  target_compile_definitions(test_${PROJECT_NAME}_params PRIVATE
-    HF_DOCS_FILE="${CMAKE_CURRENT_SOURCE_DIR}/../../../docs/${PROJECT_NAME}.md")
+  if(TARGET test_${PROJECT_NAME}_params)
+    target_compile_definitions(test_${PROJECT_NAME}_params PRIVATE
+      HF_DOCS_FILE="${CMAKE_CURRENT_SOURCE_DIR}/../../../docs/${PROJECT_NAME}.md")
+  endif()
   hf_add_gtest(test_${PROJECT_NAME}_ros_adapters test/test_ros_adapters.cpp
     LIBRARIES ${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
   find_package(rostest REQUIRED)

@@ -1,5 +1,7 @@
-# CMake helpers shared by the hf C++ packages (exported through hf_param_check's CFG_EXTRAS: a package that
-# find_package(catkin COMPONENTS hf_param_check ...) has them).
+# CMake helpers shared by the hf C++ packages: hf_add_gtest, hf_add_pybind11_module (exported through
+# hf_param_check's CFG_EXTRAS: a package that find_package(catkin COMPONENTS hf_param_check ...) has them).
+# The packages' own install() of targets stays in their CMakeLists: catkin_lint checks it there and cannot
+# see into a function.
 
 # hf_add_gtest(TARGET SOURCES... [LIBRARIES libs...])
 #   catkin_add_gtest + target_link_libraries (skipped like catkin_add_gtest when gtest is missing).
@@ -22,3 +24,4 @@ function(hf_add_pybind11_module target source)
     LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
   install(TARGETS ${target} LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 endfunction()
+

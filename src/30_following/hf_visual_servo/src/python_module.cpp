@@ -94,22 +94,12 @@ struct PyServo {
 };
 
 py::dict resultToDict(const ServoResult& r) {
-  py::dict d;
-  d["ok"] = r.ok;
-  d["reason"] = r.reason;
-  d["v"] = r.v;
-  d["omega"] = r.omega;
-  d["v_law"] = r.v_law;
-  d["omega_law"] = r.omega_law;
-  d["bearing"] = r.bearing;
-  d["bearing_desired"] = r.bearing_desired;
-  d["alpha"] = r.alpha;
-  d["alpha_desired"] = r.alpha_desired;
-  d["range_estimate"] = r.range_estimate;
-  d["error_bearing"] = r.error_bearing;
-  d["error_height"] = r.error_height;
-  d["saturated"] = r.saturated;
-  return d;
+  using namespace pybind11::literals;
+  return py::dict("ok"_a = r.ok, "reason"_a = r.reason, "v"_a = r.v, "omega"_a = r.omega, "v_law"_a = r.v_law,
+                  "omega_law"_a = r.omega_law, "bearing"_a = r.bearing, "bearing_desired"_a = r.bearing_desired,
+                  "alpha"_a = r.alpha, "alpha_desired"_a = r.alpha_desired, "range_estimate"_a = r.range_estimate,
+                  "error_bearing"_a = r.error_bearing, "error_height"_a = r.error_height,
+                  "saturated"_a = r.saturated);
 }
 
 }  // namespace

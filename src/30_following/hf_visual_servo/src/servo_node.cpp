@@ -152,16 +152,6 @@ class ServoNode {
 }  // namespace hf_visual_servo
 
 int main(int argc, char** argv) {
-  const int printed = hf_param_check::printParamsIfAsked(argc, argv, hf_visual_servo::nodeDeclarations(), "servo_node");
-  if (printed >= 0) return printed;
-  ros::init(argc, argv, "visual_servo");
-  ros::NodeHandle nh, pnh("~");
-  try {
-    hf_visual_servo::ServoNode node(nh, pnh);
-    ros::spin();
-  } catch (const std::exception& e) {
-    ROS_FATAL("hf_visual_servo: %s", e.what());
-    return 1;
-  }
-  return 0;
+  return hf_param_check::runNode<hf_visual_servo::ServoNode>(argc, argv, "visual_servo",
+                                                             hf_visual_servo::nodeDeclarations(), "servo_node");
 }

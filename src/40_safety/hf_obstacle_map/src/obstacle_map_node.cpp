@@ -211,17 +211,7 @@ class ObstacleMapNode {
 }  // namespace hf_obstacle_map
 
 int main(int argc, char** argv) {
-  const int printed = hf_param_check::printParamsIfAsked(argc, argv, hf_obstacle_map::nodeDeclarations(),
-                                                         "obstacle_map_node");
-  if (printed >= 0) return printed;
-  ros::init(argc, argv, "obstacle_map");
-  ros::NodeHandle nh, pnh("~");
-  try {
-    hf_obstacle_map::ObstacleMapNode node(nh, pnh);
-    ros::spin();
-  } catch (const std::exception& e) {
-    ROS_FATAL("hf_obstacle_map: %s", e.what());
-    return 1;
-  }
-  return 0;
+  return hf_param_check::runNode<hf_obstacle_map::ObstacleMapNode>(argc, argv, "obstacle_map",
+                                                                   hf_obstacle_map::nodeDeclarations(),
+                                                                   "obstacle_map_node");
 }

@@ -3,9 +3,8 @@
 //
 //   const P p = hf_param_check::loadPrivate(declarations(), pnh);   // throws ParamError naming pnh's namespace
 //
-// and, in main() before ros::init, `--print-params` / `--write-docs FILE` for the docs table (README.md):
-//   if (const int rc = hf_param_check::printParamsIfAsked(argc, argv, declarations(), "servo_node"); rc >= 0)
-//     return rc;
+// and the node's whole main(), with `--print-params` / `--write-docs FILE` for the docs table (README.md):
+//   return hf_param_check::runNode<ServoNode>(argc, argv, "visual_servo", nodeDeclarations(), "servo_node");
 #pragma once
 
 #include <fstream>
@@ -13,7 +12,7 @@
 #include <string>
 
 #include <XmlRpcValue.h>
-#include <ros/node_handle.h>
+#include <ros/ros.h>
 
 #include "hf_param_check/declarations.h"
 #include "hf_param_check/docs_table.h"
@@ -97,6 +96,32 @@ int printParamsIfAsked(int argc, char** argv, const Declarations<P>& decl, const
     }
   }
   return -1;
+}
+
+// The whole main() of a thin node: the --print-params / --write-docs flags, ros::init(default_name), then
+// Node(nh, private nh) and ros::spin(); an exception while starting (a ParamError above all) is logged with
+// ROS_FATAL and gives exit code 1.
+//   int main(int argc, char** argv) {
+//     return hf_param_check::runNode<ServoNode>(argc, argv, "visual_servo", nodeDeclarations(), "servo_node");
+//   }
+template <class Node, class P>
+int runNode(int argc, char** argv, const std::string& default_name, const Declarations<P>& decl,
+            const std::string& executable) {
+  const int printed = printParamsIfAsked(argc, argv, decl, executable);
+  if (printed >= 0) return printed;
+  ros::init(argc, argv, default_name);
+  ros::NodeHandle nh, pnh("~");
+  try {
+    Node node(nh, pnh);
+    ros::spin();
+  } catch (const ParamError& e) {  // names the namespace already
+    ROS_FATAL("%s", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    ROS_FATAL("%s: %s", ros::this_node::getName().c_str(), e.what());
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace hf_param_check
