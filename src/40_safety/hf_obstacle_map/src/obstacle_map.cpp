@@ -89,17 +89,26 @@ void ObstacleMap::clear() {
   dynamic_.clear();
 }
 
+struct ObstacleMap::Scan {
+  octomap::point3d origin;
+  octomap::key_type kz0 = 0, kz1 = 0;  // the z band of tracked free space
+  uint16_t stamp = 0;                  // this scan's ring stamp
+  std::size_t n_cached = 0;            // free cells skipped: already clamped free
+  octomap::KeySet occupied, endpoints;
+  octomap::KeyRay ray;
+};
+
 UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, const Eigen::Vector3f& sensor_origin,
                                 const Eigen::Vector2f& robot_xy, double cloud_stamp,
                                 const std::vector<Eigen::Vector2f>* people) {
   UpdateStats st;
   const auto t0 = std::chrono::steady_clock::now();
-  const octomap::point3d origin(sensor_origin.x(), sensor_origin.y(), sensor_origin.z());
+  Scan scan;
+  scan.origin = octomap::point3d(sensor_origin.x(), sensor_origin.y(), sensor_origin.z());
   // Free space is only tracked inside the obstacle band (plus one voxel): cells above or below it can never be
   // published, and skipping them saves a third of the updates in a 2.6 m high room.
-  const octomap::key_type kz0 = tree_->coordToKey(params_.min_obstacle_z - params_.resolution);
-  const octomap::key_type kz1 = tree_->coordToKey(params_.max_obstacle_z + params_.resolution);
-  octomap::KeySet occupied_cells, endpoints;
+  scan.kz0 = tree_->coordToKey(params_.min_obstacle_z - params_.resolution);
+  scan.kz1 = tree_->coordToKey(params_.max_obstacle_z + params_.resolution);
   // Free cells: one world-aligned ring buffer of cells around the sensor (x, y modulo ring_n_, z in the band)
   // does both jobs in the single access each ray step makes: dedup within the scan (`seen` == this scan's
   // stamp) and the "already clamped free" cache across scans (a free update of such a cell is a no-op in
@@ -111,77 +120,16 @@ UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, c
     for (auto& c : ring_) c.seen = 0;
     scan_stamp_ = 1;
   }
-  const uint16_t stamp = scan_stamp_;
-  std::size_t n_cached = 0;
+  scan.stamp = scan_stamp_;
   free_keys_.clear();
-  octomap::KeyRay ray;
-  // One ray per distinct endpoint voxel (OctoMap's discretised update), from the sensor to the voxel centre.
-  // Rays longer than max_ray_range are truncated and their endpoint is not marked (a max-range reading).
-  auto castAll = [&](const Cloud& cloud, bool mark_endpoint) {
-    std::size_t n = 0;
-    endpoints.clear();
-    for (const auto& p : cloud.points) {
-      octomap::OcTreeKey k;
-      if (!tree_->coordToKeyChecked(octomap::point3d(p.x, p.y, p.z), k) || !endpoints.insert(k).second) continue;
-      ++n;
-      octomap::point3d end = tree_->keyToCoord(k);
-      const octomap::point3d d = end - origin;
-      const double len = d.norm();
-      bool hit = mark_endpoint;
-      if (len > params_.max_ray_range) {
-        end = origin + d.normalized() * static_cast<float>(params_.max_ray_range);  // as OctoMap
-        hit = false;
-      }
-      if (hit) occupied_cells.insert(k);
-      if (!tree_->computeRayKeys(origin, end, ray)) continue;
-      for (const auto& rk : ray) {
-        if (rk[2] < kz0 || rk[2] > kz1) continue;
-        RingCell& c = ringCell(rk, kz0);
-        const uint32_t tag = (static_cast<uint32_t>(rk[0]) << 16) | rk[1];
-        if (c.tag != tag) {
-          c.tag = tag;
-          c.seen = 0;
-          c.clamped = 0;
-        }
-        if (c.seen == stamp) continue;
-        c.seen = stamp;
-        if (c.clamped) ++n_cached;
-        else free_keys_.push_back(rk);
-      }
-    }
-    return n;
-  };
-  st.obstacle_points = castAll(obstacles, true);
+  st.obstacle_points = castRays(obstacles, true, scan);
   // Ground / ceiling hits: free space along the ray, endpoint not marked (it is not an obstacle).
-  if (clearing) st.clearing_points = castAll(*clearing, false);
-  // Few updates (the steady state: most cells cached): non-lazy, OctoMap keeps the inner nodes and pruning up
-  // to date along each updated path, cheaper than a full updateInnerOccupancy() pass. Many updates (a fresh
-  // map, a big move): lazy updates, then one inner-node pass and one prune pass over the tree.
-  const bool lazy = free_keys_.size() + occupied_cells.size() > kLazyAbove;
-  const float clamp_min_log = tree_->getClampingThresMinLog();
-  std::size_t n_free = 0;
-  for (const auto& k : free_keys_) {
-    if (occupied_cells.count(k)) continue;
-    const octomap::OcTreeNode* n = tree_->updateNode(k, false, lazy);
-    ringCell(k, kz0).clamped = (n != nullptr && n->getLogOdds() <= clamp_min_log) ? 1 : 0;
-    ++n_free;
-  }
-  for (const auto& k : occupied_cells) {
-    tree_->updateNode(k, true, lazy);
-    if (k[2] >= kz0 && k[2] <= kz1) {
-      RingCell& c = ringCell(k, kz0);
-      if (c.tag == ((static_cast<uint32_t>(k[0]) << 16) | k[1])) c.clamped = 0;
-    }
-  }
-  if (lazy) {
-    tree_->updateInnerOccupancy();
-    tree_->prune();
-  }
-  if (params_.people_radius > 0.0 && std::isfinite(cloud_stamp)) decayDynamic(occupied_cells, cloud_stamp, people, st);
+  if (clearing) st.clearing_points = castRays(*clearing, false, scan);
+  st.free_cells = applyScan(scan);
+  if (params_.people_radius > 0.0 && std::isfinite(cloud_stamp)) decayDynamic(scan.occupied, cloud_stamp, people, st);
   st.dynamic_voxels = dynamic_.size();
-  st.free_cells = n_free;
-  st.free_cells_cached = n_cached;
-  st.occupied_cells = occupied_cells.size();
+  st.free_cells_cached = scan.n_cached;
+  st.occupied_cells = scan.occupied.size();
   st.insert_ms = msSince(t0);
 
   center_ = robot_xy;
@@ -191,6 +139,70 @@ UpdateStats ObstacleMap::update(const Cloud& obstacles, const Cloud* clearing, c
     st.prune_ms = msSince(t1);
   }
   return st;
+}
+
+// One ray per distinct endpoint voxel (OctoMap's discretised update), from the sensor to the voxel centre.
+// Rays longer than max_ray_range are truncated and their endpoint is not marked (a max-range reading).
+std::size_t ObstacleMap::castRays(const Cloud& cloud, bool mark_endpoint, Scan& scan) {
+  std::size_t n = 0;
+  scan.endpoints.clear();
+  for (const auto& p : cloud.points) {
+    octomap::OcTreeKey k;
+    if (!tree_->coordToKeyChecked(octomap::point3d(p.x, p.y, p.z), k) || !scan.endpoints.insert(k).second) continue;
+    ++n;
+    octomap::point3d end = tree_->keyToCoord(k);
+    const octomap::point3d d = end - scan.origin;
+    const double len = d.norm();
+    bool hit = mark_endpoint;
+    if (len > params_.max_ray_range) {
+      end = scan.origin + d.normalized() * static_cast<float>(params_.max_ray_range);  // as OctoMap
+      hit = false;
+    }
+    if (hit) scan.occupied.insert(k);
+    if (!tree_->computeRayKeys(scan.origin, end, scan.ray)) continue;
+    for (const auto& rk : scan.ray) {
+      if (rk[2] < scan.kz0 || rk[2] > scan.kz1) continue;
+      RingCell& c = ringCell(rk, scan.kz0);
+      const uint32_t tag = (static_cast<uint32_t>(rk[0]) << 16) | rk[1];
+      if (c.tag != tag) {
+        c.tag = tag;
+        c.seen = 0;
+        c.clamped = 0;
+      }
+      if (c.seen == scan.stamp) continue;
+      c.seen = scan.stamp;
+      if (c.clamped) ++scan.n_cached;
+      else free_keys_.push_back(rk);
+    }
+  }
+  return n;
+}
+
+std::size_t ObstacleMap::applyScan(const Scan& scan) {
+  // Few updates (the steady state: most cells cached): non-lazy, OctoMap keeps the inner nodes and pruning up
+  // to date along each updated path, cheaper than a full updateInnerOccupancy() pass. Many updates (a fresh
+  // map, a big move): lazy updates, then one inner-node pass and one prune pass over the tree.
+  const bool lazy = free_keys_.size() + scan.occupied.size() > kLazyAbove;
+  const float clamp_min_log = tree_->getClampingThresMinLog();
+  std::size_t n_free = 0;
+  for (const auto& k : free_keys_) {
+    if (scan.occupied.count(k)) continue;
+    const octomap::OcTreeNode* n = tree_->updateNode(k, false, lazy);
+    ringCell(k, scan.kz0).clamped = (n != nullptr && n->getLogOdds() <= clamp_min_log) ? 1 : 0;
+    ++n_free;
+  }
+  for (const auto& k : scan.occupied) {
+    tree_->updateNode(k, true, lazy);
+    if (k[2] >= scan.kz0 && k[2] <= scan.kz1) {
+      RingCell& c = ringCell(k, scan.kz0);
+      if (c.tag == ((static_cast<uint32_t>(k[0]) << 16) | k[1])) c.clamped = 0;
+    }
+  }
+  if (lazy) {
+    tree_->updateInnerOccupancy();
+    tree_->prune();
+  }
+  return n_free;
 }
 
 void ObstacleMap::decayDynamic(const octomap::KeySet& hits, double stamp, const std::vector<Eigen::Vector2f>* people,

@@ -70,51 +70,59 @@ std::vector<std::string> kittiFiles(const std::string& p) {
   std::sort(out.begin(), out.end());
   return out;
 }
-}  // namespace
 
-int main(int argc, char** argv) {
+struct Options {
   int scans = 60;
   std::size_t points = 20000;
   std::string kitti;
   FilterParams fp;  // defaults = config/hf_obstacle_map.yaml
   MapParams mp;
-  mp.people_radius = 0.45;  // as hf_obstacle_map.yaml: the office scene's person is "detected" every scan
+};
+
+// false (usage printed) on a bad argument.
+bool parseArgs(int argc, char** argv, Options* o) {
+  o->mp.people_radius = 0.45;  // as hf_obstacle_map.yaml: the office scene's person is "detected" every scan
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--scans" && i + 1 < argc) scans = std::max(5, std::atoi(argv[++i]));
-    else if (a == "--points" && i + 1 < argc) points = static_cast<std::size_t>(std::max(100, std::atoi(argv[++i])));
-    else if (a == "--kitti" && i + 1 < argc) kitti = argv[++i];
-    else if (a == "--resolution" && i + 1 < argc) mp.resolution = std::atof(argv[++i]);
-    else if (a == "--max-ray-range" && i + 1 < argc) mp.max_ray_range = std::atof(argv[++i]);
-    else if (a == "--map-radius" && i + 1 < argc) mp.map_radius = std::atof(argv[++i]);
-    else if (a == "--people-radius" && i + 1 < argc) mp.people_radius = std::atof(argv[++i]);
+    if (a == "--scans" && i + 1 < argc) o->scans = std::max(5, std::atoi(argv[++i]));
+    else if (a == "--points" && i + 1 < argc) o->points = static_cast<std::size_t>(std::max(100, std::atoi(argv[++i])));
+    else if (a == "--kitti" && i + 1 < argc) o->kitti = argv[++i];
+    else if (a == "--resolution" && i + 1 < argc) o->mp.resolution = std::atof(argv[++i]);
+    else if (a == "--max-ray-range" && i + 1 < argc) o->mp.max_ray_range = std::atof(argv[++i]);
+    else if (a == "--map-radius" && i + 1 < argc) o->mp.map_radius = std::atof(argv[++i]);
+    else if (a == "--people-radius" && i + 1 < argc) o->mp.people_radius = std::atof(argv[++i]);
     else {
       std::cerr << "usage: octomap_benchmark [--scans N] [--points N] [--kitti DIR_OR_BIN] [--resolution M]"
                    " [--max-ray-range M] [--map-radius M] [--people-radius M]\n";
-      return 2;
+      return false;
     }
   }
-  std::string source;
-  const std::vector<Ray2> pattern = defaultMid360Pattern(&source);
-  const Scene scene = Scene::office();
-  // The node derives the published z band from the filter's band (see obstacle_map_node.cpp).
-  mp.min_obstacle_z = fp.ground_z - mp.resolution;
-  mp.max_obstacle_z = fp.ceiling_z + mp.resolution;
-  CloudFilter filter(fp);
-  ObstacleMap map(mp);
+  // The node derives the published z band from the filter's band (see node_params.cpp).
+  o->mp.min_obstacle_z = o->fp.ground_z - o->mp.resolution;
+  o->mp.max_obstacle_z = o->fp.ceiling_z + o->mp.resolution;
+  return true;
+}
+
+// Per-scan figures of the office run (after the warm-up scans).
+struct Samples {
+  std::vector<double> n_cached, c_insert, c_filter, n_free, t_filter, t_insert, t_prune, t_project, t_total, n_obst,
+      n_clear, n_raw;
+  std::size_t max_dynamic = 0;
+};
+
+// The robot drives along x through the office at 1 m/s (0.1 m per scan), no rotation.
+Samples runOffice(const Options& o, const std::vector<Ray2>& pattern, const Scene& scene, ObstacleMap& map) {
+  CloudFilter filter(o.fp);
   Eigen::Isometry3f base_T_sensor = Eigen::Isometry3f::Identity();
   base_T_sensor.translation() = Eigen::Vector3f(0.f, 0.f, 0.55f);
-
   const std::vector<Eigen::Vector2f> people{Eigen::Vector2f(1.8f, -1.0f)};  // Scene::office()'s person
-  std::size_t max_dynamic = 0;
-  std::vector<double> n_cached, c_insert, c_filter, n_free, t_filter, t_insert, t_prune, t_project, t_total, n_obst, n_clear, n_raw;
+  Samples r;
   std::size_t offset = 0;
   const int warmup = 3;
-  for (int s = 0; s < scans + warmup; ++s) {
-    // The robot drives along x through the office at 1 m/s (0.1 m per scan), no rotation.
+  for (int s = 0; s < o.scans + warmup; ++s) {
     const Eigen::Vector3f base(-3.0f + 0.1f * s, -0.5f, 0.f);
-    Cloud raw = simulateScan(scene, pattern, offset, points, base + base_T_sensor.translation(), 40.f, 0.01f, s + 1);
-    offset += points;
+    Cloud raw = simulateScan(scene, pattern, offset, o.points, base + base_T_sensor.translation(), 40.f, 0.01f, s + 1);
+    offset += o.points;
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = cpuMs();
     Cloud obst, clear;
@@ -126,25 +134,29 @@ int main(int argc, char** argv) {
     const double c1 = cpuMs();
     const UpdateStats st =
         map.update(obst, &clear, base + base_T_sensor.translation(), base.head<2>(), 0.1 * s, &people);
-    max_dynamic = std::max(max_dynamic, st.dynamic_voxels);
+    r.max_dynamic = std::max(r.max_dynamic, st.dynamic_voxels);
     const double c2 = cpuMs();
     const auto t2 = std::chrono::steady_clock::now();
     const auto obstacles = map.obstacles2d();
     const double p_ms = ms(t2);
     if (s < warmup) continue;
-    t_filter.push_back(f_ms);
-    c_filter.push_back(c1 - c0);
-    c_insert.push_back(c2 - c1 - st.prune_ms);  // insert only (prune runs inside update every N scans)
-    t_insert.push_back(st.insert_ms);
-    n_free.push_back(static_cast<double>(st.free_cells));
-    n_cached.push_back(static_cast<double>(st.free_cells_cached));
-    t_prune.push_back(st.prune_ms);
-    t_project.push_back(p_ms);
-    t_total.push_back(ms(t0));
-    n_obst.push_back(static_cast<double>(obst.size()));
-    n_clear.push_back(static_cast<double>(clear.size()));
-    n_raw.push_back(static_cast<double>(raw.size()));
+    r.t_filter.push_back(f_ms);
+    r.c_filter.push_back(c1 - c0);
+    r.c_insert.push_back(c2 - c1 - st.prune_ms);  // insert only (prune runs inside update every N scans)
+    r.t_insert.push_back(st.insert_ms);
+    r.n_free.push_back(static_cast<double>(st.free_cells));
+    r.n_cached.push_back(static_cast<double>(st.free_cells_cached));
+    r.t_prune.push_back(st.prune_ms);
+    r.t_project.push_back(p_ms);
+    r.t_total.push_back(ms(t0));
+    r.n_obst.push_back(static_cast<double>(obst.size()));
+    r.n_clear.push_back(static_cast<double>(clear.size()));
+    r.n_raw.push_back(static_cast<double>(raw.size()));
   }
+  return r;
+}
+
+void printOffice(const Options& o, const std::string& source, const Samples& r, const ObstacleMap& map) {
 #ifdef NDEBUG
   const char* build = "Release";
 #else
@@ -157,76 +169,91 @@ int main(int argc, char** argv) {
     std::fclose(f);
   }
   std::printf("octomap_scan_pattern: %s\n", source.c_str());
-  std::printf("octomap_scans: %d\n", scans);
-  std::printf("octomap_scan_points_median: %.0f\n", median(n_raw));
-  std::printf("octomap_filtered_obstacle_points_median: %.0f\n", median(n_obst));
-  std::printf("octomap_filtered_clearing_points_median: %.0f\n", median(n_clear));
-  std::printf("octomap_resolution_m: %.3f\n", mp.resolution);
-  std::printf("octomap_max_ray_range_m: %.2f\n", mp.max_ray_range);
-  std::printf("octomap_free_cells_updated_median: %.0f\n", median(n_free));
-  std::printf("octomap_free_cells_skipped_clamped_median: %.0f\n", median(n_cached));
-  std::printf("filter_ms_median: %.3f\n", median(t_filter));
-  std::printf("octomap_insert_ms_median: %.3f\n", median(t_insert));
-  std::printf("filter_cpu_ms_median: %.3f\n", median(c_filter));
-  std::printf("octomap_insert_cpu_ms_median: %.3f\n", median(c_insert));
-  std::printf("octomap_insert_ms_p90: %.3f\n", percentile(t_insert, 0.9));
+  std::printf("octomap_scans: %d\n", o.scans);
+  std::printf("octomap_scan_points_median: %.0f\n", median(r.n_raw));
+  std::printf("octomap_filtered_obstacle_points_median: %.0f\n", median(r.n_obst));
+  std::printf("octomap_filtered_clearing_points_median: %.0f\n", median(r.n_clear));
+  std::printf("octomap_resolution_m: %.3f\n", o.mp.resolution);
+  std::printf("octomap_max_ray_range_m: %.2f\n", o.mp.max_ray_range);
+  std::printf("octomap_free_cells_updated_median: %.0f\n", median(r.n_free));
+  std::printf("octomap_free_cells_skipped_clamped_median: %.0f\n", median(r.n_cached));
+  std::printf("filter_ms_median: %.3f\n", median(r.t_filter));
+  std::printf("octomap_insert_ms_median: %.3f\n", median(r.t_insert));
+  std::printf("filter_cpu_ms_median: %.3f\n", median(r.c_filter));
+  std::printf("octomap_insert_cpu_ms_median: %.3f\n", median(r.c_insert));
+  std::printf("octomap_insert_ms_p90: %.3f\n", percentile(r.t_insert, 0.9));
   double prune_sum = 0.0, prune_max = 0.0;
-  for (double t : t_prune) { prune_sum += t; prune_max = std::max(prune_max, t); }
-  std::printf("octomap_prune_every_scans: %d\n", mp.prune_every);
-  std::printf("octomap_prune_ms_mean_per_scan: %.3f\n", t_prune.empty() ? 0.0 : prune_sum / t_prune.size());
+  for (double t : r.t_prune) { prune_sum += t; prune_max = std::max(prune_max, t); }
+  std::printf("octomap_prune_every_scans: %d\n", o.mp.prune_every);
+  std::printf("octomap_prune_ms_mean_per_scan: %.3f\n", r.t_prune.empty() ? 0.0 : prune_sum / r.t_prune.size());
   std::printf("octomap_prune_ms_max: %.3f\n", prune_max);
-  std::printf("octomap_projection_ms_median: %.3f\n", median(t_project));
-  std::printf("octomap_total_ms_median: %.3f\n", median(t_total));
-  std::printf("octomap_people_radius_m: %.2f\n", mp.people_radius);
-  std::printf("octomap_dynamic_voxels_max: %zu\n", max_dynamic);
+  std::printf("octomap_projection_ms_median: %.3f\n", median(r.t_project));
+  std::printf("octomap_total_ms_median: %.3f\n", median(r.t_total));
+  std::printf("octomap_people_radius_m: %.2f\n", o.mp.people_radius);
+  std::printf("octomap_dynamic_voxels_max: %zu\n", r.max_dynamic);
   std::printf("octomap_leaves: %zu\n", map.numLeaves());
   std::printf("octomap_obstacle_cells_2d: %zu\n", map.obstacles2d().size());
+}
 
-  // Reference: OctoMap's plain insertPointCloud of the unfiltered 20k-point scan (no voxel grid, ground and
-  // ceiling hits inserted as obstacles) into a fresh tree, discretised.
-  {
-    std::vector<double> t_raw;
-    for (int s = 0; s < std::min(scans, 20); ++s) {
-      octomap::OcTree tree(mp.resolution);
-      Cloud raw = simulateScan(scene, pattern, s * points, points, Eigen::Vector3f(0.f, -0.5f, 0.55f));
-      octomap::Pointcloud pc;
-      for (const auto& p : raw.points) pc.push_back(p.x, p.y - 0.5f, p.z + 0.55f);
-      const auto t0 = std::chrono::steady_clock::now();
-      tree.insertPointCloud(pc, octomap::point3d(0.f, -0.5f, 0.55f), mp.max_ray_range, false, true);
-      t_raw.push_back(ms(t0));
-    }
-    std::printf("octomap_insert_unfiltered_ms_median: %.3f\n", median(t_raw));
+// Reference: OctoMap's plain insertPointCloud of the unfiltered 20k-point scan (no voxel grid, ground and
+// ceiling hits inserted as obstacles) into a fresh tree, discretised.
+void printUnfilteredReference(const Options& o, const std::vector<Ray2>& pattern, const Scene& scene) {
+  std::vector<double> t_raw;
+  for (int s = 0; s < std::min(o.scans, 20); ++s) {
+    octomap::OcTree tree(o.mp.resolution);
+    Cloud raw = simulateScan(scene, pattern, s * o.points, o.points, Eigen::Vector3f(0.f, -0.5f, 0.55f));
+    octomap::Pointcloud pc;
+    for (const auto& p : raw.points) pc.push_back(p.x, p.y - 0.5f, p.z + 0.55f);
+    const auto t0 = std::chrono::steady_clock::now();
+    tree.insertPointCloud(pc, octomap::point3d(0.f, -0.5f, 0.55f), o.mp.max_ray_range, false, true);
+    t_raw.push_back(ms(t0));
   }
+  std::printf("octomap_insert_unfiltered_ms_median: %.3f\n", median(t_raw));
+}
 
-  if (!kitti.empty()) {
-    const auto files = kittiFiles(kitti);
-    if (files.empty()) {
-      std::printf("kitti: skipped (no .bin under %s)\n", kitti.c_str());
-    } else {
-      ObstacleMap kmap(mp);
-      Eigen::Isometry3f k_base_T_sensor = Eigen::Isometry3f::Identity();
-      k_base_T_sensor.translation() = Eigen::Vector3f(0.f, 0.f, 1.73f);
-      FilterParams kfp = fp;
-      kfp.footprint_radius = 1.0;  // a car
-      kfp.body_height = 1.6;
-      kfp.ceiling_z = 2.5;
-      CloudFilter kfilter(kfp);
-      std::vector<double> kf, ki, kn;
-      for (const auto& file : files) {
-        Cloud raw = loadKitti(file);
-        const auto t0 = std::chrono::steady_clock::now();
-        Cloud obst, clear;
-        kfilter.apply(raw, k_base_T_sensor, obst, &clear);
-        kf.push_back(ms(t0));
-        kmap.clear();
-        ki.push_back(kmap.update(obst, &clear, k_base_T_sensor.translation(), Eigen::Vector2f::Zero()).insert_ms);
-        kn.push_back(static_cast<double>(raw.size()));
-      }
-      std::printf("kitti_scans: %zu\n", files.size());
-      std::printf("kitti_scan_points_median: %.0f\n", median(kn));
-      std::printf("kitti_filter_ms_median: %.3f\n", median(kf));
-      std::printf("kitti_octomap_insert_ms_median: %.3f\n", median(ki));
-    }
+void printKitti(const Options& o) {
+  const auto files = kittiFiles(o.kitti);
+  if (files.empty()) {
+    std::printf("kitti: skipped (no .bin under %s)\n", o.kitti.c_str());
+    return;
   }
+  ObstacleMap kmap(o.mp);
+  Eigen::Isometry3f k_base_T_sensor = Eigen::Isometry3f::Identity();
+  k_base_T_sensor.translation() = Eigen::Vector3f(0.f, 0.f, 1.73f);
+  FilterParams kfp = o.fp;
+  kfp.footprint_radius = 1.0;  // a car
+  kfp.body_height = 1.6;
+  kfp.ceiling_z = 2.5;
+  CloudFilter kfilter(kfp);
+  std::vector<double> kf, ki, kn;
+  for (const auto& file : files) {
+    Cloud raw = loadKitti(file);
+    const auto t0 = std::chrono::steady_clock::now();
+    Cloud obst, clear;
+    kfilter.apply(raw, k_base_T_sensor, obst, &clear);
+    kf.push_back(ms(t0));
+    kmap.clear();
+    ki.push_back(kmap.update(obst, &clear, k_base_T_sensor.translation(), Eigen::Vector2f::Zero()).insert_ms);
+    kn.push_back(static_cast<double>(raw.size()));
+  }
+  std::printf("kitti_scans: %zu\n", files.size());
+  std::printf("kitti_scan_points_median: %.0f\n", median(kn));
+  std::printf("kitti_filter_ms_median: %.3f\n", median(kf));
+  std::printf("kitti_octomap_insert_ms_median: %.3f\n", median(ki));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  if (!parseArgs(argc, argv, &o)) return 2;
+  std::string source;
+  const std::vector<Ray2> pattern = defaultMid360Pattern(&source);
+  const Scene scene = Scene::office();
+  ObstacleMap map(o.mp);
+  const Samples r = runOffice(o, pattern, scene, map);
+  printOffice(o, source, r, map);
+  printUnfilteredReference(o, pattern, scene);
+  if (!o.kitti.empty()) printKitti(o);
   return 0;
 }

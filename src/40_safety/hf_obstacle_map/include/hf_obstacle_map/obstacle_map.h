@@ -100,6 +100,12 @@ class ObstacleMap {
   std::unordered_map<octomap::OcTreeKey, double, octomap::OcTreeKey::KeyHash> dynamic_;  // key -> last hit (s)
   void decayDynamic(const octomap::KeySet& hits, double stamp, const std::vector<Eigen::Vector2f>* people,
                     UpdateStats& st);
+  struct Scan;  // one update's ray-casting state (obstacle_map.cpp)
+  // Casts a ray per distinct endpoint voxel of `cloud` into scan (free cells to free_keys_, hits to
+  // scan.occupied when mark_endpoint); returns the number of distinct endpoints.
+  std::size_t castRays(const Cloud& cloud, bool mark_endpoint, Scan& scan);
+  // Applies scan's free and occupied cells to the tree; returns the free cells updated.
+  std::size_t applyScan(const Scan& scan);
 };
 
 }  // namespace hf_obstacle_map
