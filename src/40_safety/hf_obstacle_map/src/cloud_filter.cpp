@@ -1,8 +1,10 @@
 #include "hf_obstacle_map/cloud_filter.h"
 
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_set>
 
 #include <pcl/filters/voxel_grid.h>
 
@@ -26,6 +28,7 @@ void FilterParams::validate() const {
   require(voxel_leaf == 0 || voxel_leaf >= 0.005, "voxel_leaf below 5 mm overflows the PCL voxel index");
   require(finite(clearing_voxel_leaf) && (clearing_voxel_leaf == 0 || clearing_voxel_leaf >= 0.005),
           "clearing_voxel_leaf must be 0 (off) or >= 0.005");
+  require(finite(max_xy_range) && max_xy_range >= 0, "max_xy_range must be finite and >= 0 (0 = off)");
 }
 
 std::string FilterStats::summary() const {
@@ -62,6 +65,7 @@ FilterStats CloudFilter::apply(const Cloud& in, const Eigen::Isometry3f& base_T_
   const float min_r2 = static_cast<float>(params_.min_range * params_.min_range);
   const float max_r2 = static_cast<float>(params_.max_range * params_.max_range);
   const float ground = static_cast<float>(params_.ground_z), ceiling = static_cast<float>(params_.ceiling_z);
+  const float max_xy2 = static_cast<float>(params_.max_xy_range * params_.max_xy_range);
   const Eigen::Matrix3f R = base_T_sensor.linear();
   const Eigen::Vector3f t = base_T_sensor.translation();
   // One pass instead of a chain of PCL filters: pcl::removeNaNFromPointCloud trusts `is_dense` (a driver that
@@ -78,8 +82,13 @@ FilterStats CloudFilter::apply(const Cloud& in, const Eigen::Isometry3f& base_T_
       continue;
     }
     const Eigen::Vector3f pb = R * ps + t;
-    if (pb.x() * pb.x() + pb.y() * pb.y() < r_body2 && pb.z() < z_body) {
+    const float xy2 = pb.x() * pb.x() + pb.y() * pb.y();
+    if (xy2 < r_body2 && pb.z() < z_body) {
       ++st.body;
+      continue;
+    }
+    if (max_xy2 > 0 && xy2 > max_xy2) {
+      ++st.out_of_range;
       continue;
     }
     if (pb.z() < ground || pb.z() > ceiling) {
@@ -102,6 +111,20 @@ FilterStats CloudFilter::apply(const Cloud& in, const Eigen::Isometry3f& base_T_
     st.clearing = clearing->size();
   }
   return st;
+}
+
+std::vector<Eigen::Vector2d> floorCells(const Cloud& base_points, const Eigen::Isometry3d& map_T_base, double cell) {
+  if (!(cell > 0) || !std::isfinite(cell)) throw std::invalid_argument("floorCells: cell must be finite and > 0");
+  const double inv = 1.0 / cell;
+  std::unordered_set<int64_t> seen;
+  std::vector<Eigen::Vector2d> out;
+  for (const auto& p : base_points.points) {
+    const Eigen::Vector3d o = map_T_base * Eigen::Vector3d(p.x, p.y, p.z);
+    const int64_t cx = static_cast<int64_t>(std::floor(o.x() * inv)), cy = static_cast<int64_t>(std::floor(o.y() * inv));
+    if (!seen.insert(cx * 2000003LL + cy).second) continue;
+    out.emplace_back((cx + 0.5) * cell, (cy + 0.5) * cell);
+  }
+  return out;
 }
 
 }  // namespace hf_obstacle_map

@@ -1,6 +1,9 @@
 // gtests for CloudFilter: NaN/inf, range gate, body crop, ground/ceiling split, voxel grid, bad parameters.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <set>
+
 #include <cmath>
 #include <limits>
 
@@ -135,6 +138,58 @@ TEST(CloudFilter, RejectsBadParameters) {
   p = FilterParams{};
   p.footprint_radius = -1;
   EXPECT_THROW(CloudFilter{p}, std::invalid_argument);
+}
+
+TEST(CloudFilter, PlannerRawScanCells) {
+  // hf_local_planner's raw-scan obstacles: finite points, z band in base_link, a 2D body crop (no height
+  // limit), a horizontal range, then distinct floor cells in odom. CloudFilter + floorCells give the same
+  // cells as that loop written out.
+  FilterParams fp;
+  fp.footprint_radius = 0.30;
+  fp.body_margin = 0.05;
+  fp.body_height = 100.0;  // the crop has no height limit
+  fp.ground_z = 0.05;
+  fp.ceiling_z = 1.6;
+  fp.min_range = 0.0;
+  fp.max_range = 1e3;
+  fp.voxel_leaf = 0.0;
+  fp.max_xy_range = 6.0;
+  const CloudFilter filter(fp);
+  Eigen::Isometry3f base_T_sensor = Eigen::Isometry3f::Identity();
+  base_T_sensor.translation() = Eigen::Vector3f(0.1f, 0.f, 0.55f);
+  Eigen::Isometry3d odom_T_base = Eigen::Isometry3d::Identity();
+  odom_T_base.translation() = Eigen::Vector3d(1.3, -2.1, 0.0);
+  odom_T_base.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Cloud in;
+  std::srand(3);
+  for (int i = 0; i < 5000; ++i) {
+    auto u = [] { return static_cast<float>(std::rand()) / RAND_MAX; };
+    in.push_back(pcl::PointXYZ(16 * u() - 8, 16 * u() - 8, 2.5f * u() - 0.6f));
+  }
+  in.push_back(pcl::PointXYZ(NAN, 0, 0));
+  Cloud obst;
+  filter.apply(in, base_T_sensor, obst, nullptr);
+  const auto cells = floorCells(obst, odom_T_base, 0.05);
+  std::set<std::pair<double, double>> expected;
+  for (const auto& p : in.points) {
+    if (!std::isfinite(p.x)) continue;
+    const Eigen::Vector3d b = base_T_sensor.cast<double>() * Eigen::Vector3d(p.x, p.y, p.z);
+    if (b.z() < 0.05 || b.z() > 1.6) continue;
+    const double r = std::hypot(b.x(), b.y());
+    if (r < 0.35 || r > 6.0) continue;
+    const Eigen::Vector3d o = odom_T_base * b;
+    expected.insert({(std::floor(o.x() / 0.05) + 0.5) * 0.05, (std::floor(o.y() / 0.05) + 0.5) * 0.05});
+  }
+  std::set<std::pair<double, double>> got;
+  for (const auto& c : cells) got.insert({c.x(), c.y()});
+  EXPECT_EQ(got.size(), cells.size());  // distinct
+  EXPECT_GT(expected.size(), 1000u);
+  std::size_t common = 0;
+  for (const auto& c : got) common += expected.count(c);
+  // float vs double at a cell border may move a point by one cell: allow a handful out of thousands
+  EXPECT_GE(common + 5, expected.size());
+  EXPECT_GE(common + 5, got.size());
+  EXPECT_THROW(floorCells(obst, odom_T_base, 0.0), std::invalid_argument);
 }
 
 int main(int argc, char** argv) {

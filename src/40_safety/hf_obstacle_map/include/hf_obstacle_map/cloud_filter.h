@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <pcl/point_cloud.h>
@@ -23,6 +24,8 @@ struct FilterParams {
   double max_range = 40.0;         // m from the sensor: farther returns are dropped
   double voxel_leaf = 0.05;        // m, VoxelGrid leaf for obstacle points (0 = off)
   double clearing_voxel_leaf = 0.20;  // m, VoxelGrid leaf for ground/ceiling (clearing) points (0 = off)
+  double max_xy_range = 0.0;       // m in base_link xy from the robot's centre: farther points are dropped
+                                   // (0 = off; the planner's raw-scan obstacles use it)
   // Throws std::invalid_argument with a message naming the offending field.
   void validate() const;
 };
@@ -30,7 +33,7 @@ struct FilterParams {
 struct FilterStats {
   std::size_t input = 0;         // points in the cloud
   std::size_t non_finite = 0;    // NaN / inf coordinates
-  std::size_t out_of_range = 0;  // closer than min_range or farther than max_range
+  std::size_t out_of_range = 0;  // closer than min_range or farther than max_range (or max_xy_range)
   std::size_t body = 0;          // inside the robot's body cylinder
   std::size_t ground = 0;        // below ground_z (kept as clearing rays)
   std::size_t ceiling = 0;       // above ceiling_z (kept as clearing rays)
@@ -38,6 +41,10 @@ struct FilterStats {
   std::size_t clearing = 0;      // clearing points after the voxel grid
   std::string summary() const;
 };
+
+// The distinct `cell`-sized floor cells (centres, map frame) of base_link points mapped by map_T_base: the
+// planner's 2D obstacle points from a filtered scan. Computed in double, as tf2 would.
+std::vector<Eigen::Vector2d> floorCells(const Cloud& base_points, const Eigen::Isometry3d& map_T_base, double cell);
 
 class CloudFilter {
  public:
