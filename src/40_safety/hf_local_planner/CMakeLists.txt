@@ -24,10 +24,21 @@ catkin_package(INCLUDE_DIRS include LIBRARIES ${PROJECT_NAME}_core
 # ROS-free core library (no catkin include dirs on purpose; only the header-only hf_param_check, which
 # catkin_INCLUDE_DIRS of the node also holds)
 #catkin_lint: ignore duplicate_include_path
-add_library(${PROJECT_NAME}_core src/params.cpp src/distance_grid.cpp src/planner.cpp src/safety_sim.cpp)
+add_library(${PROJECT_NAME}_core
+  src/params.cpp src/distance_grid.cpp src/local_obstacles.cpp src/people_tracker.cpp src/walking_people.cpp
+  src/people_free_grid.cpp src/navigation_function.cpp src/nominal_controller.cpp src/trajectory_generator.cpp
+  src/collision_checker.cpp src/emergency_stop.cpp
+  src/critics/braking_feasibility_critic.cpp src/critics/command_tracking_critic.cpp src/critics/clearance_critic.cpp
+  src/critics/progress_critic.cpp src/critics/recovery_critic.cpp
+  src/planner.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
 target_include_directories(${PROJECT_NAME}_core PRIVATE ${hf_param_check_INCLUDE_DIRS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
+
+# The closed-loop safety simulation: only the benchmark, the Python module and the tests link it (not the node).
+add_library(${PROJECT_NAME}_safety_sim STATIC src/safety_sim.cpp)
+target_link_libraries(${PROJECT_NAME}_safety_sim ${PROJECT_NAME}_core)
+target_compile_options(${PROJECT_NAME}_safety_sim PRIVATE -Wall -Wextra)
 
 # ROS node (thin wrapper)
 add_executable(local_planner_node src/local_planner_node.cpp)
@@ -38,11 +49,11 @@ add_dependencies(local_planner_node ${catkin_EXPORTED_TARGETS})
 if(HF_WITH_HARNESS)
   # Benchmark / closed-loop safety simulation (ROS-free), used by tests/benchmarks/navigation.sh
   add_executable(navigation_benchmark src/navigation_benchmark.cpp)
-  target_link_libraries(navigation_benchmark ${PROJECT_NAME}_core)
+  target_link_libraries(navigation_benchmark ${PROJECT_NAME}_safety_sim)
 
   # Python module hf_local_planner.planner_core, placed in the devel python package
   pybind11_add_module(planner_core MODULE src/python_module.cpp)
-  target_link_libraries(planner_core PRIVATE ${PROJECT_NAME}_core)
+  target_link_libraries(planner_core PRIVATE ${PROJECT_NAME}_safety_sim)
   set_target_properties(planner_core PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
 endif()
@@ -65,7 +76,12 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_${PROJECT_NAME}_planner test/test_planner.cpp)
   target_link_libraries(test_${PROJECT_NAME}_planner ${PROJECT_NAME}_core)
   catkin_add_gtest(test_${PROJECT_NAME}_scenarios test/test_scenarios.cpp)
-  target_link_libraries(test_${PROJECT_NAME}_scenarios ${PROJECT_NAME}_core)
+  target_link_libraries(test_${PROJECT_NAME}_scenarios ${PROJECT_NAME}_safety_sim)
+  # the parts of the planner, each alone
+  foreach(part trajectory_generator navigation_function people_tracker emergency_stop critics)
+    catkin_add_gtest(test_${PROJECT_NAME}_${part} test/test_${part}.cpp)
+    target_link_libraries(test_${PROJECT_NAME}_${part} ${PROJECT_NAME}_core)
+  endforeach()
   find_package(rostest REQUIRED)
   add_rostest(test/planner_node.test)
   add_rostest(test/planner_with_map.test)

@@ -136,7 +136,7 @@ double DistanceGrid::distance(double x, double y) const {
   return std::min(inner, border);
 }
 
-double DistanceGrid::segment_distance(double ax, double ay, double bx, double by, double limit) const {
+double DistanceGrid::segmentDistance(double ax, double ay, double bx, double by, double limit) const {
   if (n_ == 0 || !std::isfinite(ax + ay + bx + by)) return -std::numeric_limits<double>::infinity();
   const double side = n_ * res_;
   auto border = [&](double x, double y) {
@@ -165,7 +165,7 @@ double DistanceGrid::segment_distance(double ax, double ay, double bx, double by
   return std::sqrt(best2);
 }
 
-double DistanceGrid::exact_distance(double x, double y, const std::vector<Point2>& pts) {
+double DistanceGrid::exactDistance(double x, double y, const std::vector<Point2>& pts) {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& p : pts) best = std::min(best, (p.x - x) * (p.x - x) + (p.y - y) * (p.y - y));
   return std::sqrt(best);

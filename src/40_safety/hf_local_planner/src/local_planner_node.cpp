@@ -86,7 +86,7 @@ void load_params(ros::NodeHandle& pnh, hf_local_planner::PlannerParams* pp, Node
   pnh.getParamNames(names);
   ParamMap planner_values;
   std::vector<std::string> known;
-  for (const auto& i : hf_local_planner::param_infos()) known.push_back(i.name);
+  for (const auto& i : hf_local_planner::paramInfos()) known.push_back(i.name);
   known.insert(known.end(), kNodeKeys.begin(), kNodeKeys.end());
   std::map<std::string, ParamValue> node_values;
   std::vector<std::string> errors;
@@ -113,7 +113,7 @@ void load_params(ros::NodeHandle& pnh, hf_local_planner::PlannerParams* pp, Node
     if (std::find(kNodeKeys.begin(), kNodeKeys.end(), mapped) != kNodeKeys.end()) node_values[mapped] = v;
     else if (std::find(known.begin(), known.end(), mapped) != known.end()) planner_values[mapped] = v;
     else {
-      const std::string c = hf_local_planner::closest_key(mapped, known);
+      const std::string c = hf_local_planner::closestKey(mapped, known);
       errors.push_back("unknown parameter " + key + (c.empty() ? "" : " (did you mean '" + c + "'?)"));
     }
   }
@@ -122,7 +122,7 @@ void load_params(ros::NodeHandle& pnh, hf_local_planner::PlannerParams* pp, Node
     for (size_t i = 0; i < errors.size(); ++i) msg += (i ? "; " : "") + errors[i];
     throw ParamError(msg);
   }
-  *pp = hf_local_planner::parse_params(planner_values, pnh.getNamespace());
+  *pp = hf_local_planner::parseParams(planner_values, pnh.getNamespace());
   try {
     for (const auto& kv : node_values) {
       const std::string& k = kv.first;
@@ -206,7 +206,7 @@ class LocalPlannerNode {
     diag_timer_ = nh_.createTimer(ros::Duration(np.diagnostics_period), &LocalPlannerNode::diagnostics, this);
     (void)pnh;
     ROS_INFO("local_planner: mode=%s margin=%.2f m footprint=%.2f m period=%.3f s e-stop=%s raw lidar=%s",
-             hf_local_planner::mode_name(pp.mode).c_str(), pp.safety_margin, pp.footprint_radius, pp.control_period,
+             hf_local_planner::modeName(pp.mode).c_str(), pp.safety_margin, pp.footprint_radius, pp.control_period,
              pp.emergency_stop ? "on" : "OFF", np.lidar_obstacles ? "on" : "off");
   }
 
@@ -391,8 +391,8 @@ class LocalPlannerNode {
       oldest = std::isfinite(oldest) ? std::min(oldest, ps.stamp) : ps.stamp;
     }
     // fresh frames with nobody in them are news too (the people tracks drop whoever left)
-    if (!std::isfinite(oldest)) planner_.clear_people();
-    else planner_.set_people(all, oldest);
+    if (!std::isfinite(oldest)) planner_.clearPeople();
+    else planner_.setPeople(all, oldest);
   }
 
   // The planner (and its e-stop) get the map's points plus the latest raw scan while that is fresh. The
@@ -402,7 +402,7 @@ class LocalPlannerNode {
     const bool lidar_fresh = np_.lidar_obstacles && now - last_lidar_stamp_ <= planner_.params().obstacle_timeout;
     pts_.assign(map_pts_.begin(), map_pts_.end());
     if (lidar_fresh) pts_.insert(pts_.end(), lidar_pts_.begin(), lidar_pts_.end());
-    planner_.set_obstacles(pts_, last_cloud_stamp_);
+    planner_.setObstacles(pts_, last_cloud_stamp_);
     committed_lidar_points_ = lidar_fresh ? lidar_pts_.size() : 0;
   }
 
@@ -471,7 +471,7 @@ class LocalPlannerNode {
     const double now = stamp.toSec();
     hf_local_planner::RobotState s = state_;
     if (!have_odom_) s.stamp = hf_local_planner::kNever;
-    planner_.set_record_rollouts(traj_pub_.getNumSubscribers() > 0);
+    planner_.setRecordRollouts(traj_pub_.getNumSubscribers() > 0);
     commit_people(now);
     const hf_local_planner::PlanOutput o = planner_.plan(s, request_, now);
     geometry_msgs::Twist cmd;
@@ -545,7 +545,7 @@ class LocalPlannerNode {
     best.scale.x = 0.04;
     best.color.b = 1.0f;
     best.color.a = 1.0f;
-    const int c = planner_.chosen_rollout();
+    const int c = planner_.chosenRollout();
     if (c >= 0 && c < static_cast<int>(rs.size())) {
       for (const auto& p : rs[c].points) {
         geometry_msgs::Point q;
@@ -576,18 +576,18 @@ class LocalPlannerNode {
       x.value = v;
       d.values.push_back(x);
     };
-    kv("mode", hf_local_planner::mode_name(planner_.params().mode));
+    kv("mode", hf_local_planner::modeName(planner_.params().mode));
     kv("cycles", std::to_string(cycles_));
     kv("interventions", std::to_string(st.interventions));
     kv("emergency_stops", std::to_string(estops_));
     kv("last_cycle_ms", std::to_string(st.cycle_ms));
     kv("min_clearance_m", std::to_string(st.min_clearance));
     kv("obstacle_clouds", std::to_string(clouds_));
-    kv("obstacle_points", std::to_string(planner_.obstacle_count()));
+    kv("obstacle_points", std::to_string(planner_.obstacleCount()));
     kv("lidar_clouds", std::to_string(lidar_clouds_));
     kv("lidar_points (raw scan cells in use)", std::to_string(committed_lidar_points_));
     kv("empty_clouds (free space)", std::to_string(empty_clouds_));
-    kv("people (detected, in use)", std::to_string(planner_.people_count()));
+    kv("people (detected, in use)", std::to_string(planner_.peopleCount()));
     kv("people the path may pass (last cycle)", std::to_string(st.people));
     kv("dropped_non_finite_points", std::to_string(dropped_));
     kv("rejected_inputs", std::to_string(rejections_));

@@ -78,7 +78,7 @@ Series series(const std::vector<Point2>& pts, bool goal, int cycles, int obstacl
   PlannerParams params;
   if (people > 0) params.nav_people_radius = 0.5;
   Planner planner{params};
-  planner.set_force_full_window(force_full);
+  planner.setForceFullWindow(force_full);
   std::mt19937 rng(goal ? 3 : 4);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int i = 0; i < cycles; ++i) {
@@ -94,8 +94,8 @@ Series series(const std::vector<Point2>& pts, bool goal, int cycles, int obstacl
         for (int a = 0; a < 24; ++a)
           scan.push_back({c.x + 0.25 * std::cos(2 * M_PI * a / 24), c.y + 0.25 * std::sin(2 * M_PI * a / 24)});
       }
-      planner.set_obstacles(scan, t);
-      if (people > 0) planner.set_people(centres, t);
+      planner.setObstacles(scan, t);
+      if (people > 0) planner.setPeople(centres, t);
     }
     RobotState s;
     s.x = 0.25 * u(rng) - 1.0;

@@ -220,7 +220,7 @@ const std::vector<Entry>& entries() {
         else return "must be 'safer' or 'passthrough'";
         return "";
       };
-      e.get = [](const PlannerParams& p) -> ParamValue { return mode_name(p.mode); };
+      e.get = [](const PlannerParams& p) -> ParamValue { return modeName(p.mode); };
       t.push_back(e);
     }
     return t;
@@ -238,13 +238,13 @@ std::string type_of(const ParamValue& v) {
 
 }  // namespace
 
-std::string mode_name(PlannerMode m) { return m == PlannerMode::SAFER ? "safer" : "passthrough"; }
+std::string modeName(PlannerMode m) { return m == PlannerMode::SAFER ? "safer" : "passthrough"; }
 
-std::string closest_key(const std::string& key, const std::vector<std::string>& known) {
+std::string closestKey(const std::string& key, const std::vector<std::string>& known) {
   return hf_param_check::closestKey(key, known);
 }
 
-const std::vector<ParamInfo>& param_infos() {
+const std::vector<ParamInfo>& paramInfos() {
   static const std::vector<ParamInfo> infos = [] {
     std::vector<ParamInfo> v;
     for (const auto& e : entries()) v.push_back(e.info);
@@ -253,7 +253,7 @@ const std::vector<ParamInfo>& param_infos() {
   return infos;
 }
 
-PlannerParams parse_params(const ParamMap& values, const std::string& where) {
+PlannerParams parseParams(const ParamMap& values, const std::string& where) {
   const std::string prefix = where.empty() ? "" : where + ": ";
   std::vector<std::string> known;
   for (const auto& e : entries()) known.push_back(e.info.name);
@@ -265,7 +265,7 @@ PlannerParams parse_params(const ParamMap& values, const std::string& where) {
     for (size_t i = 0; i < unknown.size(); ++i) {
       if (i) msg += ", ";
       msg += unknown[i];
-      std::string c = closest_key(unknown[i], known);
+      std::string c = closestKey(unknown[i], known);
       if (!c.empty()) msg += " (did you mean '" + c + "'?)";
     }
     throw ParamError(msg);
@@ -301,7 +301,7 @@ PlannerParams parse_params(const ParamMap& values, const std::string& where) {
   return p;
 }
 
-ParamMap to_map(const PlannerParams& p) {
+ParamMap toMap(const PlannerParams& p) {
   ParamMap m;
   for (const auto& e : entries()) m[e.info.name] = e.get(p);
   return m;

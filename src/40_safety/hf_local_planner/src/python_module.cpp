@@ -115,7 +115,7 @@ RobotState parse_state(const py::object& pose, const py::object& velocity) {
 
 class PyPlanner {
  public:
-  explicit PyPlanner(const py::dict& params) : planner_(parse_params(to_param_map(params), "Planner")) {}
+  explicit PyPlanner(const py::dict& params) : planner_(parseParams(to_param_map(params), "Planner")) {}
 
   // An (N, 2) -- or, with allow_z, (N, 3) -- float array from any array-like; an empty sequence gives N = 0.
   static py::array_t<double, py::array::c_style> xy_array(const py::object& o, const char* what, bool allow_z) {
@@ -130,23 +130,23 @@ class PyPlanner {
 
   void set_obstacles(const py::object& obstacles, double stamp) {
     if (obstacles.is_none()) {
-      planner_.clear_obstacles();
+      planner_.clearObstacles();
       return;
     }
     const auto arr = xy_array(obstacles, "obstacles", true);
-    planner_.set_obstacles(arr.data(), static_cast<size_t>(arr.shape(0)), static_cast<size_t>(arr.shape(1)), stamp);
+    planner_.setObstacles(arr.data(), static_cast<size_t>(arr.shape(0)), static_cast<size_t>(arr.shape(1)), stamp);
   }
 
   void set_people(const py::object& people, double stamp) {
     if (people.is_none()) {
-      planner_.clear_people();
+      planner_.clearPeople();
       return;
     }
     const auto arr = xy_array(people, "people (centres in odom)", false);
     std::vector<Point2> c;
     auto a = arr.unchecked<2>();
     for (py::ssize_t i = 0; i < a.shape(0); ++i) c.push_back({a(i, 0), a(i, 1)});
-    planner_.set_people(c, stamp);
+    planner_.setPeople(c, stamp);
   }
 
   py::tuple plan(const py::object& pose, const py::object& velocity, const py::object& request,
@@ -229,20 +229,20 @@ PYBIND11_MODULE(planner_core, m) {
       .def("set_obstacles", &PyPlanner::set_obstacles, py::arg("obstacles"), py::arg("stamp"))
       .def("set_people", &PyPlanner::set_people, py::arg("people"), py::arg("stamp"),
            "people: Nx2 centres in odom (None clears them); ignored after obstacle_timeout")
-      .def_property_readonly("people_count", [](const PyPlanner& p) { return p.planner_.people_count(); })
+      .def_property_readonly("people_count", [](const PyPlanner& p) { return p.planner_.peopleCount(); })
       .def_property_readonly("interventions", [](const PyPlanner& p) { return p.planner_.interventions(); })
-      .def_property_readonly("dropped_points", [](const PyPlanner& p) { return p.planner_.dropped_points(); })
-      .def_property_readonly("params", [](const PyPlanner& p) { return from_param_map(to_map(p.planner_.params())); })
-      .def("reset_interventions", [](PyPlanner& p) { p.planner_.reset_interventions(); })
-      .def("set_record_rollouts", [](PyPlanner& p, bool on) { p.planner_.set_record_rollouts(on); })
+      .def_property_readonly("dropped_points", [](const PyPlanner& p) { return p.planner_.droppedPoints(); })
+      .def_property_readonly("params", [](const PyPlanner& p) { return from_param_map(toMap(p.planner_.params())); })
+      .def("reset_interventions", [](PyPlanner& p) { p.planner_.resetInterventions(); })
+      .def("set_record_rollouts", [](PyPlanner& p, bool on) { p.planner_.setRecordRollouts(on); })
       .def("rollouts", &PyPlanner::rollouts,
            "rollouts of the last cycle (when recording): list of (v, omega, admissible, score, Kx2 points)")
-      .def_property_readonly("chosen_rollout", [](const PyPlanner& p) { return p.planner_.chosen_rollout(); });
+      .def_property_readonly("chosen_rollout", [](const PyPlanner& p) { return p.planner_.chosenRollout(); });
 
-  m.def("defaults", []() { return from_param_map(to_map(PlannerParams())); }, "default parameters (dict)");
+  m.def("defaults", []() { return from_param_map(toMap(PlannerParams())); }, "default parameters (dict)");
   m.def("param_docs", []() {
     py::list l;
-    for (const auto& i : param_infos()) l.append(py::make_tuple(i.name, i.type, i.default_value, i.doc));
+    for (const auto& i : paramInfos()) l.append(py::make_tuple(i.name, i.type, i.default_value, i.doc));
     return l;
   }, "list of (name, type, default, doc)");
   m.def("scenario_names", []() {
@@ -251,7 +251,7 @@ PYBIND11_MODULE(planner_core, m) {
     return l;
   });
   m.def("run_scenario", [](const std::string& name, const py::dict& params) {
-    PlannerParams p = params.size() ? parse_params(to_param_map(params), "run_scenario") : sim::loop_params();
+    PlannerParams p = params.size() ? parseParams(to_param_map(params), "run_scenario") : sim::loop_params();
     for (const auto& s : sim::scenarios()) {
       if (s.name != name) continue;
       sim::Result r;

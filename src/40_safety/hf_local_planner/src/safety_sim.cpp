@@ -205,9 +205,9 @@ Result run(const Scenario& sc, const PlannerParams& params, double control_perio
         }
         pts.swap(noisy);
       }
-      planner.set_obstacles(pts, t);
+      planner.setObstacles(pts, t);
       double px, py;
-      if (sc.person_detected && person_at(sc, t, &px, &py)) planner.set_people({{px, py}}, t);
+      if (sc.person_detected && person_at(sc, t, &px, &py)) planner.setPeople({{px, py}}, t);
       next_scan += lidar_period;
     }
     RobotState s;

@@ -25,14 +25,14 @@ class DistanceGrid {
   // Exact distance from the segment (ax, ay)-(bx, by) to the nearest obstacle point, searched within
   // `limit` (returns `limit` when nothing is closer). Points outside the grid are accounted for by the
   // distance to the grid border (a lower bound).
-  double segment_distance(double ax, double ay, double bx, double by, double limit) const;
+  double segmentDistance(double ax, double ay, double bx, double by, double limit) const;
 
   // Exact (brute force) nearest distance, for tests.
-  static double exact_distance(double x, double y, const std::vector<Point2>& pts);
+  static double exactDistance(double x, double y, const std::vector<Point2>& pts);
 
   int size() const { return n_; }
   double resolution() const { return res_; }
-  size_t occupied_cells() const { return occupied_; }
+  size_t occupiedCells() const { return occupied_; }
 
  private:
   int n_ = 0;

@@ -97,7 +97,7 @@ struct PlannerParams {
   bool rotate_in_place = true;       // when nothing is admissible and stopped, rotate toward the request
   PlannerMode mode = PlannerMode::SAFER;
 
-  double inflated_radius() const { return footprint_radius + safety_margin; }
+  double inflatedRadius() const { return footprint_radius + safety_margin; }
 };
 
 using ParamValue = std::variant<bool, int, double, std::string>;
@@ -110,14 +110,14 @@ struct ParamInfo {
   std::string default_value;
   std::string doc;
 };
-const std::vector<ParamInfo>& param_infos();
+const std::vector<ParamInfo>& paramInfos();
 
 // Merge `values` over the defaults and validate; throws ParamError.
-PlannerParams parse_params(const ParamMap& values, const std::string& where = "");
+PlannerParams parseParams(const ParamMap& values, const std::string& where = "");
 // The parameters as a map (for printing / Python).
-ParamMap to_map(const PlannerParams& p);
+ParamMap toMap(const PlannerParams& p);
 // Closest known key by edit distance ("" when nothing is close).
-std::string closest_key(const std::string& key, const std::vector<std::string>& known);
-std::string mode_name(PlannerMode m);
+std::string closestKey(const std::string& key, const std::vector<std::string>& known);
+std::string modeName(PlannerMode m);
 
 }  // namespace hf_local_planner

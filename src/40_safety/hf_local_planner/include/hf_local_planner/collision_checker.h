@@ -1,0 +1,39 @@
+// Rolls a command out (TrajectoryGenerator) through the obstacles: the static distance grid and the discs
+// of walking people, to the first contact with the inflated footprint.
+#pragma once
+
+#include "hf_local_planner/distance_grid.h"
+#include "hf_local_planner/params.h"
+#include "hf_local_planner/trajectory.h"
+#include "hf_local_planner/trajectory_generator.h"
+#include "hf_local_planner/walking_people.h"
+
+namespace hf_local_planner {
+
+constexpr double kModelSlack = 0.01;  // m, the base's ramp vs the rollout model
+
+// What the rollouts must not meet this cycle.
+struct ClearanceField {
+  const DistanceGrid* grid;       // the static obstacle points
+  const WalkingPeople* walking;   // null: nobody walks
+  // distance from (x, y) to the nearest obstacle now, searched within limit
+  double distanceNow(double x, double y, double limit, double t) const;
+};
+
+class CollisionChecker {
+ public:
+  CollisionChecker(const PlannerParams& params, const TrajectoryGenerator& gen) : p_(params), gen_(gen) {}
+
+  // Roll (v, omega) out from s through the field into *traj (its samples reused).
+  void rollOut(const RobotState& s, double v, double omega, const ClearanceField& field, Trajectory* traj) const;
+
+ private:
+  struct Walk;
+  void checkStep(Walk& w, double step, double dtheta, double h) const;
+  void standingStill(Walk& w) const;
+  void recovery(Walk& w) const;
+  const PlannerParams& p_;
+  const TrajectoryGenerator& gen_;
+};
+
+}  // namespace hf_local_planner

@@ -1,0 +1,132 @@
+#include "hf_local_planner/collision_checker.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "hf_local_planner/nominal_controller.h"
+
+namespace hf_local_planner {
+
+double ClearanceField::distanceNow(double x, double y, double limit, double t) const {
+  return std::min(grid->segmentDistance(x, y, x, y, limit), walking ? walking->distance(x, y, t) : kInf);
+}
+
+// The state of one rollout while it is checked step by step.
+struct CollisionChecker::Walk {
+  const ClearanceField& field;
+  Trajectory* traj;
+  double R, Rc, th;        // inflated radius, checked radius, contact threshold
+  double x, y, t;          // pose at the end of the current step
+  double px, py, d_prev;   // the previous pose and its grid distance
+};
+
+void CollisionChecker::rollOut(const RobotState& s, double v, double omega, const ClearanceField& field,
+                               Trajectory* traj) const {
+  const DistanceGrid& rg = *field.grid;
+  Walk w{field, traj, p_.inflatedRadius(), 0, 0, s.x, s.y, 0, s.x, s.y, 0};
+  w.Rc = w.R + kModelSlack;  // checked radius (slack for the base's ramp vs the model)
+  const double D0 = field.distanceNow(s.x, s.y, w.Rc + 0.5, 0.0);
+  // Never plan to get closer than the margin. Already inside it (recovery): never closer than
+  // min(margin, now - recovery_eps) and never below the hard floor recovery_min_clearance; below the
+  // floor itself, never closer than now. The eps lets the robot move along an obstacle (the distance
+  // to sampled surface points ripples) instead of standing still inside the margin.
+  const double floor_d = p_.footprint_radius + p_.recovery_min_clearance + kModelSlack;
+  w.th = std::min(w.Rc, std::max(D0 - p_.recovery_eps, std::min(D0 - 1e-6, floor_d)));
+  traj->v = v;
+  traj->omega = omega;
+  traj->samples.clear();
+  traj->samples.push_back({s.x, s.y, 0.0});
+  traj->clearance_now = D0;
+  traj->recovering = D0 < w.Rc;
+  traj->contact = false;
+  traj->contact_arc = kInf;
+  traj->min_clearance = kInf;
+  traj->time_to_contact = p_.horizon;
+  traj->clearance_gain = traj->horizon_gain = 0;
+  w.d_prev = rg.distance(s.x, s.y);
+
+  RolloutStepper stepper(p_, gen_, s, v, omega);
+  RolloutStep st;
+  while (stepper.next(&st)) {
+    w.x = stepper.x();
+    w.y = stepper.y();
+    w.t = stepper.t();
+    traj->arc = stepper.arc();
+    if (!(st.step > 0)) continue;
+    checkStep(w, st.step, st.dtheta, st.h);
+    // admissibility is decided; the path beyond contact is fiction (the ramp is the command's first period)
+    if (traj->contact) stepper.stop();
+  }
+  traj->arc = stepper.arc();
+  traj->stop_arc = stepper.stopArc();
+  traj->horizon_x = stepper.horizonX();
+  traj->horizon_y = stepper.horizonY();
+  traj->end_x = stepper.x();
+  traj->end_y = stepper.y();
+  traj->end_t = stepper.t();
+  traj->end_yaw = wrapAngle(stepper.yaw());
+  w.x = traj->end_x;
+  w.y = traj->end_y;
+  w.t = traj->end_t;
+  if (!std::isfinite(traj->min_clearance)) standingStill(w);
+  if (traj->recovering) recovery(w);
+}
+
+void CollisionChecker::checkStep(Walk& w, double step, double dtheta, double h) const {
+  // The arc just travelled from (px, py) to (x, y): a Lipschitz lower bound from the distance transform
+  // first, the exact point-to-chord distance (minus the arc's sagitta) when that is not conclusive.
+  const DistanceGrid& rg = *w.field.grid;
+  Trajectory& e = *w.traj;
+  const double dk = rg.distance(w.x, w.y);
+  if (!e.contact) {
+    double dseg = std::min(dk, w.d_prev) - 0.5 * step;
+    double dclear = dk;
+    if (dseg < w.th) {
+      dseg = rg.segmentDistance(w.px, w.py, w.x, w.y, w.th + 0.05) - 0.125 * step * std::fabs(dtheta);
+      dclear = dseg;
+    }
+    if (w.field.walking) {  // the chord against the discs where they are at both ends of the step
+      const WalkingPeople& m = *w.field.walking;
+      const double dm = std::min(m.segmentDistance(w.px, w.py, w.x, w.y, w.t - h),
+                                 m.segmentDistance(w.px, w.py, w.x, w.y, w.t)) - 0.125 * step * std::fabs(dtheta);
+      dseg = std::min(dseg, dm);
+      dclear = std::min(dclear, dm);
+    }
+    e.min_clearance = std::min(e.min_clearance, dclear - w.R);
+    if (dseg < w.th) {
+      e.contact = true;
+      e.contact_arc = std::max(0.0, e.arc - step);
+      // a slow rollout runs past the horizon (to its stopping point): contact after the horizon
+      // scores like no contact, otherwise creeping toward an obstacle outscores every real motion
+      e.time_to_contact = std::min(p_.horizon, std::max(0.0, w.t - h));
+    }
+  }
+  e.samples.push_back({w.x, w.y, w.t});
+  w.d_prev = dk;
+  w.px = w.x;
+  w.py = w.y;
+}
+
+void CollisionChecker::standingStill(Walk& w) const {
+  Trajectory& e = *w.traj;
+  e.min_clearance = std::max(w.d_prev, std::min(e.clearance_now, w.Rc + 0.5)) - w.R;
+  if (!w.field.walking) return;
+  // standing still while someone walks at the robot is no escape
+  for (double tt = 0.1; tt <= p_.horizon + 1e-9; tt += 0.1) {
+    const double dm = w.field.walking->distance(w.x, w.y, tt);
+    e.min_clearance = std::min(e.min_clearance, dm - w.R);
+    if (dm < w.th && !e.contact) {
+      e.contact = true;
+      e.contact_arc = 0;
+      e.time_to_contact = tt;
+    }
+  }
+}
+
+void CollisionChecker::recovery(Walk& w) const {
+  Trajectory& e = *w.traj;
+  e.horizon_gain = w.field.distanceNow(e.horizon_x, e.horizon_y, w.Rc + 0.5, p_.horizon) - e.clearance_now;
+  if (e.arc > 0) e.clearance_gain = w.field.distanceNow(w.x, w.y, w.Rc + 0.5, w.t) - e.clearance_now;
+}
+
+}  // namespace hf_local_planner
