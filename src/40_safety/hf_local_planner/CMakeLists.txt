@@ -7,8 +7,8 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
-find_package(catkin REQUIRED COMPONENTS hf_param_check roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs
-  diagnostic_msgs tf2 tf2_ros tf2_geometry_msgs hf_msgs)
+find_package(catkin REQUIRED COMPONENTS hf_param_check hf_geometry hf_obstacle_map dynamic_reconfigure pcl_conversions roscpp
+  std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs diagnostic_msgs tf2 tf2_ros tf2_geometry_msgs hf_msgs)
 # Nothing the robot starts uses the pybind11 module planner_core or the benchmark (the nodes are C++): the
 # evaluation harness, the benchmarks and the Python tests do. launch_scripts/setup.sh --robot builds without them (-DHF_WITH_HARNESS=OFF).
 option(HF_WITH_HARNESS "build the pybind11 module planner_core and navigation_benchmark (evaluation harness, Python tests)" ON)
@@ -17,12 +17,14 @@ if(HF_WITH_HARNESS)
 endif()
 
 catkin_python_setup()
-catkin_package(INCLUDE_DIRS include LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS hf_param_check roscpp std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs diagnostic_msgs tf2 tf2_ros
-  tf2_geometry_msgs hf_msgs)
+# the live-tunable parameters (declared .live() in src/params.cpp)
+generate_dynamic_reconfigure_options(cfg/LocalPlanner.cfg)
+catkin_package(INCLUDE_DIRS include LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
+  CATKIN_DEPENDS hf_param_check hf_geometry hf_obstacle_map dynamic_reconfigure pcl_conversions roscpp std_msgs geometry_msgs nav_msgs
+  sensor_msgs visualization_msgs diagnostic_msgs tf2 tf2_ros tf2_geometry_msgs hf_msgs)
 
-# ROS-free core library (no catkin include dirs on purpose; only the header-only hf_param_check, which
-# catkin_INCLUDE_DIRS of the node also holds)
+# ROS-free core library (no catkin include dirs on purpose; only the header-only hf_param_check and
+# hf_geometry, which catkin_INCLUDE_DIRS of the node also holds)
 #catkin_lint: ignore duplicate_include_path
 add_library(${PROJECT_NAME}_core
   src/params.cpp src/distance_grid.cpp src/local_obstacles.cpp src/people_tracker.cpp src/walking_people.cpp
@@ -30,9 +32,8 @@ add_library(${PROJECT_NAME}_core
   src/collision_checker.cpp src/emergency_stop.cpp
   src/critics/braking_feasibility_critic.cpp src/critics/command_tracking_critic.cpp src/critics/clearance_critic.cpp
   src/critics/progress_critic.cpp src/critics/recovery_critic.cpp
-  src/planner.cpp)
-target_include_directories(${PROJECT_NAME}_core PUBLIC include)
-target_include_directories(${PROJECT_NAME}_core PRIVATE ${hf_param_check_INCLUDE_DIRS})
+  src/planner.cpp src/node_params.cpp)
+target_include_directories(${PROJECT_NAME}_core PUBLIC include ${hf_param_check_INCLUDE_DIRS} ${hf_geometry_INCLUDE_DIRS})
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 
 # The closed-loop safety simulation: only the benchmark, the Python module and the tests link it (not the node).
@@ -40,11 +41,17 @@ add_library(${PROJECT_NAME}_safety_sim STATIC src/safety_sim.cpp)
 target_link_libraries(${PROJECT_NAME}_safety_sim ${PROJECT_NAME}_core)
 target_compile_options(${PROJECT_NAME}_safety_sim PRIVATE -Wall -Wextra)
 
+# ROS adapters of the core (parameters with robot.yaml's tree, clouds, output messages; grid_map_ros style)
+add_library(${PROJECT_NAME}_ros src/ros_adapters.cpp)
+target_include_directories(${PROJECT_NAME}_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
+
 # ROS node (thin wrapper)
 add_executable(local_planner_node src/local_planner_node.cpp)
 target_include_directories(local_planner_node PRIVATE include ${catkin_INCLUDE_DIRS})
-target_link_libraries(local_planner_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
-add_dependencies(local_planner_node ${catkin_EXPORTED_TARGETS})
+target_link_libraries(local_planner_node ${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(local_planner_node ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 if(HF_WITH_HARNESS)
   # Benchmark / closed-loop safety simulation (ROS-free), used by tests/benchmarks/navigation.sh
@@ -58,7 +65,7 @@ if(HF_WITH_HARNESS)
     LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
 endif()
 
-install(TARGETS ${PROJECT_NAME}_core local_planner_node
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_ros local_planner_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -79,9 +86,16 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_${PROJECT_NAME}_scenarios ${PROJECT_NAME}_safety_sim)
   # the parts of the planner, each alone
   foreach(part trajectory_generator navigation_function people_tracker emergency_stop critics)
-    catkin_add_gtest(test_${PROJECT_NAME}_${part} test/test_${part}.cpp)
-    target_link_libraries(test_${PROJECT_NAME}_${part} ${PROJECT_NAME}_core)
+    hf_add_gtest(test_${PROJECT_NAME}_${part} test/test_${part}.cpp LIBRARIES ${PROJECT_NAME}_core)
   endforeach()
+  # the declarations: docs table, .cfg drift, robot.yaml's tree, errors
+  hf_add_gtest(test_${PROJECT_NAME}_params test/test_params.cpp LIBRARIES ${PROJECT_NAME}_ros ${PROJECT_NAME}_core)
+  if(TARGET test_${PROJECT_NAME}_params)
+    target_include_directories(test_${PROJECT_NAME}_params PRIVATE ${catkin_INCLUDE_DIRS})
+    target_compile_definitions(test_${PROJECT_NAME}_params PRIVATE
+      HF_DOCS_FILE="${CMAKE_CURRENT_SOURCE_DIR}/../../../docs/${PROJECT_NAME}.md")
+    add_dependencies(test_${PROJECT_NAME}_params ${PROJECT_NAME}_gencfg)
+  endif()
   find_package(rostest REQUIRED)
   add_rostest(test/planner_node.test)
   add_rostest(test/planner_with_map.test)

@@ -7,6 +7,10 @@
   <license>BSD-3-Clause</license>
   <buildtool_depend>catkin</buildtool_depend>
   <depend>hf_param_check</depend>
+  <depend>hf_geometry</depend>
+  <depend>hf_obstacle_map</depend>
+  <depend>dynamic_reconfigure</depend>
+  <depend>pcl_conversions</depend>
   <build_depend>pybind11-dev</build_depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>
@@ -25,5 +29,4 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>python3-numpy</test_depend>
-  <test_depend>hf_obstacle_map</test_depend>
 </package>

@@ -6,13 +6,6 @@
 
 namespace hf_local_planner {
 
-double wrapAngle(double a) {
-  if (!std::isfinite(a)) return a;
-  a = std::fmod(a + M_PI, 2.0 * M_PI);
-  if (a < 0) a += 2.0 * M_PI;
-  return a - M_PI;
-}
-
 bool NominalController::desiredCommand(const RobotState& s, const Request& r, Command* cmd, std::string* why) const {
   const Limits& L = p_.limits;
   char buf[160];

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 #include "hf_local_planner/planner.h"
 #include "hf_local_planner/safety_sim.h"
@@ -37,7 +38,13 @@ ParamMap to_param_map(const py::dict& d) {
 
 py::dict from_param_map(const ParamMap& m) {
   py::dict d;
-  for (const auto& kv : m) std::visit([&](const auto& x) { d[py::str(kv.first)] = x; }, kv.second);
+  for (const auto& kv : m)
+    std::visit(
+        [&](const auto& x) {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (!std::is_same<T, hf_param_check::Unsupported>::value) d[py::str(kv.first)] = x;
+        },
+        kv.second);
   return d;
 }
 
@@ -242,7 +249,8 @@ PYBIND11_MODULE(planner_core, m) {
   m.def("defaults", []() { return from_param_map(toMap(PlannerParams())); }, "default parameters (dict)");
   m.def("param_docs", []() {
     py::list l;
-    for (const auto& i : paramInfos()) l.append(py::make_tuple(i.name, i.type, i.default_value, i.doc));
+    for (const auto& d : plannerDeclarations().all())
+      l.append(py::make_tuple(d.name, hf_param_check::typeName(d.type), hf_param_check::formatValue(d.default_value), d.doc));
     return l;
   }, "list of (name, type, default, doc)");
   m.def("scenario_names", []() {

@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include <hf_geometry/angles.h>
+
 #include "hf_local_planner/params.h"
 #include "hf_local_planner/types.h"
 
@@ -24,6 +26,6 @@ class NominalController {
   const PlannerParams& p_;
 };
 
-double wrapAngle(double a);
+using hf_geometry::wrapAngle;
 
 }  // namespace hf_local_planner

@@ -1,22 +1,15 @@
 // Validated parameters of the local planner (ROS-free).
 //
-// One flat key space shared by the ROS node (private parameters) and the Python module (a dict).
-// Unknown keys, wrong types and out-of-range values are errors that name the offending key (and the
-// closest known key for a misspelling).
+// One flat key space shared by the ROS node (private parameters) and the Python module (a dict), declared
+// with hf_param_check: unknown keys, wrong types and out-of-range values are errors that name the offending
+// key (and the closest known key for a misspelling).
 #pragma once
 
-#include <map>
-#include <stdexcept>
 #include <string>
-#include <variant>
-#include <vector>
+
+#include <hf_param_check/declarations.h>
 
 namespace hf_local_planner {
-
-class ParamError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
 
 // Velocity / acceleration limits of the base (defaults = hf_bringup/config/robot.yaml).
 struct Limits {
@@ -100,24 +93,18 @@ struct PlannerParams {
   double inflatedRadius() const { return footprint_radius + safety_margin; }
 };
 
-using ParamValue = std::variant<bool, int, double, std::string>;
-using ParamMap = std::map<std::string, ParamValue>;
+using ParamError = hf_param_check::ParamError;
+using ParamValue = hf_param_check::Value;
+using ParamMap = hf_param_check::ValueMap;
 
-// Known keys with their documentation, in a stable order.
-struct ParamInfo {
-  std::string name;
-  std::string type;  // "double", "int", "bool", "string"
-  std::string default_value;
-  std::string doc;
-};
-const std::vector<ParamInfo>& paramInfos();
+// The planner's parameters, declared once (type, default = PlannerParams{}, range, doc, live): the node's
+// private parameters, the Python module's dict keys, the docs table and the dynamic_reconfigure .cfg.
+const hf_param_check::Declarations<PlannerParams>& plannerDeclarations();
 
 // Merge `values` over the defaults and validate; throws ParamError.
 PlannerParams parseParams(const ParamMap& values, const std::string& where = "");
 // The parameters as a map (for printing / Python).
 ParamMap toMap(const PlannerParams& p);
-// Closest known key by edit distance ("" when nothing is close).
-std::string closestKey(const std::string& key, const std::vector<std::string>& known);
 std::string modeName(PlannerMode m);
 
 }  // namespace hf_local_planner

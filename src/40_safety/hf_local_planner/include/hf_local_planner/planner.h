@@ -63,6 +63,9 @@ class Planner {
   PlanOutput plan(const RobotState& state, const Request& request, double now);
 
   const PlannerParams& params() const { return params_; }
+  // Between cycles (dynamic_reconfigure): new weights and gains, lower limits. The grids keep the size the
+  // start-up limits need, so a limit must never rise above its start-up value (the node ensures it).
+  void setParams(const PlannerParams& params) { params_ = params; }
   uint32_t interventions() const { return interventions_; }
   size_t droppedPoints() const { return obstacles_.dropped(); }
   size_t obstacleCount() const { return obstacles_.size(); }

@@ -1,0 +1,51 @@
+// The ROS side of the planner core (library hf_local_planner_ros, grid_map_ros style): strict parameter
+// loading (robot.yaml's tree included), PointCloud2 -> odom xy, and the node's output messages.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <diagnostic_msgs/DiagnosticStatus.h>
+#include <hf_msgs/PlannerStatus.h>
+#include <ros/node_handle.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <visualization_msgs/MarkerArray.h>
+#include <hf_obstacle_map/cloud_filter.h>
+
+#include "hf_local_planner/node_params.h"
+#include "hf_local_planner/params.h"
+#include "hf_local_planner/types.h"
+
+namespace hf_local_planner {
+
+// Every private parameter, strictly. robot.yaml's tree (robot/..., sensors/...) may be loaded into the
+// private namespace: robot/limits/* and robot/footprint_radius feed the planner, robot/base_frame,
+// robot/odom_frame and robot/height the node, the rest of robot.yaml is ignored. Throws ParamError.
+void loadParams(const ros::NodeHandle& pnh, PlannerParams* planner, NodeParams* node);
+// The same split of a flat map (tests): robot.yaml's keys as "robot/limits/max_v".
+void splitParams(const ParamMap& values, const std::string& where, PlannerParams* planner, NodeParams* node);
+
+// x, y of every point of `m` (float32 x, y[, z]) mapped by odom_T_cloud; *bad counts the non-finite ones.
+void cloudToOdom(const sensor_msgs::PointCloud2& m, const Eigen::Isometry3d& odom_T_cloud, std::vector<Point2>* out,
+                 size_t* bad);
+
+// The points (base_link) mapped by odom_T_base, one per `cell` x `cell` cell of odom (its centre).
+void pointsToOdomCells(const hf_obstacle_map::Cloud& base_points, const Eigen::Isometry3d& odom_T_base, double cell,
+                       std::vector<Point2>* out);
+
+hf_msgs::PlannerStatus statusMsg(const PlanOutput& o, const ros::Time& stamp, const std::string& frame);
+// Up to max_rollouts sampled rollouts (green admissible, red not) and the chosen one (blue).
+visualization_msgs::MarkerArray rolloutMarkers(const std::vector<Rollout>& rollouts, int chosen, int max_rollouts,
+                                               const std::string& frame, const ros::Time& stamp);
+
+// What the node counts for its diagnostics.
+struct NodeCounters {
+  size_t cycles = 0, estops = 0, clouds = 0, empty_clouds = 0, lidar_clouds = 0, lidar_points = 0, dropped = 0;
+  size_t rejections = 0, reported_rejections = 0;
+  std::string last_rejection;
+};
+diagnostic_msgs::DiagnosticStatus diagnosticsMsg(const PlanStatus& last, const NodeCounters& c, const std::string& mode,
+                                                 size_t obstacle_points, size_t people);
+
+}  // namespace hf_local_planner
