@@ -35,7 +35,7 @@ double yawOf(const geometry_msgs::Quaternion& q) { return hf_geometry::yawFromQu
 class LocalPlannerNode {
  public:
   LocalPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, const PlannerParams& pp, const NodeParams& np)
-      : nh_(nh), np_(np), hard_(pp.limits), planner_(pp), filter_(lidarFilter(pp, np)), tf_listener_(tf_) {
+      : nh_(nh), np_(np), hard_(pp.limits), planner_(pp), filter_(lidarFilterParams(pp, np)), tf_listener_(tf_) {
     cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 1);
     status_pub_ = nh_.advertise<hf_msgs::PlannerStatus>("local_planner/status", 1);
     interventions_pub_ = nh_.advertise<std_msgs::UInt32>("local_planner/interventions", 1);
@@ -65,19 +65,6 @@ class LocalPlannerNode {
   }
 
  private:
-  static hf_obstacle_map::FilterParams lidarFilter(const PlannerParams& pp, const NodeParams& np) {
-    hf_obstacle_map::FilterParams f;
-    f.footprint_radius = pp.footprint_radius;
-    f.body_margin = np.lidar_body_margin;
-    f.body_height = np.lidar_body_height;
-    f.ground_z = np.lidar_min_z;
-    f.ceiling_z = np.lidar_max_z;
-    f.max_range = np.lidar_max_range;
-    f.voxel_leaf = 0.0;  // one point per lidar_cell in odom instead (cloudCb's xy reduction)
-    f.validate();
-    return f;
-  }
-
   void odomCb(const nav_msgs::Odometry::ConstPtr& m) {
     if (!m->header.frame_id.empty() && m->header.frame_id != np_.odom_frame)
       return reject("odometry in frame '" + m->header.frame_id + "', expected '" + np_.odom_frame + "'");
@@ -93,8 +80,7 @@ class LocalPlannerNode {
   void cloudCb(const sensor_msgs::PointCloud2::ConstPtr& m) {
     const double now = ros::Time::now().toSec(), stamp = m->header.stamp.isZero() ? now : m->header.stamp.toSec();
     if (!usableStamp("obstacle cloud", stamp, last_cloud_stamp_, now)) return;
-    const auto check = hf_obstacle_map::checkCloud(*m, false);
-    if (!check.ok()) return reject("obstacle cloud: " + check.detail + ": ignored");
+    if (!usableCloud("obstacle cloud", *m, false)) return;
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     if (m->header.frame_id != np_.odom_frame && !lookup(np_.odom_frame, *m, 0.0, &T)) return;
     cloudToOdom(*m, T, &map_pts_, &counters_.dropped);
@@ -111,8 +97,7 @@ class LocalPlannerNode {
     const double now = ros::Time::now().toSec();
     if (m->header.stamp.isZero() || m->header.frame_id.empty()) return reject("lidar cloud without stamp or frame_id: ignored");
     if (!usableStamp("lidar cloud", m->header.stamp.toSec(), last_lidar_stamp_, now)) return;
-    const auto check = hf_obstacle_map::checkCloud(*m, true);
-    if (!check.ok()) return reject("lidar cloud: " + check.detail + ": ignored");
+    if (!usableCloud("lidar cloud", *m, true)) return;
     Eigen::Isometry3d base_T_s, odom_T_base;
     if (!lookup(np_.base_frame, *m, 0.0, &base_T_s)) return;
     try {
@@ -188,6 +173,14 @@ class LocalPlannerNode {
     }
   }
 
+  // float32 x, y (and z) fields, consistent sizes; an empty cloud is free space
+  bool usableCloud(const char* what, const sensor_msgs::PointCloud2& m, bool need_z) {
+    const auto check = hf_obstacle_map::checkCloud(m, need_z);
+    if (check.ok() || check.reason == "empty cloud") return true;
+    reject(std::string(what) + ": " + check.detail + ": ignored");
+    return false;
+  }
+
   // A cloud older than the previous one (out of order) or than obstacle_timeout is rejected, with the reason.
   bool usableStamp(const char* what, double stamp, double last_stamp, double now) {
     const double timeout = planner_.params().obstacle_timeout;
@@ -206,11 +199,8 @@ class LocalPlannerNode {
   // A dynamic_reconfigure change, between cycles: a speed limit never rises above the robot's (start-up) one.
   void applyPending() {
     if (!pending_) return;
-    PlannerParams p = *pending_;
+    planner_.setParams(withinLimits(*pending_, hard_));
     pending_.reset();
-    p.limits.max_v = std::min(p.limits.max_v, hard_.max_v);
-    p.limits.max_omega = std::min(p.limits.max_omega, hard_.max_omega);
-    planner_.setParams(p);
   }
 
   void cycle(const ros::TimerEvent&) {

@@ -63,6 +63,26 @@ void loadParams(const ros::NodeHandle& pnh, PlannerParams* planner, NodeParams* 
   splitParams(flat, pnh.getNamespace(), planner, node);
 }
 
+hf_obstacle_map::FilterParams lidarFilterParams(const PlannerParams& planner, const NodeParams& node) {
+  hf_obstacle_map::FilterParams f;
+  f.footprint_radius = planner.footprint_radius;
+  f.body_margin = node.lidar_body_margin;
+  f.body_height = node.lidar_body_height;
+  f.ground_z = node.lidar_min_z;
+  f.ceiling_z = node.lidar_max_z;
+  f.max_range = node.lidar_max_range;
+  f.voxel_leaf = 0.0;  // one point per lidar_cell cell of odom instead (pointsToOdomCells)
+  f.validate();
+  return f;
+}
+
+PlannerParams withinLimits(PlannerParams p, const Limits& hard) {
+  p.limits.max_v = std::min(p.limits.max_v, hard.max_v);
+  p.limits.max_omega = std::min(p.limits.max_omega, hard.max_omega);
+  p.goal_max_v = std::min(p.goal_max_v, hard.max_v);
+  return p;
+}
+
 void cloudToOdom(const sensor_msgs::PointCloud2& m, const Eigen::Isometry3d& T, std::vector<Point2>* out,
                  size_t* bad) {
   bool z = false;

@@ -26,6 +26,11 @@ void loadParams(const ros::NodeHandle& pnh, PlannerParams* planner, NodeParams* 
 // The same split of a flat map (tests): robot.yaml's keys as "robot/limits/max_v".
 void splitParams(const ParamMap& values, const std::string& where, PlannerParams* planner, NodeParams* node);
 
+// hf_obstacle_map's CloudFilter for the raw scan: the node's lidar_* parameters and the planner's footprint.
+hf_obstacle_map::FilterParams lidarFilterParams(const PlannerParams& planner, const NodeParams& node);
+// A live change of the parameters with its speed limits capped at the robot's (start-up) ones.
+PlannerParams withinLimits(PlannerParams p, const Limits& hard);
+
 // x, y of every point of `m` (float32 x, y[, z]) mapped by odom_T_cloud; *bad counts the non-finite ones.
 void cloudToOdom(const sensor_msgs::PointCloud2& m, const Eigen::Isometry3d& odom_T_cloud, std::vector<Point2>* out,
                  size_t* bad);
