@@ -8,7 +8,6 @@
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
-#include <hf_geometry/angles.h>
 #include <hf_msgs/PersonArray.h>
 #include <hf_msgs/PlannerStatus.h>
 #include <hf_obstacle_map/people_frames.h>
@@ -29,8 +28,6 @@ namespace hf_local_planner {
 namespace {
 
 constexpr double kTfSlack = 0.1;  // s: a pose at most this far from a scan's / an image's stamp
-
-double yawOf(const geometry_msgs::Quaternion& q) { return hf_geometry::yawFromQuaternion(q.x, q.y, q.z, q.w); }
 
 class LocalPlannerNode {
  public:
@@ -68,13 +65,8 @@ class LocalPlannerNode {
   void odomCb(const nav_msgs::Odometry::ConstPtr& m) {
     if (!m->header.frame_id.empty() && m->header.frame_id != np_.odom_frame)
       return reject("odometry in frame '" + m->header.frame_id + "', expected '" + np_.odom_frame + "'");
-    state_.x = m->pose.pose.position.x;
-    state_.y = m->pose.pose.position.y;
-    state_.yaw = yawOf(m->pose.pose.orientation);
-    state_.v = m->twist.twist.linear.x;
-    state_.omega = m->twist.twist.angular.z;
-    state_.stamp = m->header.stamp.isZero() ? ros::Time::now().toSec() : m->header.stamp.toSec();
-    have_odom_ = true;  // non-finite values are caught by the planner (emergency stop with a reason)
+    state_ = stateFromOdometry(*m, ros::Time::now().toSec());  // non-finite values: the planner's e-stop
+    have_odom_ = true;
   }
 
   void cloudCb(const sensor_msgs::PointCloud2::ConstPtr& m) {
@@ -123,17 +115,6 @@ class LocalPlannerNode {
     people_.set(k, m.header.stamp.toSec(), std::move(xy));
   }
 
-  // The people of every camera whose last frame is fresh; the stamp is the oldest of those frames (fresh
-  // frames with nobody in them are news too: the people tracks drop whoever left).
-  void commitPeople(double now) {
-    if (people_.size() == 0) return;
-    const auto fresh = people_.collect(now, planner_.params().obstacle_timeout, std::numeric_limits<double>::infinity());
-    if (fresh.frames == 0) return planner_.clearPeople();
-    std::vector<Point2> c;
-    for (const auto& p : fresh.centres) c.push_back({p.x(), p.y()});
-    planner_.setPeople(c, fresh.oldest_stamp);
-  }
-
   // The planner (and its e-stop) get the map's points plus the latest raw scan while that is fresh. The stamp
   // is the map's: stale or missing map data stop the robot exactly as before.
   void commitObstacles(double now) {
@@ -145,8 +126,7 @@ class LocalPlannerNode {
     counters_.lidar_points = lidar_fresh ? lidar_pts_.size() : 0;
   }
 
-  void cmdCb(const geometry_msgs::Twist::ConstPtr& m) {
-    // validation (NaN, huge values) is the planner's: it rejects and brakes with a reason
+  void cmdCb(const geometry_msgs::Twist::ConstPtr& m) {  // NaN, huge values: the planner rejects and brakes
     request_ = Request::velocity(m->linear.x, m->angular.z, ros::Time::now().toSec());
   }
 
@@ -196,20 +176,15 @@ class LocalPlannerNode {
     ++counters_.rejections;
   }
 
-  // A dynamic_reconfigure change, between cycles: a speed limit never rises above the robot's (start-up) one.
-  void applyPending() {
-    if (!pending_) return;
-    planner_.setParams(withinLimits(*pending_, hard_));
-    pending_.reset();
-  }
-
   void cycle(const ros::TimerEvent&) {
-    applyPending();
+    // a dynamic_reconfigure change (same spinner thread), between cycles: limits never above the robot's
+    if (pending_) planner_.setParams(withinLimits(*pending_, hard_));
+    pending_.reset();
     const ros::Time stamp = ros::Time::now();
     RobotState s = state_;
     if (!have_odom_) s.stamp = kNever;
     planner_.setRecordRollouts(traj_pub_.getNumSubscribers() > 0);
-    commitPeople(stamp.toSec());
+    if (people_.size() > 0) setFreshPeople(people_, stamp.toSec(), &planner_);
     last_ = planner_.plan(s, request_, stamp.toSec());
     geometry_msgs::Twist cmd;
     cmd.linear.x = last_.v;
@@ -252,7 +227,7 @@ class LocalPlannerNode {
   bool have_odom_ = false, have_map_ = false;
   Request request_;
   PlanOutput last_;
-  std::vector<Point2> pts_, map_pts_, lidar_pts_;
+  std::vector<Point2> pts_, map_pts_, lidar_pts_;  // the planner's = the map's + the raw scan's (while fresh)
   double last_cloud_stamp_ = -1e300, last_lidar_stamp_ = -1e300;
   NodeCounters counters_;
 };

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_set>
 
+#include <hf_geometry/angles.h>
 #include <hf_param_check/ros_params.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 
@@ -61,6 +63,27 @@ void loadParams(const ros::NodeHandle& pnh, PlannerParams* planner, NodeParams* 
     if (pnh.getParam(full, raw)) flat[full.substr(ns.size())] = hf_param_check::fromXmlRpc(raw);
   }
   splitParams(flat, pnh.getNamespace(), planner, node);
+}
+
+double yawOf(const geometry_msgs::Quaternion& q) { return hf_geometry::yawFromQuaternion(q.x, q.y, q.z, q.w); }
+
+RobotState stateFromOdometry(const nav_msgs::Odometry& m, double now) {
+  RobotState s;
+  s.x = m.pose.pose.position.x;
+  s.y = m.pose.pose.position.y;
+  s.yaw = yawOf(m.pose.pose.orientation);
+  s.v = m.twist.twist.linear.x;
+  s.omega = m.twist.twist.angular.z;
+  s.stamp = m.header.stamp.isZero() ? now : m.header.stamp.toSec();
+  return s;
+}
+
+void setFreshPeople(const hf_obstacle_map::PeopleFrames& frames, double now, Planner* planner) {
+  const auto fresh = frames.collect(now, planner->params().obstacle_timeout, std::numeric_limits<double>::infinity());
+  if (fresh.frames == 0) return planner->clearPeople();
+  std::vector<Point2> c;
+  for (const auto& p : fresh.centres) c.push_back({p.x(), p.y()});
+  planner->setPeople(c, fresh.oldest_stamp);
 }
 
 hf_obstacle_map::FilterParams lidarFilterParams(const PlannerParams& planner, const NodeParams& node) {

@@ -12,9 +12,12 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <visualization_msgs/MarkerArray.h>
 #include <hf_obstacle_map/cloud_filter.h>
+#include <hf_obstacle_map/people_frames.h>
+#include <nav_msgs/Odometry.h>
 
 #include "hf_local_planner/node_params.h"
 #include "hf_local_planner/params.h"
+#include "hf_local_planner/planner.h"
 #include "hf_local_planner/types.h"
 
 namespace hf_local_planner {
@@ -25,6 +28,13 @@ namespace hf_local_planner {
 void loadParams(const ros::NodeHandle& pnh, PlannerParams* planner, NodeParams* node);
 // The same split of a flat map (tests): robot.yaml's keys as "robot/limits/max_v".
 void splitParams(const ParamMap& values, const std::string& where, PlannerParams* planner, NodeParams* node);
+
+// The robot state of an odometry message (stamp: now when it has none).
+RobotState stateFromOdometry(const nav_msgs::Odometry& m, double now);
+double yawOf(const geometry_msgs::Quaternion& q);
+// The people of every camera whose last frame is fresh (within obstacle_timeout) go to the planner with the
+// oldest of those frames' stamps; fresh frames with nobody in them are news too (the tracks drop whoever left).
+void setFreshPeople(const hf_obstacle_map::PeopleFrames& frames, double now, Planner* planner);
 
 // hf_obstacle_map's CloudFilter for the raw scan: the node's lidar_* parameters and the planner's footprint.
 hf_obstacle_map::FilterParams lidarFilterParams(const PlannerParams& planner, const NodeParams& node);
