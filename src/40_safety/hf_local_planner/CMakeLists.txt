@@ -23,6 +23,8 @@ catkin_package(INCLUDE_DIRS include LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAM
   CATKIN_DEPENDS hf_param_check hf_geometry hf_obstacle_map dynamic_reconfigure pcl_conversions roscpp std_msgs geometry_msgs nav_msgs
   sensor_msgs visualization_msgs diagnostic_msgs tf2 tf2_ros tf2_geometry_msgs hf_msgs)
 
+# the header-only hf_param_check and hf_geometry (params.h, nominal_controller.h) for every target
+include_directories(include ${hf_param_check_INCLUDE_DIRS} ${hf_geometry_INCLUDE_DIRS})
 # ROS-free core library (no catkin include dirs on purpose; only the header-only hf_param_check and
 # hf_geometry, which catkin_INCLUDE_DIRS of the node also holds)
 #catkin_lint: ignore duplicate_include_path
@@ -33,7 +35,7 @@ add_library(${PROJECT_NAME}_core
   src/critics/braking_feasibility_critic.cpp src/critics/command_tracking_critic.cpp src/critics/clearance_critic.cpp
   src/critics/progress_critic.cpp src/critics/recovery_critic.cpp
   src/planner.cpp src/node_params.cpp)
-target_include_directories(${PROJECT_NAME}_core PUBLIC include ${hf_param_check_INCLUDE_DIRS} ${hf_geometry_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME}_core PUBLIC include)
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
 
 # The closed-loop safety simulation: only the benchmark, the Python module and the tests link it (not the node).
@@ -43,7 +45,7 @@ target_compile_options(${PROJECT_NAME}_safety_sim PRIVATE -Wall -Wextra)
 
 # ROS adapters of the core (parameters with robot.yaml's tree, clouds, output messages; grid_map_ros style)
 add_library(${PROJECT_NAME}_ros src/ros_adapters.cpp)
-target_include_directories(${PROJECT_NAME}_ros PUBLIC include ${catkin_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME}_ros PRIVATE include ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_ros ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_ros ${catkin_EXPORTED_TARGETS})
 

@@ -21,7 +21,7 @@ struct CollisionChecker::Walk {
 };
 
 void CollisionChecker::rollOut(const RobotState& s, double v, double omega, const ClearanceField& field,
-                               Trajectory* traj) const {
+                               Trajectory* traj, bool keep_samples) const {
   const DistanceGrid& rg = *field.grid;
   Walk w{field, traj, p_.inflatedRadius(), 0, 0, s.x, s.y, 0, s.x, s.y, 0};
   w.Rc = w.R + kModelSlack;  // checked radius (slack for the base's ramp vs the model)
@@ -53,7 +53,7 @@ void CollisionChecker::rollOut(const RobotState& s, double v, double omega, cons
     w.t = stepper.t();
     traj->arc = stepper.arc();
     if (!(st.step > 0)) continue;
-    checkStep(w, st.step, st.dtheta, st.h);
+    checkStep(w, st.step, st.dtheta, st.h, keep_samples);
     // admissibility is decided; the path beyond contact is fiction (the ramp is the command's first period)
     if (traj->contact) stepper.stop();
   }
@@ -72,7 +72,7 @@ void CollisionChecker::rollOut(const RobotState& s, double v, double omega, cons
   if (traj->recovering) recovery(w);
 }
 
-void CollisionChecker::checkStep(Walk& w, double step, double dtheta, double h) const {
+void CollisionChecker::checkStep(Walk& w, double step, double dtheta, double h, bool keep) const {
   // The arc just travelled from (px, py) to (x, y): a Lipschitz lower bound from the distance transform
   // first, the exact point-to-chord distance (minus the arc's sagitta) when that is not conclusive.
   const DistanceGrid& rg = *w.field.grid;
@@ -101,7 +101,7 @@ void CollisionChecker::checkStep(Walk& w, double step, double dtheta, double h) 
       e.time_to_contact = std::min(p_.horizon, std::max(0.0, w.t - h));
     }
   }
-  e.samples.push_back({w.x, w.y, w.t});
+  if (keep) e.samples.push_back({w.x, w.y, w.t});
   w.d_prev = dk;
   w.px = w.x;
   w.py = w.y;

@@ -5,14 +5,6 @@
 #include <cstdio>
 
 namespace hf_local_planner {
-namespace {
-std::string fmt(const char* f, double a) {
-  char buf[160];
-  std::snprintf(buf, sizeof(buf), f, a);
-  return buf;
-}
-}  // namespace
-
 // The swept corridor of one check, in the frame of the direction of motion.
 struct EmergencyStop::Corridor {
   double x, y, hx, hy;  // robot position and direction of motion
@@ -85,8 +77,8 @@ bool EmergencyStop::hits(const Corridor& c, const Point2& q, const WalkingPeople
       c.arc && p_.mode == PlannerMode::PASSTHROUGH && std::fabs(left) < c.rf && fwd + credit < c.ahead;
   const bool in_corridor = (lat < c.rf && along_path + credit < c.ahead) || straight;
   if (!(in_ring || in_corridor)) return false;
-  *why = fmt("emergency stop: obstacle %.3f m from the footprint in the direction of motion", std::sqrt(d2) - c.rf);
-  if (credit > 0) *why += fmt(" (a walking person's: %.2f m credited)", credit);
+  *why = formatReason("emergency stop: obstacle %.3f m from the footprint in the direction of motion", std::sqrt(d2) - c.rf);
+  if (credit > 0) *why += formatReason(" (a walking person's: %.2f m credited)", credit);
   return true;
 }
 

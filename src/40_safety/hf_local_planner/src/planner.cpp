@@ -7,11 +7,6 @@
 
 namespace hf_local_planner {
 namespace {
-std::string fmt(const char* f, double a) {
-  char buf[160];
-  std::snprintf(buf, sizeof(buf), f, a);
-  return buf;
-}
 
 double nowMs() {
   using namespace std::chrono;
@@ -98,8 +93,8 @@ bool Planner::rejectStaleInputs(const RobotState& s, double now, PlanOutput* out
                      params_.footprint_radius;
   if (!odom_stale && !obst_stale) return false;
   const std::string what =
-      odom_stale ? (std::isfinite(s.stamp) ? fmt("odometry stale (%.3f s old)", now - s.stamp) : "no odometry")
-                 : (obstacles_.valid() ? fmt("obstacle data stale (%.3f s old)", now - obstacles_.stamp())
+      odom_stale ? (std::isfinite(s.stamp) ? formatReason("odometry stale (%.3f s old)", now - s.stamp) : "no odometry")
+                 : (obstacles_.valid() ? formatReason("obstacle data stale (%.3f s old)", now - obstacles_.stamp())
                                        : "no obstacle data");
   st.intervened = true;
   if (params_.emergency_stop) {
@@ -121,7 +116,7 @@ bool Planner::brakeWithoutRequest(const RobotState& s, const Request& r, double 
   std::string why;
   bool have_request = false;
   if (r.kind != Request::NONE && !(std::fabs(now - r.stamp) <= params_.request_timeout)) {
-    why = std::isfinite(r.stamp) ? fmt("request stale (%.3f s old): braking to stop", now - r.stamp)
+    why = std::isfinite(r.stamp) ? formatReason("request stale (%.3f s old): braking to stop", now - r.stamp)
                                  : std::string("request without a valid stamp: braking to stop");
   } else {
     have_request = nominal_.desiredCommand(s, r, desired, &why);
@@ -173,6 +168,7 @@ void Planner::search(const RobotState& s, const Request& r, const Command& desir
   const bool goal = r.kind == Request::GOAL && std::hypot(r.x - s.x, r.y - s.y) > params_.goal_tolerance;
   const GoalDistance goal_distance(r, nav_active_ ? &navigation_ : nullptr);
   progress_critic_.setGoal(goal ? &goal_distance : nullptr, s.x, s.y);
+  keep_samples_ = goal || record_;
   tracking_critic_.setTarget(nominal, W, s);
   // Recovery inside the margin: a direction of motion that the independent e-stop would veto (an
   // obstacle point within stop_distance ahead) is not admissible.
@@ -204,7 +200,7 @@ void Planner::search(const RobotState& s, const Request& r, const Command& desir
 }
 
 void Planner::consider(const RobotState& s, const Command& c, bool is_nominal, Search* search) {
-  checker_.rollOut(s, c.v, c.omega, clearanceField(), &traj_);
+  checker_.rollOut(s, c.v, c.omega, clearanceField(), &traj_, keep_samples_);
   if (record_) {
     rollouts_.push_back({c.v, c.omega, false, -kInf, {}});
     for (const auto& q : traj_.samples) rollouts_.back().points.push_back({q.x, q.y});
@@ -278,27 +274,14 @@ PlanOutput Planner::finish(PlanOutput out, double t0_ms) {
 
 Planner::Evaluation Planner::evaluate(const RobotState& s, double v, double omega, const Request* goal,
                                       std::vector<Point2>* points) const {
-  Trajectory t;
-  checker_.rollOut(s, v, omega, clearanceField(), &t);
   Evaluation e;
-  e.admissible = BrakingFeasibilityCritic::canStop(t) && RecoveryCritic::endsNoCloser(t);
-  e.contact_arc = t.contact_arc;
-  e.stop_arc = t.stop_arc;
-  e.min_clearance = t.min_clearance;
-  e.time_to_contact = t.time_to_contact;
-  e.end_x = t.end_x;
-  e.end_y = t.end_y;
-  e.end_yaw = t.end_yaw;
-  e.recovering = t.recovering;
-  e.clearance_gain = t.clearance_gain;
-  e.horizon_x = t.horizon_x;
-  e.horizon_y = t.horizon_y;
-  e.horizon_gain = t.horizon_gain;
+  checker_.rollOut(s, v, omega, clearanceField(), &e);
+  e.admissible = BrakingFeasibilityCritic::canStop(e) && RecoveryCritic::endsNoCloser(e);
   if (goal && goal->kind == Request::GOAL)
-    e.min_goal_dist = ProgressCritic::minGoalDistance(t, GoalDistance(*goal, nav_active_ ? &navigation_ : nullptr),
+    e.min_goal_dist = ProgressCritic::minGoalDistance(e, GoalDistance(*goal, nav_active_ ? &navigation_ : nullptr),
                                                       params_.horizon);
   if (points)
-    for (const auto& q : t.samples) points->push_back({q.x, q.y});
+    for (const auto& q : e.samples) points->push_back({q.x, q.y});
   return e;
 }
 

@@ -60,24 +60,19 @@ Window TrajectoryGenerator::focusBox(const Window& W, double nv, double nw) cons
   const double fv = 0.5 * p_.focus_fraction * wv, fw = 0.5 * p_.focus_fraction * ww;
   Window b{nv - fv, nv + fv, nw - fw, nw + fw};
   // keep the focus box inside the window (shift, not shrink)
-  if (b.v_lo < W.v_lo) {
-    b.v_hi += W.v_lo - b.v_lo;
-    b.v_lo = W.v_lo;
-  }
-  if (b.v_hi > W.v_hi) {
-    b.v_lo -= b.v_hi - W.v_hi;
-    b.v_hi = W.v_hi;
-  }
-  if (b.w_lo < W.w_lo) {
-    b.w_hi += W.w_lo - b.w_lo;
-    b.w_lo = W.w_lo;
-  }
-  if (b.w_hi > W.w_hi) {
-    b.w_lo -= b.w_hi - W.w_hi;
-    b.w_hi = W.w_hi;
-  }
-  b.v_lo = std::max(b.v_lo, W.v_lo);
-  b.w_lo = std::max(b.w_lo, W.w_lo);
+  auto shiftInside = [](double* lo, double* hi, double wlo, double whi) {
+    if (*lo < wlo) {
+      *hi += wlo - *lo;
+      *lo = wlo;
+    }
+    if (*hi > whi) {
+      *lo -= *hi - whi;
+      *hi = whi;
+    }
+    *lo = std::max(*lo, wlo);
+  };
+  shiftInside(&b.v_lo, &b.v_hi, W.v_lo, W.v_hi);
+  shiftInside(&b.w_lo, &b.w_hi, W.w_lo, W.w_hi);
   return b;
 }
 

@@ -7,6 +7,22 @@
 
 using namespace hf_local_planner;
 
+namespace {
+RobotState moving(double v, double omega) {
+  RobotState s;
+  s.v = v;
+  s.omega = omega;
+  return s;
+}
+// Steps through the whole rollout; returns the number of steps.
+int rollOut(RolloutStepper* r) {
+  RolloutStep st;
+  int steps = 0;
+  while (r->next(&st)) ++steps;
+  return steps;
+}
+}  // namespace
+
 TEST(TrajectoryGenerator, FocusBoxStaysInsideTheWindow) {
   PlannerParams p;
   TrajectoryGenerator gen(p);
@@ -53,12 +69,8 @@ TEST(TrajectoryGenerator, BrakeAtTheDecelerationLimitThenRotate) {
 TEST(RolloutStepper, StraightRampThenHoldPastTheStoppingPoint) {
   PlannerParams p;
   TrajectoryGenerator gen(p);
-  RobotState s;
-  s.v = 0.5;
-  RolloutStepper r(p, gen, s, 1.0, 0.0);
-  RolloutStep st;
-  int steps = 0;
-  while (r.next(&st)) ++steps;
+  RolloutStepper r(p, gen, moving(0.5, 0.0), 1.0, 0.0);
+  const int steps = rollOut(&r);
   const double ramp = 0.5 * (0.5 + 1.0) * p.control_period;
   EXPECT_NEAR(r.rampArc(), ramp, 1e-12);
   EXPECT_NEAR(r.stopArc(), ramp + gen.brakingArc(1.0, 0.0), 1e-12);
@@ -72,9 +84,7 @@ TEST(RolloutStepper, StraightRampThenHoldPastTheStoppingPoint) {
 TEST(RolloutStepper, StopInTheRampCompletesTheRampOnly) {
   PlannerParams p;
   TrajectoryGenerator gen(p);
-  RobotState s;
-  s.v = 1.0;
-  RolloutStepper r(p, gen, s, 1.0, 0.5);
+  RolloutStepper r(p, gen, moving(1.0, 0.0), 1.0, 0.5);
   RolloutStep st;
   ASSERT_TRUE(r.next(&st));
   r.stop();
@@ -86,10 +96,7 @@ TEST(RolloutStepper, StopInTheRampCompletesTheRampOnly) {
 TEST(RolloutStepper, CircleKeepsItsRadius) {
   PlannerParams p;
   TrajectoryGenerator gen(p);
-  RobotState s;
-  s.v = 0.5;
-  s.omega = 1.0;
-  RolloutStepper r(p, gen, s, 0.5, 1.0);  // radius 0.5 around (0, 0.5)
+  RolloutStepper r(p, gen, moving(0.5, 1.0), 0.5, 1.0);  // radius 0.5 around (0, 0.5)
   RolloutStep st;
   while (r.next(&st)) EXPECT_NEAR(std::hypot(r.x(), r.y() - 0.5), 0.5, 1e-9);
   EXPECT_NEAR(r.yaw(), std::remainder(r.t() * 1.0, 2 * M_PI), 1e-9);
@@ -98,9 +105,7 @@ TEST(RolloutStepper, CircleKeepsItsRadius) {
 TEST(RolloutStepper, TurningInPlaceEndsAtTheHorizonHeading) {
   PlannerParams p;
   TrajectoryGenerator gen(p);
-  RobotState s;
-  s.omega = 0.4;
-  RolloutStepper r(p, gen, s, 0.0, 0.4);
+  RolloutStepper r(p, gen, moving(0.0, 0.4), 0.0, 0.4);
   RolloutStep st;
   while (r.next(&st)) EXPECT_DOUBLE_EQ(st.step, 0.0);
   EXPECT_NEAR(r.yaw(), 0.4 * p.horizon, 1e-12);

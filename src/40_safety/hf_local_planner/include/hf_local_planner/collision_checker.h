@@ -24,12 +24,14 @@ class CollisionChecker {
  public:
   CollisionChecker(const PlannerParams& params, const TrajectoryGenerator& gen) : p_(params), gen_(gen) {}
 
-  // Roll (v, omega) out from s through the field into *traj (its samples reused).
-  void rollOut(const RobotState& s, double v, double omega, const ClearanceField& field, Trajectory* traj) const;
+  // Roll (v, omega) out from s through the field into *traj (its samples reused; kept only with keep_samples:
+  // the progress critic and the recorded rollouts need them, a velocity request's search does not).
+  void rollOut(const RobotState& s, double v, double omega, const ClearanceField& field, Trajectory* traj,
+               bool keep_samples = true) const;
 
  private:
   struct Walk;
-  void checkStep(Walk& w, double step, double dtheta, double h) const;
+  void checkStep(Walk& w, double step, double dtheta, double h, bool keep) const;
   void standingStill(Walk& w) const;
   void recovery(Walk& w) const;
   const PlannerParams& p_;

@@ -83,17 +83,11 @@ class Planner {
   double brakingArc(double v, double omega) const { return generator_.brakingArc(v, omega); }
   void prepareGrid(double cx, double cy) { obstacles_.prepareGrid(cx, cy); }
   const DistanceGrid& grid() const { return obstacles_.grid(); }
-  struct Evaluation {
+  // A rollout as the critics see it (Trajectory: contact_arc, stop_arc, min_clearance, time_to_contact, end
+  // and horizon poses, recovery gains), its admissibility and its smallest distance to the goal.
+  struct Evaluation : Trajectory {
     bool admissible = false;
-    double contact_arc = 0;      // m, arc length to first contact with the inflated footprint (inf: none)
-    double stop_arc = 0;         // m, arc length needed: one period of ramp + braking at the limits
-    double min_clearance = 0;    // m, min (distance - inflated radius) along the rollout
-    double time_to_contact = 0;  // s (horizon when none)
-    double end_x = 0, end_y = 0, end_yaw = 0, min_goal_dist = 0;
-    bool recovering = false;     // started inside the margin (recovery rule applied)
-    double clearance_gain = 0;   // m, recovering: exact clearance at the rollout's end minus now
-    double horizon_x = 0, horizon_y = 0;  // pose after `horizon` s (scoring; the rollout may run longer)
-    double horizon_gain = 0;     // m, recovering: clearance at the horizon pose minus now (scoring)
+    double min_goal_dist = 0;
   };
   // Evaluate command (v, omega) from s against the current grid (prepareGrid first) and the last cycle's
   // navigation function and walking people.
@@ -136,6 +130,7 @@ class Planner {
   std::vector<Rollout> rollouts_;
   int chosen_ = -1;
   bool force_full_ = false;
+  bool keep_samples_ = false;     // this cycle's rollouts keep their samples (goal or recording)
   Trajectory traj_;               // scratch of consider()
   std::vector<Command> samples_;  // scratch of search()
 };

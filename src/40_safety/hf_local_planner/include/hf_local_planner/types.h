@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -86,6 +87,13 @@ struct Rollout {
   double score;
   std::vector<Point2> points;
 };
+
+// printf-style text with one number (the planner's reasons).
+inline std::string formatReason(const char* f, double a) {
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), f, a);
+  return buf;
+}
 
 inline double clamp(double x, double lo, double hi) { return std::min(std::max(x, lo), hi); }
 
