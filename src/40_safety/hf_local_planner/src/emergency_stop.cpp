@@ -13,6 +13,41 @@ struct EmergencyStop::Corridor {
   bool arc;
 };
 
+// inline: once per obstacle point and check (the e-stop runs up to three times a cycle over every point)
+inline bool EmergencyStop::hits(const Corridor& c, const Point2& q, const WalkingPeople* walking,
+                                std::string* why) const {
+  const double rx = q.x - c.x, ry = q.y - c.y;
+  const double fwd = rx * c.hx + ry * c.hy;
+  if (fwd <= 0 || fwd > c.ahead) return false;
+  const double d2 = rx * rx + ry * ry;
+  const double left = -rx * c.hy + ry * c.hx;
+  const bool in_ring = d2 < c.ring * c.ring && fwd >= std::sqrt(d2) * c.cos_half - 1e-12;
+  double lat = std::fabs(left), along_path = fwd;
+  if (c.arc) {
+    const double b = c.kappa > 0 ? left : -left;  // toward the centre of the turn
+    lat = std::fabs(std::hypot(fwd, b - c.R) - c.R);
+    along_path = c.R * std::atan2(fwd, c.R - b);  // arc length to the point's foot on the path (fwd > 0)
+  }
+  // a walking person's point ahead is credited the distance they cover while braking at
+  // people_predict_decel in the direction of motion; the ring (stop_distance) is never credited
+  double credit = 0;
+  if (walking)
+    for (const auto& m : walking->discs()) {
+      if (std::hypot(q.x - m.x, q.y - m.y) > m.radius + 1e-9) continue;
+      const double along = m.speed * (m.ux * c.hx + m.uy * c.hy);
+      if (along > 0) credit = std::max(credit, 0.5 * along * along / p_.people_predict_decel);
+    }
+  // Without the planner (passthrough: the "w/o path planning" ablation) nothing guarantees that the
+  // next command keeps turning away from what lies straight ahead, so the straight corridor counts too.
+  const bool straight =
+      c.arc && p_.mode == PlannerMode::PASSTHROUGH && std::fabs(left) < c.rf && fwd + credit < c.ahead;
+  const bool in_corridor = (lat < c.rf && along_path + credit < c.ahead) || straight;
+  if (!(in_ring || in_corridor)) return false;
+  *why = formatReason("emergency stop: obstacle %.3f m from the footprint in the direction of motion", std::sqrt(d2) - c.rf);
+  if (credit > 0) *why += formatReason(" (a walking person's: %.2f m credited)", credit);
+  return true;
+}
+
 bool EmergencyStop::check(const RobotState& s, double v_out, double omega_out, const std::vector<Point2>& obstacles,
                           const WalkingPeople* walking, std::string* why) const {
   double dir = 0, v = 0, w = 0;
@@ -47,39 +82,6 @@ bool EmergencyStop::check(const RobotState& s, double v_out, double omega_out, c
   for (const auto& q : obstacles)
     if (hits(c, q, walking, why)) return true;
   return false;
-}
-
-bool EmergencyStop::hits(const Corridor& c, const Point2& q, const WalkingPeople* walking, std::string* why) const {
-  const double rx = q.x - c.x, ry = q.y - c.y;
-  const double fwd = rx * c.hx + ry * c.hy;
-  if (fwd <= 0 || fwd > c.ahead) return false;
-  const double d2 = rx * rx + ry * ry;
-  const double left = -rx * c.hy + ry * c.hx;
-  const bool in_ring = d2 < c.ring * c.ring && fwd >= std::sqrt(d2) * c.cos_half - 1e-12;
-  double lat = std::fabs(left), along_path = fwd;
-  if (c.arc) {
-    const double b = c.kappa > 0 ? left : -left;  // toward the centre of the turn
-    lat = std::fabs(std::hypot(fwd, b - c.R) - c.R);
-    along_path = c.R * std::atan2(fwd, c.R - b);  // arc length to the point's foot on the path (fwd > 0)
-  }
-  // a walking person's point ahead is credited the distance they cover while braking at
-  // people_predict_decel in the direction of motion; the ring (stop_distance) is never credited
-  double credit = 0;
-  if (walking)
-    for (const auto& m : walking->discs()) {
-      if (std::hypot(q.x - m.x, q.y - m.y) > m.radius + 1e-9) continue;
-      const double along = m.speed * (m.ux * c.hx + m.uy * c.hy);
-      if (along > 0) credit = std::max(credit, 0.5 * along * along / p_.people_predict_decel);
-    }
-  // Without the planner (passthrough: the "w/o path planning" ablation) nothing guarantees that the
-  // next command keeps turning away from what lies straight ahead, so the straight corridor counts too.
-  const bool straight =
-      c.arc && p_.mode == PlannerMode::PASSTHROUGH && std::fabs(left) < c.rf && fwd + credit < c.ahead;
-  const bool in_corridor = (lat < c.rf && along_path + credit < c.ahead) || straight;
-  if (!(in_ring || in_corridor)) return false;
-  *why = formatReason("emergency stop: obstacle %.3f m from the footprint in the direction of motion", std::sqrt(d2) - c.rf);
-  if (credit > 0) *why += formatReason(" (a walking person's: %.2f m credited)", credit);
-  return true;
 }
 
 }  // namespace hf_local_planner

@@ -145,17 +145,6 @@ void NavigationFunction::propagate(const std::vector<std::pair<int, double>>& se
   }
 }
 
-double NavigationFunction::value(double x, double y) const {
-  if (n_ == 0) return 0;
-  const double fx = clamp((x - ox_) / res_ - 0.5, 0.0, n_ - 1.0);
-  const double fy = clamp((y - oy_) / res_ - 0.5, 0.0, n_ - 1.0);
-  const int ix = std::min(static_cast<int>(fx), n_ - 2), iy = std::min(static_cast<int>(fy), n_ - 2);
-  const double ax = fx - ix, ay = fy - iy;
-  auto h = [&](int i, int j) { return h_[static_cast<size_t>(j) * n_ + i]; };
-  return offset_ + (1 - ay) * ((1 - ax) * h(ix, iy) + ax * h(ix + 1, iy)) +
-         ay * ((1 - ax) * h(ix, iy + 1) + ax * h(ix + 1, iy + 1));
-}
-
 Point2 NavigationFunction::carrot(double x, double y, double lookahead) const {
   int ix = std::min(std::max(static_cast<int>((x - ox_) / res_), 0), n_ - 1);
   int iy = std::min(std::max(static_cast<int>((y - oy_) / res_), 0), n_ - 1);

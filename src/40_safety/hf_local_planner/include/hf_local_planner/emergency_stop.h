@@ -24,7 +24,8 @@ class EmergencyStop {
 
  private:
   struct Corridor;
-  bool hits(const Corridor& c, const Point2& q, const WalkingPeople* walking, std::string* why) const;
+  __attribute__((always_inline)) bool hits(const Corridor& c, const Point2& q, const WalkingPeople* walking,
+                                          std::string* why) const;
   const PlannerParams& p_;
 };
 
