@@ -11,6 +11,7 @@
   <depend>hf_obstacle_map</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>pcl_conversions</depend>
+  <depend>eigen</depend>
   <build_depend>pybind11-dev</build_depend>
   <depend>roscpp</depend>
   <depend>std_msgs</depend>

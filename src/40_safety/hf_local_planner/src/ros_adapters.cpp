@@ -68,14 +68,9 @@ void loadParams(const ros::NodeHandle& pnh, PlannerParams* planner, NodeParams* 
 double yawOf(const geometry_msgs::Quaternion& q) { return hf_geometry::yawFromQuaternion(q.x, q.y, q.z, q.w); }
 
 RobotState stateFromOdometry(const nav_msgs::Odometry& m, double now) {
-  RobotState s;
-  s.x = m.pose.pose.position.x;
-  s.y = m.pose.pose.position.y;
-  s.yaw = yawOf(m.pose.pose.orientation);
-  s.v = m.twist.twist.linear.x;
-  s.omega = m.twist.twist.angular.z;
-  s.stamp = m.header.stamp.isZero() ? now : m.header.stamp.toSec();
-  return s;
+  return RobotState::at(m.pose.pose.position.x, m.pose.pose.position.y, yawOf(m.pose.pose.orientation),
+                        m.twist.twist.linear.x, m.twist.twist.angular.z,
+                        m.header.stamp.isZero() ? now : m.header.stamp.toSec());
 }
 
 void setFreshPeople(const hf_obstacle_map::PeopleFrames& frames, double now, Planner* planner) {

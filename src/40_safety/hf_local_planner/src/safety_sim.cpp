@@ -210,13 +210,7 @@ Result run(const Scenario& sc, const PlannerParams& params, double control_perio
       if (sc.person_detected && person_at(sc, t, &px, &py)) planner.setPeople({{px, py}}, t);
       next_scan += lidar_period;
     }
-    RobotState s;
-    s.x = x;
-    s.y = y;
-    s.yaw = yaw;
-    s.v = v;
-    s.omega = w;
-    s.stamp = t;
+    const RobotState s = RobotState::at(x, y, yaw, v, w, t);
     Request r = sc.kind == Request::VELOCITY ? Request::velocity(sc.req_v, sc.req_omega, t)
                                              : Request::goal(sc.goal_x, sc.goal_y, t);
     const PlanOutput o = planner.plan(s, r, t);

@@ -23,14 +23,7 @@ std::vector<Point2> wall_x(double x, double y0, double y1, double spacing = 0.05
 }
 
 RobotState state(double x, double y, double yaw, double v, double w, double stamp) {
-  RobotState s;
-  s.x = x;
-  s.y = y;
-  s.yaw = yaw;
-  s.v = v;
-  s.omega = w;
-  s.stamp = stamp;
-  return s;
+  return RobotState::at(x, y, yaw, v, w, stamp);
 }
 
 }  // namespace

@@ -19,6 +19,9 @@ struct RobotState {
   double x = 0, y = 0, yaw = 0;  // pose in odom
   double v = 0, omega = 0;       // measured velocity (base_link)
   double stamp = kNever;         // s, time of the odometry
+  static RobotState at(double x, double y, double yaw, double v, double omega, double stamp) {
+    return RobotState{x, y, yaw, v, omega, stamp};
+  }
 };
 
 struct Request {
