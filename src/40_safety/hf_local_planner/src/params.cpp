@@ -9,7 +9,8 @@ using hf_param_check::Range;
 namespace {
 const PlannerParams kDefaults;  // the defaults are the struct's (robot.yaml's limits and footprint)
 
-// Live (dynamic_reconfigure) parameters: the score weights, the goal controller and the speed limits (the
+// One statement per parameter (a table, longer than 80 lines on purpose: splitting it would scatter the one
+// list a reader looks for). Live (dynamic_reconfigure) parameters: the score weights, the goal controller and the speed limits (the
 // node never lets a live limit exceed the one it started with: the robot's hard limits).
 void declare(hf_param_check::Declarations<PlannerParams>& d) {
   d.add("max_v", &PlannerParams::limits, &Limits::max_v, kDefaults.limits.max_v, Range::openClosed(0.0, 5.0),
