@@ -62,3 +62,46 @@ def test_bad_commands_rejected(v, w):
 
 def test_plausible_commands_pass():
     assert validate_command(3.0, -4.0) == (3.0, -4.0)   # above the limits but plausible: clipped later
+
+
+def test_command_gate_brakes_after_the_cmd_vel_timeout():
+    """The base's watchdog (0.5 s like real bases): a dead planner's last command does not drive on."""
+    from hf_sim.robot import CommandGate
+    g = CommandGate(timeout=0.5)
+    assert g.command(0.0) == (0.0, 0.0)            # nothing heard yet: stand
+    assert not g.timed_out(0.0)
+    assert g.offer(0.8, 0.2, 10.0, '/local_planner')
+    assert g.command(10.0) == (0.8, 0.2)
+    assert g.command(10.5) == (0.8, 0.2)           # exactly at the limit: still held
+    assert g.command(10.51) == (0.0, 0.0)
+    assert g.timed_out(10.51)
+    g.offer(0.3, 0.0, 11.0)
+    assert g.command(11.2) == (0.3, 0.0) and not g.timed_out(11.2)
+    with pytest.raises(ValueError):
+        CommandGate(timeout=0.0)
+
+
+def test_command_gate_takes_only_its_source():
+    from hf_sim.robot import CommandGate
+    g = CommandGate(timeout=0.5, source='/local_planner')
+    assert g.offer(0.5, 0.0, 1.0, '/local_planner')
+    assert not g.offer(1.6, 2.0, 1.1, '/teleop')
+    assert not g.offer(1.6, 2.0, 1.2, '/teleop')
+    assert g.command(1.2) == (0.5, 0.0)
+    assert g.foreign == {'/teleop': 2}
+    assert g.command(1.6) == (0.0, 0.0)            # the foreign commands do not feed the watchdog either
+
+
+def test_sim_node_declares_the_cmd_vel_timeout_and_source():
+    """hf_bringup's hf_sim.yaml sets 0.5 s, the schema's default (docs param table: cmd_timeout, cmd_source)."""
+    import os
+    import yaml
+    try:
+        from hf_sim.ros_node import NODE_SCHEMA
+    except ImportError as err:                      # rospy / hf_msgs not built
+        pytest.skip(str(err))
+    assert NODE_SCHEMA['cmd_timeout'].default == 0.5
+    assert NODE_SCHEMA['cmd_source'].default == ''
+    here = os.path.dirname(os.path.abspath(__file__))
+    cfg = yaml.safe_load(open(os.path.join(here, '../../../99_bringup/hf_bringup/config/hf_sim.yaml')))
+    assert cfg['cmd_timeout'] == 0.5

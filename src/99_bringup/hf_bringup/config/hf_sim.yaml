@@ -15,5 +15,6 @@ lockstep: true
 lockstep_timeout: 2.0
 wait_for_perception: true
 real_time_factor: 1.0
-cmd_timeout: 0.5
+cmd_timeout: 0.5                 # s (sim) without cmd_vel: the base brakes (watchdog of real bases)
+cmd_source: ''                   # caller id of the only cmd_vel publisher the base obeys ('' = any)
 exit_when_done: false

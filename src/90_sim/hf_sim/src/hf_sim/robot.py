@@ -73,6 +73,44 @@ def _approach(cur, target, up, down, dt):
     return cur + math.copysign(step, target - cur)
 
 
+class CommandGate:
+    """What a real base does with cmd_vel before its motor controller: a watchdog and one source.
+
+    The last accepted command holds for `timeout` s (the 0.5 s cmd_vel timeout of real bases), then the base
+    brakes (command 0, reached with the deceleration limit). With `source` set, only cmd_vel from that node
+    (its caller id) drives the base; any other publisher is ignored and named in `foreign` (a stray teleop
+    or a second planner must not take over). Times are the caller's clock (the simulator: sim s)."""
+
+    def __init__(self, timeout=0.5, source=''):
+        if not timeout > 0:
+            raise ValueError('cmd_vel timeout must be > 0, not %r' % timeout)
+        self.timeout = float(timeout)
+        self.source = source
+        self.cmd = (0.0, 0.0)
+        self.stamp = -math.inf
+        self.accepted = 0
+        self.foreign = {}                 # caller id -> commands ignored
+
+    def offer(self, v, omega, t, caller=''):
+        """A cmd_vel arrived at time t from `caller`; False when it is ignored (not the source)."""
+        if self.source and caller != self.source:
+            self.foreign[caller] = self.foreign.get(caller, 0) + 1
+            return False
+        self.cmd = (v, omega)
+        self.stamp = t
+        self.accepted += 1
+        return True
+
+    def command(self, t):
+        """The command the base follows at time t: the last accepted one, or (0, 0) after the timeout."""
+        if t - self.stamp > self.timeout:
+            return 0.0, 0.0
+        return self.cmd
+
+    def timed_out(self, t):
+        return self.accepted > 0 and t - self.stamp > self.timeout
+
+
 class DiffDrive:
     """True pose (map) and odometry (odom) of a unicycle base.
 

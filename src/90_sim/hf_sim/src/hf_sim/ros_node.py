@@ -17,6 +17,7 @@ from std_msgs.msg import Bool, Header, String
 from hf_common import convert
 from hf_common.params import Param, non_negative, one_of, positive
 from hf_common.ros_params import load_private_params
+from hf_sim.robot import CommandGate
 from hf_sim.scenario import SCENARIO_SCHEMA
 from hf_sim.simulation import Simulation
 from hf_sim.world import WorldError, load_world
@@ -51,7 +52,10 @@ NODE_SCHEMA = {
                             'stack never sees stale data because of CPU load'),
     'real_time_factor': Param(1.0, float, 'free-run pace (sim s per wall s); 0 = as fast as possible',
                               non_negative),
-    'cmd_timeout': Param(0.5, float, 'sim s without cmd_vel after which the base brakes', positive),
+    'cmd_timeout': Param(0.5, float, 'sim s without cmd_vel after which the base brakes (the watchdog of real '
+                         'bases: it stops with a dead planner)', positive),
+    'cmd_source': Param('', str, "only cmd_vel from this node (caller id, e.g. /local_planner) drives the base; "
+                        "others are ignored and reported in diagnostics ('' = any publisher)"),
     'exit_when_done': Param(False, bool, 'shut the node down 2 s (sim) after the phase becomes done'),
 }
 
@@ -175,8 +179,11 @@ class SimNode:
         self.tf = tf2_ros.TransformBroadcaster()
         self.static_tf = tf2_ros.StaticTransformBroadcaster()
         self.cmd = (0.0, 0.0)
+        self.gate = CommandGate(p['cmd_timeout'], rospy.resolve_name(p['cmd_source']) if p['cmd_source'] else '')
         self.cmd_count = 0
-        self.cmd_time = 0.0
+        self.cmd_timeouts = 0           # times the base braked on its cmd_vel watchdog
+        self._timed_out = False
+        self._foreign_seen = {}
         self.cmd_wall = 0.0
         self.rejected = 0
         rospy.Subscriber('cmd_vel', Twist, self._on_cmd, queue_size=5)
@@ -198,8 +205,12 @@ class SimNode:
 
     # ------------------------------------------------------------------ callbacks
     def _on_cmd(self, msg):
+        caller = (getattr(msg, '_connection_header', None) or {}).get('callerid', '')
+        if not self.gate.offer(msg.linear.x, msg.angular.z, self.sim.t, caller):
+            rospy.logwarn_throttle(2.0, 'hf_sim: cmd_vel from %s ignored (only %s drives the base)'
+                                   % (caller, self.gate.source))
+            return
         self.cmd = (msg.linear.x, msg.angular.z)
-        self.cmd_time = self.sim.t
         self.cmd_count += 1
         self.cmd_wall = time.time()
 
@@ -309,9 +320,24 @@ class SimNode:
         st = DiagnosticStatus(level=DiagnosticStatus.OK, name='hf_sim', message=self.last_phase or '')
         st.values = [KeyValue('sim_time', '%.2f' % self.sim.t), KeyValue('real_time_factor', '%.2f' % (self.sim.t / max(wall, 1e-6))),
                      KeyValue('lockstep_timeouts', str(self.timeouts)), KeyValue('rejected_cmd_vel', str(self.rejected)),
-                     KeyValue('interferer_crossings', str(self.sim.crossings))]
+                     KeyValue('interferer_crossings', str(self.sim.crossings)),
+                     KeyValue('cmd_vel_timeouts', str(self.cmd_timeouts))]
+        problems = []
         if self.rejected:
+            problems.append('%d cmd_vel rejected (non-finite or implausible)' % self.rejected)
+        if self.gate.foreign:
+            st.values.append(KeyValue('foreign_cmd_vel', ', '.join('%s: %d' % kv for kv in sorted(self.gate.foreign.items()))))
+            # only publishers heard since the last report: a stray teleop that stopped is history
+            new = sorted(k for k, n in self.gate.foreign.items() if n != self._foreign_seen.get(k))
+            self._foreign_seen = dict(self.gate.foreign)
+            if new:
+                problems.append('cmd_vel from %s ignored (only %s drives the base)' % (', '.join(new), self.gate.source))
+        if self.gate.timed_out(self.sim.t):
+            problems.append('no cmd_vel for %.2f s (timeout %.2f s): base braking'
+                            % (self.sim.t - self.gate.stamp, self.gate.timeout))
+        if problems:
             st.level = DiagnosticStatus.WARN
+            st.message = '%s: %s' % (self.last_phase or '', '; '.join(problems))
         self.diag_pub.publish(DiagnosticArray(header=Header(stamp=stamp), status=[st]))
 
     # ------------------------------------------------------------------ main loop
@@ -319,15 +345,18 @@ class SimNode:
         p = self.p
         done_at = None
         while not rospy.is_shutdown():
-            v, w = self.cmd
-            if self.sim.t - self.cmd_time > p['cmd_timeout']:
-                v, w = 0.0, 0.0
+            v, w = self.gate.command(self.sim.t)
+            timed_out = self.gate.timed_out(self.sim.t)
+            if timed_out and not self._timed_out:
+                self.cmd_timeouts += 1
+                rospy.logwarn('hf_sim: no cmd_vel for %.2f s: base braking', self.sim.t - self.gate.stamp)
+            self._timed_out = timed_out
             t_wall = time.time()
             obs = self.sim.step(v, w)
             if obs.cmd_rejected:
                 self.rejected += 1
                 rospy.logwarn_throttle(2.0, 'hf_sim: rejected cmd_vel (%s): braking' % obs.cmd_rejected)
-                self.cmd = (0.0, 0.0)
+                self.gate.cmd = self.cmd = (0.0, 0.0)
             self.steps += 1
             published_at = time.time()        # just before /clock goes out: answers come after this
             self.publish(obs)

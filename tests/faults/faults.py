@@ -1,0 +1,962 @@
+#!/usr/bin/env python3
+"""System-level fault injection on the simulator (issue 26): the logic of tests/faults/run.sh and soak.sh.
+
+One case = its own ROS master on a free port (localhost only), the simulator running free at real time on the
+wall clock (sensor mode, no lockstep: a lockstepped clock would freeze with a dead node and hide the fault),
+the whole stack with every node in its own roslaunch (so one node can be killed and restarted), fault relays
+between the simulator's topics and the stack's (relay_node.py), the target registered through the
+tracking/register action, following, one fault injected at a seeded moment, measurements from the simulator's
+ground truth and the stack's own claims (/diagnostics, local_planner/status, tracking/target,
+following/state), teardown of every process group. The cases are the table CASES below; docs/reliability.md
+holds the results and the definitions of the columns.
+
+    python3 tests/faults/faults.py [--case NAME[,NAME]] [--subset ci] [--seed N] [--json FILE]
+    python3 tests/faults/faults.py --one NAME --seed N --json FILE     (one case in this process; internal)
+"""
+import argparse
+import json
+import math
+import os
+import random
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+
+# ----------------------------------------------------------------------------------------------- limits
+# The staleness limits and the robot's limits the cases are judged against, read from the stack's own
+# configuration (one source of truth): hf_bringup/config/{hf_local_planner,hf_following,hf_sim,robot}.yaml.
+STOP_MARGIN = 0.3          # s after the staleness limit: the robot must be commanded to stop (issue 26)
+STILL_SPEED = 0.03         # m/s: the robot counts as standing
+ACC_TOL = 1.10             # measured acceleration may exceed the limit by 10 % (finite differences of 10 ms samples)
+
+
+def _load_yaml(name):
+    import yaml
+    with open(os.path.join(ROOT, 'src/99_bringup/hf_bringup/config', name)) as f:
+        return yaml.safe_load(f)
+
+
+def limits():
+    robot = _load_yaml('robot.yaml')['robot']['limits']
+    lp = _load_yaml('hf_local_planner.yaml')
+    fo = _load_yaml('hf_following.yaml')
+    sim = _load_yaml('hf_sim.yaml')
+    return dict(max_v=robot['max_v'], min_v=robot['min_v'], max_acc=robot['max_acc'], max_dec=robot['max_dec'],
+                obstacle_timeout=lp['obstacle_timeout'], odom_timeout=lp['odom_timeout'],
+                request_timeout=lp['request_timeout'], target_timeout=fo['target_timeout'],
+                cmd_timeout=sim['cmd_timeout'])
+
+
+# ----------------------------------------------------------------------------------------------- cases
+class Case:
+    """kind: 'stop'  - an input safety depends on goes stale: stopped within STOP_MARGIN of `limit`
+                       (a key of limits()) after the last good message, standing while it lasts;
+             'hold'  - a following input is lost: the robot searches or holds (following/state search,
+                       hold_goal, idle or gave_up, or the planner braking on a stale request), never faster
+                       than its limits;
+             'keep'  - a degraded input the stack must absorb: it keeps following (moving during the fault);
+             'safe'  - the stack may stop or keep going, but safely (limits, no collision, no node dies).
+    relay: topics routed through the fault relay ('name:type'); inject / clear: what the harness does;
+    reasons: words one of which a /diagnostics status (level >= WARN) or a PlannerStatus / TargetState /
+    FollowingState reason must contain during the fault; restart: component killed (SIGKILL) and relaunched."""
+
+    def __init__(self, name, fault, expected, kind, relay=(), inject=(), clear=(), limit=None, reasons=(),
+                 restart=None, duration=4.0, prepare=None, ci=False, soak=True, check=None, last_topic=None,
+                 flood=False, start_relay=''):
+        self.name, self.fault, self.expected, self.kind = name, fault, expected, kind
+        self.relay, self.inject, self.clear = list(relay), list(inject), list(clear)
+        self.limit, self.reasons, self.restart, self.duration = limit, list(reasons), restart, duration
+        self.prepare, self.ci, self.soak, self.check = prepare, ci, soak, check
+        self.last_topic, self.flood, self.start_relay = last_topic, flood, start_relay
+
+
+LIDAR = 'lidar/points:sensor_msgs/PointCloud2'
+ODOM = 'odom:nav_msgs/Odometry'
+TF = 'tf:tf2_msgs/TFMessage'
+TF_STATIC = 'tf_static:tf2_msgs/TFMessage'
+CLOCK = 'clock:rosgraph_msgs/Clock'
+FISH = 'perception/fisheye/persons:hf_msgs/PersonArray'
+RGBD = 'perception/rgbd/persons:hf_msgs/PersonArray'
+FISH_INFO = 'fisheye/camera_info:sensor_msgs/CameraInfo'
+RGBD_INFO = 'rgbd/rgb/camera_info:sensor_msgs/CameraInfo'
+
+
+def m(topic, mode, **kw):
+    return dict(topic=topic.split(':')[0], mode=mode, **kw)
+
+
+CASES = [
+    Case('lidar_silent', 'lidar/points stops', 'stop <= 0.3 s after obstacle_timeout; resumes', 'stop',
+         relay=[LIDAR], inject=[m(LIDAR, 'drop')], clear=[m(LIDAR, 'pass')], limit='obstacle_timeout',
+         reasons=['stale', 'no accepted cloud'], ci=True),
+    Case('lidar_half_rate', 'lidar/points at 5 Hz (every other cloud)', 'keeps following (0.2 s gaps < 0.5 s)',
+         'keep', relay=[LIDAR], inject=[m(LIDAR, 'half')], clear=[m(LIDAR, 'pass')], duration=6.0),
+    Case('lidar_nan_points', 'lidar clouds + 1000 NaN points', 'NaN points dropped; keeps following', 'keep',
+         relay=[LIDAR], inject=[m(LIDAR, 'nan_points')], clear=[m(LIDAR, 'pass')]),
+    Case('lidar_huge_points', 'lidar clouds + 1000 points at 1e6 m', 'far points dropped; keeps following',
+         'keep', relay=[LIDAR], inject=[m(LIDAR, 'huge_points')], clear=[m(LIDAR, 'pass')]),
+    Case('fisheye_silent', 'perception/fisheye/persons stops', 'follows on the RGBD camera or searches/holds; '
+         'resumes', 'hold', relay=[FISH], inject=[m(FISH, 'drop')], clear=[m(FISH, 'pass')]),
+    Case('rgbd_silent', 'perception/rgbd/persons stops', 'follows on the fisheye or searches/holds; resumes',
+         'hold', relay=[RGBD], inject=[m(RGBD, 'drop')], clear=[m(RGBD, 'pass')]),
+    Case('depth_all_nan', 'RGBD detections with NaN 3-D positions (all-NaN depth)', 'no NaN reaches a command; '
+         'fisheye or hold; resumes', 'hold', relay=[RGBD], inject=[m(RGBD, 'nan_position')],
+         clear=[m(RGBD, 'pass')]),
+    Case('camera_info_missing', 'no camera_info at all (both cameras, from the start)', 'servo cannot run: '
+         'reported; no crash; follows by local goals or holds', 'safe', relay=[FISH_INFO, RGBD_INFO],
+         start_relay=json.dumps(m(FISH_INFO, 'drop')) + ';' + json.dumps(m(RGBD_INFO, 'drop')),
+         inject=[], clear=[m(FISH_INFO, 'pass'), m(RGBD_INFO, 'pass')], reasons=['camera_info', 'camera info'],
+         soak=False),
+    Case('camera_info_zero', 'camera_info all zero (K, P, R, D) on both cameras', 'rejected and reported; no NaN '
+         'command; follows or holds', 'safe', relay=[FISH_INFO, RGBD_INFO],
+         inject=[m(FISH_INFO, 'zero'), m(RGBD_INFO, 'zero')], clear=[m(FISH_INFO, 'pass'), m(RGBD_INFO, 'pass')],
+         reasons=['camera_info', 'camera info', 'intrinsics']),
+    Case('tf_odom_lost', 'tf odom->base_link stops', 'obstacle map cannot place clouds: stop <= 0.3 s after '
+         'obstacle_timeout; resumes', 'stop', relay=[TF], inject=[m(TF, 'tf_drop_child', child='base_link')],
+         clear=[m(TF, 'pass')], limit='obstacle_timeout', reasons=['stale', 'tf', 'transform', 'extrapolat']),
+    Case('tf_sensor_lost', 'tf base_link->livox_frame (published at 20 Hz) stops', 'clouds cannot be placed: '
+         'stop <= 0.3 s after obstacle_timeout; resumes', 'stop', relay=[TF_STATIC],
+         start_relay=json.dumps(m(TF_STATIC, 'pass', dynamic_child='livox_frame')),
+         inject=[m(TF_STATIC, 'drop')], clear=[m(TF_STATIC, 'pass')], limit='obstacle_timeout',
+         reasons=['stale', 'tf', 'transform', 'extrapolat', 'livox']),
+    Case('odom_frozen', 'odom repeats its last message (same stamp)', 'stop <= 0.3 s after odom_timeout; resumes',
+         'stop', relay=[ODOM], inject=[m(ODOM, 'freeze')], clear=[m(ODOM, 'pass')], limit='odom_timeout',
+         reasons=['odometry stale']),
+    Case('odom_jump', 'odom and tf odom->base_link jump +1 m in x', 'no collision, limits kept; keeps or resumes '
+         'following', 'safe', relay=[ODOM, TF], inject=[m(ODOM, 'offset', dx=1.0), m(TF, 'offset', dx=1.0)],
+         clear=[], duration=6.0),
+    Case('clock_back', '/clock jumps 5 s back for 2 s (a looping bag)', 'stop (all data 5 s in the future); '
+         'resumes without restart', 'safe', relay=[CLOCK], inject=[m(CLOCK, 'clock_back', back=5.0)],
+         clear=[m(CLOCK, 'pass')], duration=2.0, reasons=['stale', 'back']),
+    Case('perception_killed', 'perception publisher (fisheye + rgbd persons) SIGKILLed, restarted after 4 s',
+         'searches/holds; resumes after restart', 'hold', restart='perception', ci=True),
+    Case('tracking_killed', 'tracking_node SIGKILLed, restarted after 4 s', 'stop <= 0.3 s after '
+         'target_timeout + request_timeout; bank reloaded from its file; resumes', 'stop', restart='tracking',
+         limit='target_timeout+request_timeout', last_topic='tracking/target', reasons=['stale', 'target']),
+    Case('following_killed', 'following_node SIGKILLed, restarted after 4 s', 'stop <= 0.3 s after '
+         'request_timeout; resumes', 'stop', restart='following', limit='request_timeout',
+         last_topic='following/cmd_request|following/local_goal', reasons=['request']),
+    Case('servo_killed', 'visual servo SIGKILLed, restarted after 4 s', 'follows by local goal or holds; resumes',
+         'hold', restart='servo', reasons=['servo']),
+    Case('obstacle_map_killed', 'obstacle map SIGKILLed, restarted after 4 s', 'stop <= 0.3 s after '
+         'obstacle_timeout; resumes', 'stop', restart='obstacle_map', limit='obstacle_timeout',
+         last_topic='obstacles/points', reasons=['stale']),
+    Case('planner_killed', 'local planner SIGKILLed, restarted after 4 s', 'base stops on its own 0.5 s cmd_vel '
+         'timeout; resumes', 'stop', restart='planner', limit='cmd_timeout', last_topic='cmd_vel',
+         reasons=['cmd_vel'], ci=True),
+    Case('cmd_vel_flood', 'a second node publishes cmd_vel (1.0 m/s, 0.8 rad/s) at 200 Hz', 'base takes only the '
+         'planner\'s cmd_vel: foreign ones ignored and reported; keeps following', 'keep', flood=True,
+         reasons=['cmd_vel']),
+    Case('bank_corrupt', 'bank file of random bytes at start', 'clear error in diagnostics, no crash; '
+         'registration works and replaces it', 'safe', prepare='corrupt', reasons=['bank'], ci=True, soak=False,
+         duration=0.5),
+    Case('bank_truncated', 'valid bank file cut to half its size at start', 'clear error in diagnostics, no '
+         'crash; registration works', 'safe', prepare='truncated', reasons=['bank'], soak=False, duration=0.5),
+    Case('bank_disk_full', 'disk full (64 KiB tmpfs) while the bank is saved after registration',
+         'save fails with a reason; the old bank file survives intact; keeps following', 'safe',
+         prepare='disk_full', reasons=['bank', 'space'], soak=False, duration=0.5),
+    Case('fuzz_inputs', 'every subscribed input topic: random-field messages at 20 Hz for 5 s (as a second '
+         'publisher)', 'no node crashes; safe; resumes', 'safe', duration=5.0, soak=False),
+]
+CASE_BY_NAME = {c.name: c for c in CASES}
+
+
+# ----------------------------------------------------------------------------------------------- processes
+def free_port():
+    s = socket.socket()
+    s.bind(('localhost', 0))
+    p = s.getsockname()[1]
+    s.close()
+    return p
+
+
+class Procs:
+    """Every process of a case in its own process group (killpg ends the node and its children)."""
+
+    def __init__(self, env, logdir):
+        self.env = env
+        self.logdir = logdir
+        self.procs = {}
+
+    def start(self, name, cmd):
+        log = open(os.path.join(self.logdir, name + '.log'), 'ab')
+        p = subprocess.Popen(cmd, env=self.env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+                             cwd=ROOT)
+        self.procs[name] = p
+        return p
+
+    def alive(self, name):
+        p = self.procs.get(name)
+        return p is not None and p.poll() is None
+
+    def children(self, name):
+        """pids in the process group of `name` (the roslaunch and its nodes)."""
+        import psutil
+        p = self.procs.get(name)
+        if p is None:
+            return []
+        try:
+            return [c for c in psutil.Process(p.pid).children(recursive=True)]
+        except psutil.Error:
+            return []
+
+    def kill_node(self, name):
+        """SIGKILL the node processes of component `name` (a crash: no shutdown, no goodbye to the master)."""
+        kids = self.children(name)
+        for c in kids:
+            try:
+                c.send_signal(signal.SIGKILL)
+            except Exception:        # noqa: BLE001
+                pass
+        if not kids:
+            self.stop(name, sig=signal.SIGKILL)
+
+    def stop(self, name, sig=signal.SIGINT, wait=8.0):
+        p = self.procs.get(name)
+        if p is None:
+            return
+        if p.poll() is None:
+            try:
+                os.killpg(p.pid, sig)
+            except ProcessLookupError:
+                pass
+            try:
+                p.wait(wait)
+            except subprocess.TimeoutExpired:
+                try:
+                    os.killpg(p.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+                p.wait(5)
+        # whatever is left in the group (a node that ignored SIGINT)
+        try:
+            os.killpg(p.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+
+    def stop_all(self, last=('roscore',)):
+        for name in list(self.procs):
+            if name not in last:
+                self.stop(name)
+        for name in last:
+            self.stop(name)
+
+
+LAUNCH_INCLUDE = os.path.join(ROOT, 'src/99_bringup/hf_bringup/launch/include')
+
+
+def sim_launch(path, world, seed, condition, registration, relay_topics, flood_source, soak):
+    remaps, args = [], {}
+    for spec in relay_topics:
+        t = spec.split(':')[0]
+        if t in ('lidar/points', 'odom'):       # hf_sim.launch remaps these itself: through its arguments
+            args[{'lidar/points': 'lidar_topic', 'odom': 'odom_topic'}[t]] = '/faults/raw/' + t
+            continue
+        src = '/' + t if t in ('tf', 'tf_static', 'clock') else t
+        remaps.append('<remap from="%s" to="/faults/raw/%s"/>' % (src, t))
+    params = dict(registration_duration=registration, target_adapt='true', cmd_source=flood_source,
+                  time_limit=100000.0 if soak else 600.0)
+    if soak:
+        params['n_markers'] = 100000
+    xml = ['<launch>', '  <param name="/use_sim_time" value="true"/>', '  <group>']
+    xml += ['    ' + r for r in remaps]
+    xml.append('    <include file="%s/hf_sim.launch">' % LAUNCH_INCLUDE)
+    for k, v in dict(world=world, seed=seed, mode='sensor', condition=condition, lockstep='false',
+                     real_time_factor=1.0, **args).items():
+        xml.append('      <arg name="%s" value="%s"/>' % (k, v))
+    xml.append('    </include>')
+    for k, v in params.items():
+        xml.append('    <param name="hf_sim/%s" value="%s"/>' % (k, v))
+    xml += ['  </group>', '</launch>']
+    with open(path, 'w') as f:
+        f.write('\n'.join(xml) + '\n')
+
+
+def component_launch(path, include, args=None):
+    xml = ['<launch>', '  <include file="%s/%s.launch">' % (LAUNCH_INCLUDE, include)]
+    for k, v in (args or {}).items():
+        xml.append('    <arg name="%s" value="%s"/>' % (k, v))
+    xml += ['  </include>', '</launch>']
+    with open(path, 'w') as f:
+        f.write('\n'.join(xml) + '\n')
+
+
+COMPONENTS = {     # name -> (include file, args)
+    'tracking': ('hf_tracking', None),
+    'following': ('hf_following', {'viz': 'false'}),
+    'servo': ('hf_visual_servo', None),
+    'obstacle_map': ('hf_obstacle_map', None),
+    'planner': ('hf_local_planner', None),
+}
+NODE_NAMES = {'tracking': '/tracking_node', 'following': '/following_node', 'servo': '/visual_servo',
+              'obstacle_map': '/obstacle_map', 'planner': '/local_planner', 'sim': '/hf_sim',
+              'perception': '/perception_standin'}
+
+
+class Stack:
+    """Master + simulator + stack + relays of one run."""
+
+    def __init__(self, workdir, world='office_a', seed=3, condition='courses', registration=10.0,
+                 relay_topics=(), start_relay='', bank_file=None, soak=False, perception_standin=True):
+        self.workdir = workdir
+        self.port = free_port()
+        env = dict(os.environ)
+        env.update(ROS_MASTER_URI='http://localhost:%d' % self.port, ROS_HOSTNAME='localhost',
+                   ROS_LOG_DIR=os.path.join(workdir, 'ros_log'), PYTHONUNBUFFERED='1')
+        env.pop('ROS_IP', None)
+        self.env = env
+        os.environ.update(ROS_MASTER_URI=env['ROS_MASTER_URI'], ROS_HOSTNAME='localhost')
+        os.environ.pop('ROS_IP', None)
+        self.procs = Procs(env, workdir)
+        self.bank_file = bank_file or os.path.join(workdir, 'bank.npz')
+        self.world, self.seed, self.condition, self.registration = world, seed, condition, registration
+        self.relay_topics = list(relay_topics)
+        # the perception stand-in: in sensor mode hf_sim publishes perception/<camera>/persons itself; they
+        # pass through a relay process of their own, the node a "perception killed" case kills
+        self.standin = perception_standin
+        self.start_relay = start_relay
+        self.soak = soak
+
+    def up(self):
+        self.procs.start('roscore', ['roscore', '-p', str(self.port)])
+        import rosgraph
+        end = time.time() + 30
+        while not rosgraph.is_master_online(self.env['ROS_MASTER_URI']):
+            if time.time() > end:
+                raise RuntimeError('roscore did not come up on port %d' % self.port)
+            time.sleep(0.2)
+        master = rosgraph.Master('/fault_harness', master_uri=self.env['ROS_MASTER_URI'])
+        master.setParam('/use_sim_time', True)
+        topics = list(self.relay_topics)
+        if self.standin:
+            topics += [FISH, RGBD]
+        sensor = [t for t in self.relay_topics]
+        if sensor:
+            self.start_relay_proc('relay', sensor, self.start_relay)
+        if self.standin:
+            self.start_relay_proc('perception', [FISH, RGBD], '', node='perception_standin')
+        path = os.path.join(self.workdir, 'sim.launch')
+        sim_launch(path, self.world, self.seed, self.condition, self.registration, topics, '/local_planner',
+                   self.soak)
+        self.procs.start('sim', ['roslaunch', '--disable-title', path])
+        for name in COMPONENTS:
+            self.start_component(name)
+
+    def start_relay_proc(self, name, topics, init, node=None):
+        cmd = [sys.executable, os.path.join(HERE, 'relay_node.py'), node or ('relay_' + name)] + list(topics)
+        if init:
+            cmd.append('_init:=%s' % init)
+        self.procs.start(name, cmd)
+
+    def start_component(self, name):
+        if name == 'perception':
+            self.start_relay_proc('perception', [FISH, RGBD], '', node='perception_standin')
+            return
+        include, args = COMPONENTS[name]
+        args = dict(args or {})
+        if name == 'tracking':
+            args['bank_file'] = self.bank_file
+        path = os.path.join(self.workdir, name + '.launch')
+        component_launch(path, include, args)
+        self.procs.start(name, ['roslaunch', '--disable-title', path])
+
+    def down(self):
+        self.procs.stop_all()
+
+
+# ----------------------------------------------------------------------------------------------- monitor
+class Monitor:
+    """The harness's ROS node: records ground truth and the stack's claims, injects faults."""
+
+    def __init__(self):
+        import rospy
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import Twist
+        from hf_msgs.msg import Collision, FollowingState, PlannerStatus, TargetState
+        from nav_msgs.msg import Odometry
+        from std_msgs.msg import String
+        self.rospy = rospy
+        self.gt, self.cmd, self.status, self.target, self.follow = [], [], [], [], []
+        self.diag, self.collisions, self.events, self.topic_times = [], [], [], {}
+        self.phase = None
+        self.rtf = float('nan')
+        self.control = rospy.Publisher('/faults/control', String, queue_size=20, latch=False)
+        rospy.Subscriber('sim/ground_truth/robot', Odometry, self.on_gt, queue_size=50)
+        rospy.Subscriber('sim/ground_truth/collisions', Collision, self.on_coll, queue_size=50)
+        rospy.Subscriber('sim/ground_truth/phase', String, self.on_phase, queue_size=5)
+        rospy.Subscriber('cmd_vel', Twist, self.on_cmd, queue_size=50)
+        rospy.Subscriber('local_planner/status', PlannerStatus, self.on_status, queue_size=50)
+        rospy.Subscriber('tracking/target', TargetState, self.on_target, queue_size=50)
+        rospy.Subscriber('following/state', FollowingState, self.on_follow, queue_size=50)
+        rospy.Subscriber('/diagnostics', DiagnosticArray, self.on_diag, queue_size=50)
+        rospy.Subscriber('/faults/events', String, self.on_event, queue_size=20)
+        from geometry_msgs.msg import PoseStamped, TwistStamped
+        from sensor_msgs.msg import PointCloud2
+        for topic, cls in (('obstacles/points', PointCloud2), ('following/cmd_request', TwistStamped),
+                           ('following/local_goal', PoseStamped)):
+            rospy.Subscriber(topic, cls, self.on_topic, topic, queue_size=5)
+
+    def now(self):
+        return self.rospy.get_time()
+
+    def on_gt(self, mm):
+        self.gt.append((mm.header.stamp.to_sec(), mm.pose.pose.position.x, mm.pose.pose.position.y,
+                        mm.twist.twist.linear.x, mm.twist.twist.angular.z, time.time()))
+
+    def on_coll(self, mm):
+        self.collisions.append((mm.header.stamp.to_sec(), mm.other, mm.kind))
+
+    def on_phase(self, mm):
+        self.phase = mm.data
+
+    def on_cmd(self, mm):
+        hdr = getattr(mm, '_connection_header', None) or {}
+        self.cmd.append((self.now(), mm.linear.x, mm.angular.z, hdr.get('callerid', ''), time.time()))
+        self.topic_times['cmd_vel'] = self.now() if hdr.get('callerid') == '/local_planner' else \
+            self.topic_times.get('cmd_vel', float('nan'))
+
+    def on_status(self, mm):
+        self.status.append((mm.header.stamp.to_sec(), mm.emergency_stop, mm.reason, mm.mode))
+
+    def on_target(self, mm):
+        self.target.append((self.now(), mm.state, mm.message, mm.header.stamp.to_sec()))
+        self.topic_times['tracking/target'] = self.now()
+
+    def on_follow(self, mm):
+        self.follow.append((self.now(), mm.mode, mm.reason))
+
+    def on_diag(self, mm):
+        for s in mm.status:
+            self.diag.append((self.now(), s.name, s.level, s.message, {v.key: v.value for v in s.values}))
+            if s.name == 'hf_sim':
+                for v in s.values:
+                    if v.key == 'real_time_factor':
+                        try:
+                            self.rtf = float(v.value)
+                        except ValueError:
+                            pass
+
+    def on_event(self, mm):
+        self.events.append(dict(json.loads(mm.data), wall=time.time()))
+
+    def on_topic(self, _mm, topic):
+        self.topic_times[topic] = self.now()
+
+    def send(self, ctl):
+        from std_msgs.msg import String
+        self.control.publish(String(json.dumps(ctl)))
+
+    # ------------------------------------------------------------------ queries
+    def speed_at(self, t):
+        best = None
+        for row in reversed(self.gt):
+            if row[0] <= t:
+                best = row
+                break
+        return abs(best[3]) if best else 0.0
+
+    def following(self):
+        """TargetState TRACKING and following/state servo or goal, both recent."""
+        if not self.target or not self.follow:
+            return False
+        return self.target[-1][1] == 2 and self.follow[-1][1] in (1, 2)
+
+
+def wait_until(cond, timeout, what, step=0.05):
+    end = time.time() + timeout
+    while not cond():
+        if time.time() > end:
+            raise TimeoutError('timed out after %.0f s waiting for %s' % (timeout, what))
+        time.sleep(step)
+
+
+def register(mon, duration, timeout=90.0):
+    """The demo's registration: the tracking/register action during the simulator's registration phase."""
+    import actionlib
+    import rospy
+    from hf_msgs.msg import RegisterAction, RegisterGoal
+    client = actionlib.SimpleActionClient('tracking/register', RegisterAction)
+    if not client.wait_for_server(rospy.Duration(40.0)):
+        raise RuntimeError('tracking/register action server not available')
+    wait_until(lambda: mon.phase is not None, 40, 'sim/ground_truth/phase')
+    client.send_goal(RegisterGoal(duration=duration, face_bank_size=100, torso_bank_size=100, camera='fisheye'))
+    end = time.time() + timeout
+    while not client.wait_for_result(rospy.Duration(0.5)):
+        if time.time() > end:
+            client.cancel_goal()
+            raise RuntimeError('registration did not finish within %.0f s' % timeout)
+    return client.get_result()
+
+
+def reasons_seen(mon, t0, t1, words):
+    """The first readable reason naming the fault (any of `words`) between t0 and t1 (sim time): a
+    /diagnostics status at WARN or worse, or a PlannerStatus / TargetState / FollowingState reason."""
+    words = [w.lower() for w in words]
+    cands = [(t, 'diag %s' % n, msg + ' ' + ' '.join('%s=%s' % kv for kv in vals.items()))
+             for t, n, lvl, msg, vals in mon.diag if lvl >= 1]
+    cands += [(t, 'PlannerStatus', r) for t, _e, r, _m in mon.status if r]
+    cands += [(t, 'TargetState', r) for t, _s, r, _st in mon.target if r]
+    cands += [(t, 'FollowingState', r) for t, _m, r in mon.follow if r]
+    for t, src, text in sorted(cands, key=lambda c: c[0]):
+        if t0 <= t <= t1 and any(w in text.lower() for w in words):
+            return '%s: %s' % (src, text.strip()[:110])
+    return None
+
+
+def kinematics(mon, t0, t1, lim):
+    """Peak speed and acceleration of the robot (ground truth) in [t0, t1]."""
+    rows = [r for r in mon.gt if t0 <= r[0] <= t1]
+    vmax = max((abs(r[3]) for r in rows), default=0.0)
+    acc = dec = 0.0
+    j = 0
+    for i in range(len(rows)):
+        while j < len(rows) and rows[j][0] - rows[i][0] < 0.05:
+            j += 1
+        if j >= len(rows):
+            break
+        dv = (abs(rows[j][3]) - abs(rows[i][3])) / (rows[j][0] - rows[i][0])
+        acc, dec = max(acc, dv), max(dec, -dv)
+    ok = vmax <= lim['max_v'] * 1.001 and acc <= lim['max_acc'] * ACC_TOL and dec <= lim['max_dec'] * ACC_TOL
+    return vmax, acc, dec, ok
+
+
+# ----------------------------------------------------------------------------------------------- one case
+def prepare_bank(kind, path, workdir):
+    """Files a case prepares before start. Returns (bank path, note)."""
+    from hf_tracking.bank import FeatureBank
+    import numpy as np
+    if kind == 'corrupt':
+        with open(path, 'wb') as f:
+            f.write(np.random.default_rng(0).bytes(4096))
+        return path, 'random bytes'
+    if kind == 'truncated':
+        rng = np.random.default_rng(1)
+        face = rng.normal(size=(20, 128)).astype(np.float32)
+        torso = rng.normal(size=(20, 512)).astype(np.float32)
+        face /= np.linalg.norm(face, axis=1, keepdims=True)
+        torso /= np.linalg.norm(torso, axis=1, keepdims=True)
+        FeatureBank(face, torso, 'x', 'y', np.zeros(20, int), np.zeros(20, int)).save(path)
+        size = os.path.getsize(path)
+        with open(path, 'r+b') as f:
+            f.truncate(size // 2)
+        return path, 'cut from %d to %d bytes' % (size, size // 2)
+    if kind == 'disk_full':
+        mnt = os.path.join(workdir, 'tiny_fs')
+        os.makedirs(mnt, exist_ok=True)
+        r = subprocess.run(['mount', '-t', 'tmpfs', '-o', 'size=64k', 'tmpfs', mnt], capture_output=True, text=True)
+        if r.returncode != 0:
+            raise RuntimeError('cannot mount a 64 KiB tmpfs (root needed): %s' % r.stderr.strip())
+        return os.path.join(mnt, 'bank.npz'), mnt
+    raise ValueError(kind)
+
+
+def run_case(case, seed, workdir, registration=10.0, verbose=False):
+    """Runs one case in this process (its own master). Returns the result row (dict)."""
+    rng = random.Random(seed * 1000 + sum(map(ord, case.name)))
+    lim = limits()
+    res = dict(case=case.name, fault=case.fault, expected=case.expected, seed=seed, passed=False, notes=[])
+    bank_file = None
+    mnt = None
+    if case.prepare:
+        bank_file, note = prepare_bank(case.prepare, os.path.join(workdir, 'bank.npz'), workdir)
+        if case.prepare == 'disk_full':
+            mnt = note
+            note = 'bank on a 64 KiB tmpfs'
+        res['notes'].append(note)
+    st = Stack(workdir, seed=3, registration=registration, relay_topics=case.relay, start_relay=case.start_relay,
+               bank_file=bank_file)
+    t_wall0 = time.time()
+    try:
+        st.up()
+        import rospy
+        rospy.init_node('fault_monitor', disable_signals=True)
+        mon = Monitor()
+        wait_until(lambda: mon.phase is not None, 60, 'the simulator (sim/ground_truth/phase)')
+        if case.prepare in ('corrupt', 'truncated'):
+            wait_until(lambda: reasons_seen(mon, 0, 1e9, ['bank']) is not None, 20,
+                       'the bank error in /diagnostics')
+            res['start_reason'] = reasons_seen(mon, 0, 1e9, ['bank'])
+        old_bank = None
+        if case.prepare == 'disk_full':
+            old_bank = _disk_full_prepare(st.bank_file)
+        reg = register(mon, registration)
+        if reg is None or not reg.success:
+            raise RuntimeError('registration failed: %s' % (reg.message if reg else 'no result'))
+        res['registration'] = reg.message[:80]
+        wait_until(lambda: mon.phase == 'walking', 60, 'the walking phase')
+        wait_until(lambda: mon.following() and mon.speed_at(mon.now()) > 0.2, 40, 'the robot following')
+        time.sleep(rng.uniform(3.0, 6.0))              # the seeded moment of the fault
+        died = [n for n in list(COMPONENTS) + ['sim'] if not st.procs.alive(n)]
+        if died:
+            raise RuntimeError('%s died before the fault' % ', '.join(died))
+        # ------------------------------------------------------------ inject
+        t_inj = mon.now()
+        last_before = dict(mon.topic_times)
+        n_ev = len(mon.events)
+        for c in case.inject:
+            mon.send(c)
+        flood = None
+        if case.flood:
+            flood = _Flooder(rospy)
+        fuzz = None
+        if case.name == 'fuzz_inputs':
+            from fuzz import Fuzzer
+            fuzz = Fuzzer(rospy, seed)
+        if case.restart:
+            if case.restart == 'perception':
+                st.procs.stop('perception', sig=signal.SIGKILL)
+            else:
+                st.procs.kill_node(case.restart)
+        # ------------------------------------------------------------ fault lasts
+        end = time.time() + case.duration
+        while time.time() < end:
+            if fuzz:
+                fuzz.burst()
+            time.sleep(0.05)
+        if flood:
+            flood.stop()
+        if fuzz:
+            fuzz.stop()
+        t_clear = mon.now()
+        if case.restart:
+            st.procs.stop(case.restart)
+            st.start_component(case.restart)
+        for c in case.clear:
+            mon.send(c)
+        # ------------------------------------------------------------ recovery
+        t_rec = None
+        end = time.time() + 40.0
+        start_pos = None
+        while time.time() < end:
+            if mon.following():
+                if start_pos is None:
+                    start_pos = mon.gt[-1][1:3]
+                if math.hypot(mon.gt[-1][1] - start_pos[0], mon.gt[-1][2] - start_pos[1]) > 0.3:
+                    t_rec = mon.now()
+                    break
+            time.sleep(0.05)
+        time.sleep(1.0)
+        t_end = mon.now()
+        # ------------------------------------------------------------ measures
+        if verbose:
+            with open(os.path.join(workdir, 'trace.json'), 'w') as f:
+                json.dump(dict(t_inj=t_inj, t_clear=t_clear, gt=mon.gt, cmd=mon.cmd, status=mon.status,
+                               target=mon.target, follow=mon.follow, diag=mon.diag, events=mon.events), f,
+                          default=str)
+        res['rtf'] = mon.rtf
+        res['collisions'] = len(mon.collisions)
+        res['collision_log'] = mon.collisions[:5]
+        vmax, acc, dec, kin_ok = kinematics(mon, t_inj, t_end, lim)
+        res.update(peak_v=vmax, peak_acc=acc, peak_dec=dec, limits_ok=kin_ok)
+        res['recovered'] = t_rec is not None
+        res['recovery_s'] = (t_rec - t_clear) if t_rec is not None else None
+        died = [n for n in list(COMPONENTS) + ['sim'] if not st.procs.alive(n)]
+        res['died'] = died
+        ok = res['collisions'] == 0 and kin_ok and not died and res['recovered']
+        why = []
+        if res['collisions']:
+            why.append('%d collisions' % res['collisions'])
+        if not kin_ok:
+            why.append('limits exceeded')
+        if died:
+            why.append('%s died' % ','.join(died))
+        if not res['recovered']:
+            why.append('not recovered in 40 s')
+        # cmd_vel must never carry a non-finite value
+        bad_cmd = [c for c in mon.cmd if c[0] >= t_inj and not (math.isfinite(c[1]) and math.isfinite(c[2]))]
+        if bad_cmd:
+            ok = False
+            why.append('non-finite cmd_vel')
+        if case.kind == 'stop':
+            t_last = _last_good(case, mon, n_ev, last_before, t_inj)
+            t_lim = t_last + sum(lim[k] for k in case.limit.split('+'))
+            v_lim = mon.speed_at(t_lim)
+            if case.restart == 'planner':
+                t_cmd0 = t_lim          # the base's own timeout: no command to observe; standstill decides
+            else:
+                zeros = [c[0] for c in mon.cmd if c[0] >= t_inj and c[3] == '/local_planner' and abs(c[1]) < 1e-3]
+                t_cmd0 = zeros[0] if zeros else None
+            stills = [r[0] for r in mon.gt if r[0] >= t_inj and abs(r[3]) < STILL_SPEED]
+            t_still = stills[0] if stills else None
+            res.update(t_limit=t_lim - t_inj, v_at_limit=v_lim,
+                       stop_cmd_after_limit=(t_cmd0 - t_lim) if t_cmd0 is not None else None,
+                       still_after_limit=(t_still - t_lim) if t_still is not None else None)
+            bound = STOP_MARGIN + v_lim / lim['max_dec'] + 0.05
+            if t_cmd0 is None or t_cmd0 - t_lim > STOP_MARGIN:
+                ok = False
+                why.append('no stop command within %.1f s of the limit' % STOP_MARGIN)
+            if t_still is None or t_still - t_lim > bound:
+                ok = False
+                why.append('not standing within %.2f s of the limit' % bound)
+            # standing until the fault is cleared (after the standstill)
+            moving = [r for r in mon.gt if t_still is not None and t_still + 0.05 <= r[0] <= t_clear and
+                      abs(r[3]) > 0.05]
+            if moving:
+                ok = False
+                why.append('moved again during the fault (%.2f m/s)' % max(abs(r[3]) for r in moving))
+        elif case.kind == 'hold':
+            modes = {r[1] for r in mon.follow if t_inj <= r[0] <= t_clear}
+            still = any(abs(r[3]) < STILL_SPEED for r in mon.gt if t_inj <= r[0] <= t_clear)
+            res['modes'] = sorted(modes)
+            held = bool(modes & {3, 4, 5, 0}) or still or bool(modes & {1, 2})
+            if not held:
+                ok = False
+                why.append('neither searched, held nor followed')
+        elif case.kind == 'keep':
+            moved = [r for r in mon.gt if t_inj + 1.0 <= r[0] <= t_clear and abs(r[3]) > 0.2]
+            res['moving_fraction'] = len(moved) / max(1, len([r for r in mon.gt if t_inj + 1.0 <= r[0] <= t_clear]))
+            if not moved:
+                ok = False
+                why.append('stopped during the fault')
+        if case.reasons:
+            seen = reasons_seen(mon, t_inj - 0.5, t_end, case.reasons) if case.kind != 'safe' or \
+                not case.prepare else res.get('start_reason') or reasons_seen(mon, 0, t_end, case.reasons)
+            res['reason'] = seen
+            if seen is None:
+                ok = False
+                why.append('no readable reason naming %s' % '/'.join(case.reasons))
+        if case.name == 'bank_disk_full':
+            ok = _disk_full_check(res, st.bank_file, old_bank, reg, why) and ok
+        if case.restart == 'tracking':
+            loaded = _log_has(st, 'tracking', 'loaded bank')
+            res['bank_reloaded'] = loaded
+            if not loaded:
+                ok = False
+                why.append('bank not reloaded after restart')
+        if case.prepare in ('corrupt', 'truncated'):
+            res['bank_replaced'] = _bank_ok(st.bank_file)
+            if not res['bank_replaced']:
+                ok = False
+                why.append('registration did not write a valid bank')
+        res['passed'] = bool(ok)
+        res['why'] = '; '.join(why)
+    except Exception as err:  # noqa: BLE001 - a case that cannot run fails with its reason
+        res['passed'] = False
+        res['why'] = 'harness: %s' % err
+        if verbose:
+            traceback.print_exc()
+    finally:
+        st.down()
+        if mnt:
+            subprocess.run(['umount', '-l', mnt], capture_output=True)
+        res['wall_s'] = time.time() - t_wall0
+        res['leftover'] = _leftover(st)
+        if res['leftover']:
+            res['passed'] = False
+            res['why'] = (res.get('why', '') + '; leftover processes %s' % res['leftover']).strip('; ')
+    return res
+
+
+def _last_good(case, mon, n_ev, last_before, t_inj):
+    """Stamp of the last good input before the fault (the staleness clock starts there)."""
+    ev = [e for e in mon.events[n_ev:] if e.get('mode') not in ('pass',)]
+    stamps = [e['last_good_stamp'] for e in ev if e.get('last_good_stamp') is not None and
+              math.isfinite(e['last_good_stamp'])]
+    if stamps:
+        return max(stamps)
+    if case.last_topic:
+        ts = [last_before.get(t, float('nan')) for t in case.last_topic.split('|')]
+        # the last message of a killed node: the newest seen after injection time minus nothing is sent after
+        # the kill, so the newest message time is the last one
+        now_ts = [mon.topic_times.get(t, float('nan')) for t in case.last_topic.split('|')]
+        vals = [x for x in now_ts + ts if math.isfinite(x)]
+        if vals:
+            return max(vals)
+    return t_inj
+
+
+def _log_has(st, name, text):
+    logdir = os.path.join(st.workdir, 'ros_log')
+    for base, _d, files in os.walk(logdir):
+        for f in files:
+            if f.startswith('tracking_node'):
+                try:
+                    if text in open(os.path.join(base, f), errors='replace').read():
+                        return True
+                except OSError:
+                    pass
+    try:
+        return text in open(os.path.join(st.workdir, name + '.log'), errors='replace').read()
+    except OSError:
+        return False
+
+
+def _bank_ok(path):
+    from hf_tracking.bank import BankError, FeatureBank
+    try:
+        FeatureBank.load(path)
+        return True
+    except BankError:
+        return False
+
+
+def _disk_full_prepare(path):
+    """A valid old bank on the tiny file system, then the rest of it filled: the save after registration
+    cannot write its temporary file."""
+    import hashlib
+    import numpy as np
+    from hf_tracking.bank import FeatureBank
+    rng = np.random.default_rng(2)
+    face = rng.normal(size=(4, 128)).astype(np.float32)
+    torso = rng.normal(size=(4, 512)).astype(np.float32)
+    face /= np.linalg.norm(face, axis=1, keepdims=True)
+    torso /= np.linalg.norm(torso, axis=1, keepdims=True)
+    FeatureBank(face, torso, 'old', 'old', np.zeros(4, int), np.zeros(4, int)).save(path)
+    filler = os.path.join(os.path.dirname(path), 'filler')
+    try:
+        with open(filler, 'wb') as f:
+            while True:
+                f.write(b'\0' * 4096)
+                f.flush()
+    except OSError:
+        pass
+    return hashlib.sha256(open(path, 'rb').read()).hexdigest()
+
+
+def _disk_full_check(res, path, old_digest, reg, why):
+    import hashlib
+    digest = hashlib.sha256(open(path, 'rb').read()).hexdigest() if os.path.exists(path) else None
+    res['old_bank_intact'] = digest == old_digest
+    res['save_message'] = reg.message[-90:]
+    ok = True
+    if digest != old_digest:
+        ok = False
+        why.append('old bank file changed or lost')
+    if 'NOT saved' not in reg.message:
+        ok = False
+        why.append('the registration result does not say the bank was not saved')
+    leftovers = [f for f in os.listdir(os.path.dirname(path)) if f.endswith('.tmp')]
+    if leftovers:
+        ok = False
+        why.append('temporary files left: %s' % leftovers)
+    return ok
+
+
+def _leftover(st):
+    """Processes of this case still alive after teardown (there must be none)."""
+    left = []
+    for name, p in st.procs.procs.items():
+        try:
+            os.killpg(p.pid, 0)
+            left.append(name)
+        except ProcessLookupError:
+            pass
+        except PermissionError:
+            left.append(name)
+    return left
+
+
+class _Flooder:
+    """A second cmd_vel publisher at 200 Hz (a stray teleop)."""
+
+    def __init__(self, rospy):
+        import threading
+        from geometry_msgs.msg import Twist
+        self.pub = rospy.Publisher('cmd_vel', Twist, queue_size=1)
+        self.msg = Twist()
+        self.msg.linear.x, self.msg.angular.z = 1.0, 0.8
+        self.run = True
+        self.th = threading.Thread(target=self._loop, daemon=True)
+        self.th.start()
+
+    def _loop(self):
+        while self.run:
+            self.pub.publish(self.msg)
+            time.sleep(0.005)
+
+    def stop(self):
+        self.run = False
+        self.th.join(1.0)
+        self.pub.unregister()
+
+
+# ----------------------------------------------------------------------------------------------- table
+def fmt_row(r):
+    if r.get('stop_cmd_after_limit') is not None or r.get('still_after_limit') is not None:
+        meas = 'stop cmd %s, standing %s after limit (v %.2f)' % (
+            '%+.2fs' % r['stop_cmd_after_limit'] if r.get('stop_cmd_after_limit') is not None else 'never',
+            '%+.2fs' % r['still_after_limit'] if r.get('still_after_limit') is not None else 'never',
+            r.get('v_at_limit', 0.0))
+    elif 'moving_fraction' in r:
+        meas = 'moving %.0f %% of the fault' % (100 * r['moving_fraction'])
+    elif 'modes' in r:
+        names = ('idle', 'servo', 'goal', 'hold_goal', 'search', 'gave_up')
+        meas = 'modes %s' % '/'.join(names[k] for k in r['modes'] if k < 6)
+    else:
+        meas = r.get('save_message', '') or r.get('start_reason', '') or ''
+    if 'peak_v' in r:
+        meas += '; peak %.2f m/s, +%.2f/-%.2f m/s2' % (r['peak_v'], r['peak_acc'], r['peak_dec'])
+    rec = ('yes %.1fs' % r['recovery_s']) if r.get('recovered') else 'no'
+    return '| %s | %s | %s | %s | %s | %s | %s | %s | %s |' % (
+        r['case'], r['fault'], r['expected'], meas.strip('; '), (r.get('reason') or '-')[:90], rec,
+        r.get('collisions', '-'), '%.2f' % r['rtf'] if r.get('rtf') == r.get('rtf') and 'rtf' in r else '-',
+        'PASS' if r['passed'] else 'FAIL: ' + r.get('why', ''))
+
+
+HEADER = ('| case | fault | expected reaction | measured | reason reported | recovered | collisions | RTF | result |\n'
+          '|---|---|---|---|---|---|---|---|---|')
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    ap.add_argument('--case', default='', help='comma-separated case names (default: all)')
+    ap.add_argument('--subset', choices=['all', 'ci'], default='all')
+    ap.add_argument('--seed', type=int, default=1)
+    ap.add_argument('--registration', type=float, default=10.0, help='s of the registration turn')
+    ap.add_argument('--json', default='', help='write the result rows here')
+    ap.add_argument('--one', default='', help=argparse.SUPPRESS)
+    ap.add_argument('--workdir', default='', help=argparse.SUPPRESS)
+    ap.add_argument('--list', action='store_true', help='list the cases and exit')
+    ap.add_argument('-v', '--verbose', action='store_true')
+    a = ap.parse_args(argv)
+    if a.list:
+        for c in CASES:
+            print('%-22s %-5s %s%s' % (c.name, c.kind, c.fault, ' [ci]' if c.ci else ''))
+        return 0
+    if a.one:
+        res = run_case(CASE_BY_NAME[a.one], a.seed, a.workdir, a.registration, a.verbose)
+        with open(a.json, 'w') as f:
+            json.dump(res, f, default=str)
+        return 0
+    names = [n for n in a.case.split(',') if n] or [c.name for c in CASES if a.subset == 'all' or c.ci]
+    unknown = [n for n in names if n not in CASE_BY_NAME]
+    if unknown:
+        print('faults.py: unknown case %s (try --list)' % ', '.join(unknown), file=sys.stderr)
+        return 2
+    rows = []
+    print(HEADER, flush=True)
+    for i, n in enumerate(names):
+        wd = tempfile.mkdtemp(prefix='hf_fault_%s_' % n)
+        out = os.path.join(wd, 'result.json')
+        cmd = [sys.executable, os.path.abspath(__file__), '--one', n, '--seed', str(a.seed + i), '--json', out,
+               '--workdir', wd, '--registration', str(a.registration)] + (['-v'] if a.verbose else [])
+        try:
+            subprocess.run(cmd, timeout=240, cwd=ROOT)
+            r = json.load(open(out))
+        except (subprocess.TimeoutExpired, OSError, ValueError) as err:
+            r = dict(case=n, fault=CASE_BY_NAME[n].fault, expected=CASE_BY_NAME[n].expected, passed=False,
+                     why='harness: %s' % err)
+        r['workdir'] = wd
+        rows.append(r)
+        print(fmt_row(r), flush=True)
+        if r['passed'] and not a.verbose:
+            shutil.rmtree(wd, ignore_errors=True)
+    npass = sum(r['passed'] for r in rows)
+    if a.json:
+        with open(a.json, 'w') as f:
+            json.dump(rows, f, indent=1, default=str)
+    print('%d passed, %d failed' % (npass, len(rows) - npass))
+    return 0 if npass == len(rows) else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
