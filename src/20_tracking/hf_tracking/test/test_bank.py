@@ -144,3 +144,52 @@ def test_bank_topk_parameter_is_validated():
         with pytest.raises(ParamError, match='bank_topk'):
             TargetTracker({'bank_topk': bad})
     assert TargetTracker({'bank_topk': {'sim_torso_v1': 10}}).cfg['bank_topk'] == {'sim_torso_v1': 10}
+
+
+def test_crafted_files_are_bank_errors(tmp_path):
+    """Whatever a file holds, loading it raises BankError with the reason (the node reports it and goes on),
+    never another exception; numpy loads without pickle, so an object array is refused too."""
+    import json
+    from hf_tracking import bank as B
+    good = _bank(np.random.default_rng(5))
+    hdr = dict(format=B.FORMAT, face_model='m', torso_model='m', face_samples=2, torso_samples=2, face_dim=3,
+               torso_dim=3, sha256='x', meta={})
+    cases = {
+        'strings': dict(face=np.array([['a', 'b', 'c']] * 2), torso=np.ones((2, 3), np.float32),
+                        face_bins=np.zeros(2, np.int16), torso_bins=np.zeros(2, np.int16)),
+        'bins_2d': dict(face=np.ones((2, 3), np.float32), torso=np.ones((2, 3), np.float32),
+                        face_bins=np.zeros((2, 2), np.int16), torso_bins=np.zeros(2, np.int16)),
+        'bins_short': dict(face=np.ones((2, 3), np.float32), torso=np.ones((2, 3), np.float32),
+                           face_bins=np.zeros(1, np.int16), torso_bins=np.zeros(2, np.int16)),
+        'objects': dict(face=np.array([None, 1], dtype=object), torso=np.ones((2, 3), np.float32),
+                        face_bins=np.zeros(2, np.int16), torso_bins=np.zeros(2, np.int16)),
+        'header_not_json': dict(face=good.face, torso=good.torso, face_bins=good.face_bins,
+                                torso_bins=good.torso_bins),
+    }
+    for name, arrays in cases.items():
+        p = tmp_path / (name + '.npz')
+        header = np.array('{not json' if name == 'header_not_json' else json.dumps(hdr))
+        np.savez(str(p), header=header, **arrays)
+        with pytest.raises(BankError):
+            FeatureBank.load(str(p))
+
+
+def test_disk_full_while_saving_keeps_the_old_bank(tmp_path, monkeypatch):
+    """ENOSPC while the new bank is written: BankError naming it, the old file byte-for-byte intact, no
+    temporary file left (the write goes to a temporary file, fsync, os.replace)."""
+    import errno
+    rng = np.random.default_rng(6)
+    path = _bank(rng).save(str(tmp_path / 'bank.npz'))
+    before = open(path, 'rb').read()
+    real_savez = np.savez
+
+    def full(f, **arrays):
+        real_savez(f, **arrays)              # part of the archive written, then the disk is full
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+    monkeypatch.setattr(np, 'savez', full)
+    with pytest.raises(BankError, match='No space left'):
+        _bank(rng).save(path)
+    monkeypatch.undo()
+    assert open(path, 'rb').read() == before
+    assert FeatureBank.load(path).face.shape == (20, 128)
+    assert [n for n in os.listdir(tmp_path)] == ['bank.npz']

@@ -58,7 +58,8 @@ class FeatureBank:
         self.torso_model = torso_model if len(self.torso) else ''
         self.face_bins = np.asarray(face_bins if face_bins is not None else [-1] * len(self.face), np.int16)
         self.torso_bins = np.asarray(torso_bins if torso_bins is not None else [-1] * len(self.torso), np.int16)
-        if len(self.face_bins) != len(self.face) or len(self.torso_bins) != len(self.torso):
+        if self.face_bins.ndim != 1 or self.torso_bins.ndim != 1 or len(self.face_bins) != len(self.face) or \
+                len(self.torso_bins) != len(self.torso):
             raise BankError('bank viewpoint bins do not match the sample counts')
         for name, arr in (('face', self.face), ('torso', self.torso)):
             if len(arr) and not np.all(np.isfinite(arr)):
@@ -166,6 +167,16 @@ class FeatureBank:
             raise
         except (zipfile.BadZipFile, EOFError, ValueError, OSError, KeyError) as err:
             raise BankError('cannot read bank %s (truncated or not a bank file): %s' % (path, err))
+        # shapes and kinds before any arithmetic: a crafted file (strings, 3-D arrays, bins of another length)
+        # is a BankError with the reason, never a ValueError/TypeError that would end the node
+        for name, arr, kind in (('face', face, 'f'), ('torso', torso, 'f'), ('face_bins', face_bins, 'iu'),
+                                ('torso_bins', torso_bins, 'iu')):
+            if arr.dtype.kind not in kind:
+                raise BankError('%s: %s has dtype %s (expected %s)' % (path, name, arr.dtype,
+                                                                       'float' if kind == 'f' else 'integer'))
+        if face_bins.ndim != 1 or torso_bins.ndim != 1 or len(face_bins) != len(face) or \
+                len(torso_bins) != len(torso):
+            raise BankError('%s: viewpoint bins do not match the sample counts' % path)
         if not isinstance(header, dict) or header.get('format') != FORMAT:
             raise BankError('%s: unknown bank format %r (expected %r)'
                             % (path, header.get('format') if isinstance(header, dict) else header, FORMAT))

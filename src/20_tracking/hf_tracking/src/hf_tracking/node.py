@@ -72,11 +72,13 @@ class TrackingNode:
         self._need = None
         self._last_diag = rospy.Time(0)
         self._last_info = None
+        self._bank_problem = ''         # why the bank file was not loaded / saved: in diagnostics until it is
         if self.bank_file and os.path.exists(self.bank_file):
             try:
                 b = self.core.load_bank(self.bank_file)
                 rospy.loginfo('tracking: loaded bank %s (%s)', self.bank_file, b)
             except BankError as err:
+                self._bank_problem = 'bank file rejected: %s; register the target (tracking/register)' % err
                 rospy.logerr('tracking: ignoring bank_file: %s', err)
         self._publish_need()
         rospy.Subscriber('following/active_camera', String, self.on_camera, queue_size=1)
@@ -186,6 +188,9 @@ class TrackingNode:
         state = T.STATE_NAMES[info.state] if info else 'no frames'
         ds.level = DiagnosticStatus.OK if info and info.state in (T.TRACKING, T.REGISTERING) else DiagnosticStatus.WARN
         ds.message = '%s: %s' % (state, info.message if info else '')
+        if self._bank_problem:
+            ds.level = max(ds.level, DiagnosticStatus.ERROR if self.core.bank is None else DiagnosticStatus.WARN)
+            ds.message += ' (%s)' % self._bank_problem
         with self.lock:
             ds.values = [KeyValue('active_camera', self.core.active),
                          KeyValue('sync_timeouts', str(self._sync_timeouts)),
@@ -226,6 +231,7 @@ class TrackingNode:
         except BankError as err:
             rospy.logwarn('tracking: load_bank rejected: %s', err)
             return LoadBankResponse(False, str(err) + ' (current bank kept)', 0, 0)
+        self._bank_problem = ''
         self._publish_need()
         return LoadBankResponse(True, 'loaded %s' % path, len(b.face), len(b.torso))
 
@@ -270,8 +276,11 @@ class TrackingNode:
                 with self.lock:
                     if self.core.bank is not None:
                         out.bank_file = self.core.save_bank(self.bank_file)
+                self._bank_problem = ''
             except BankError as err:
+                # the bank is used from memory; the file on disk (an older bank, if any) is left as it was
                 out.message += '; NOT saved: %s' % err
+                self._bank_problem = 'bank NOT saved: %s (in use from memory; the file keeps the old bank)' % err
         (rospy.loginfo if res.success else rospy.logwarn)('tracking: registration %s: %s',
                                                           'succeeded' if res.success else 'failed', out.message)
         if res.success:

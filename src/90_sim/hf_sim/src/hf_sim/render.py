@@ -266,7 +266,7 @@ class Renderer:
     def _lidar_init(self):
         import mujoco_lidar
         path = os.path.join(os.path.dirname(mujoco_lidar.__file__), 'scan_mode', 'mid360.npy')
-        ang = np.load(path).astype(np.float64)            # (theta azimuth, phi elevation)
+        ang = np.load(path, allow_pickle=False).astype(np.float64)   # (theta azimuth, phi elevation)
         th, ph = ang[:, 0], ang[:, 1]
         self.lidar_dirs = np.c_[np.cos(ph) * np.cos(th), np.cos(ph) * np.sin(th), np.sin(ph)]
         ls = self.robot_cfg['sensors']['lidar']
