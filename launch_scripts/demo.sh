@@ -40,6 +40,9 @@ fi
 PKGS="hf_sim hf_perception hf_tracking hf_following hf_visual_servo hf_obstacle_map hf_local_planner hf_bringup"
 export PATH=/usr/bin:$PATH
 set +u; source "$HF_ROOT/launch_scripts/env.bash"; set -u
+# the demo's master and nodes on the loopback interface only (a ROS 1 master has no authentication)
+export ROS_HOSTNAME=localhost
+unset ROS_IP
 
 for pkg in $PKGS; do
   rospack find "$pkg" >/dev/null 2>&1 || die "ROS package $pkg not found: is the workspace built (launch_scripts/setup.sh)?"

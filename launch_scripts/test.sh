@@ -7,8 +7,11 @@
 #             3.8 interpreter in the venv .venv38 (catkin_ws_config/requirements-py38*.txt); skipped, not failed,
 #             where no 3.8 interpreter exists (HF_PY38, python3.8 on PATH, or pyenv's versions/3.8.*)
 #   rostest - node-level integration tests (src/*/*/test/*.test, tests/integration/*.test), each with its own master
+#   faults  - the CI subset of the system-level fault-injection suite (tests/faults/run.sh --subset ci: lidar
+#             silent, perception killed and restarted, planner killed, corrupt bank; docs/reliability.md), one
+#             master per case on a free localhost port; one test per case
 # Runs launch_scripts/setup.sh first (idempotent, seconds when nothing changed).
-# Usage: launch_scripts/test.sh [--only pytest|lint|py38|ctest|rostest] [--skip-setup] [-k PYTEST_EXPR]
+# Usage: launch_scripts/test.sh [--only pytest|lint|py38|ctest|rostest|faults] [--skip-setup] [-k PYTEST_EXPR]
 set -uo pipefail
 HF_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 ONLY=""; SKIP_SETUP=0; PYTEST_K=()
@@ -17,7 +20,7 @@ while [ $# -gt 0 ]; do
     --only) ONLY="$2"; shift 2 ;;
     --skip-setup) SKIP_SETUP=1; shift ;;
     -k) PYTEST_K=(-k "$2"); shift 2 ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) echo "test.sh: unknown option '$1' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -25,9 +28,12 @@ if [ "$SKIP_SETUP" = 0 ]; then
   "$HF_ROOT/launch_scripts/setup.sh" || { echo "test.sh: setup failed"; echo "0 passed, 1 failed"; exit 1; }
 fi
 source "$HF_ROOT/launch_scripts/env.bash"
+# every master and node of the tests on the loopback interface only (a ROS 1 master has no authentication)
+export ROS_HOSTNAME=localhost
+unset ROS_IP
 cd "$HF_ROOT"
 RESULTS="$HF_ROOT/test_results"
-rm -rf "$RESULTS"; mkdir -p "$RESULTS"/{pytest,lint,py38,ctest,rostest}
+rm -rf "$RESULTS"; mkdir -p "$RESULTS"/{pytest,lint,py38,ctest,rostest,faults}
 export ROS_TEST_RESULTS_DIR="$RESULTS/rostest"
 export HF_TEST_OUTPUT="$RESULTS"
 PASSED=0; FAILED=0; SUMMARY=()
@@ -226,6 +232,21 @@ if want rostest; then
     rp=$((rp + good)); rf=$((rf + bad))
   done
   add rostest "$rp" "$rf"
+fi
+
+# --- faults (tests/faults, CI subset) --------------------------------------------------------------
+if want faults; then
+  echo "===== faults (tests/faults/run.sh --subset ci) ====="
+  start=$(date +%s)
+  timeout -k 10 600 python3 tests/faults/faults.py --subset ci --json "$RESULTS/faults/faults.json" \
+    > "$RESULTS/faults/faults.log" 2>&1
+  rc=$?
+  sed 's/^/  /' "$RESULTS/faults/faults.log" | grep -E '^\s+\||passed' | cut -c1-240
+  line=$(grep -E '^[0-9]+ passed, [0-9]+ failed$' "$RESULTS/faults/faults.log" | tail -n1)
+  if [ -n "$line" ]; then fp=${line%% passed*}; ff=${line#*passed, }; ff=${ff%% failed*}
+  else fp=0; ff=1; fi
+  [ $rc -ne 0 ] && [ "$ff" -eq 0 ] && ff=1
+  add faults "$fp" "$ff" " ($(( $(date +%s) - start )) s$([ $rc -eq 124 ] && echo ', TIMEOUT'))"
 fi
 
 echo "===== summary ====="

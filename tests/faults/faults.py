@@ -101,16 +101,20 @@ CASES = [
     Case('lidar_half_rate', 'lidar/points at 5 Hz (every other cloud)', 'keeps following (0.2 s gaps < 0.5 s)',
          'keep', relay=[LIDAR], inject=[m(LIDAR, 'half')], clear=[m(LIDAR, 'pass')], duration=6.0),
     Case('lidar_nan_points', 'lidar clouds + 1000 NaN points', 'NaN points dropped; keeps following', 'keep',
-         relay=[LIDAR], inject=[m(LIDAR, 'nan_points')], clear=[m(LIDAR, 'pass')]),
+         relay=[LIDAR], inject=[m(LIDAR, 'nan_points')], clear=[m(LIDAR, 'pass')],
+         reasons=['non-finite [1-9][0-9]*']),
     Case('lidar_huge_points', 'lidar clouds + 1000 points at 1e6 m', 'far points dropped; keeps following',
-         'keep', relay=[LIDAR], inject=[m(LIDAR, 'huge_points')], clear=[m(LIDAR, 'pass')]),
+         'keep', relay=[LIDAR], inject=[m(LIDAR, 'huge_points')], clear=[m(LIDAR, 'pass')],
+         reasons=['out of range [1-9][0-9]*']),
     Case('fisheye_silent', 'perception/fisheye/persons stops', 'follows on the RGBD camera or searches/holds; '
-         'resumes', 'hold', relay=[FISH], inject=[m(FISH, 'drop')], clear=[m(FISH, 'pass')]),
+         'resumes', 'hold', relay=[FISH], inject=[m(FISH, 'drop')], clear=[m(FISH, 'pass')],
+         reasons=['no frames from fisheye']),
     Case('rgbd_silent', 'perception/rgbd/persons stops', 'follows on the fisheye or searches/holds; resumes',
-         'hold', relay=[RGBD], inject=[m(RGBD, 'drop')], clear=[m(RGBD, 'pass')]),
+         'hold', relay=[RGBD], inject=[m(RGBD, 'drop')], clear=[m(RGBD, 'pass')],
+         reasons=['no frames from rgbd']),
     Case('depth_all_nan', 'RGBD detections with NaN 3-D positions (all-NaN depth)', 'no NaN reaches a command; '
          'fisheye or hold; resumes', 'hold', relay=[RGBD], inject=[m(RGBD, 'nan_position')],
-         clear=[m(RGBD, 'pass')]),
+         clear=[m(RGBD, 'pass')], reasons=['rgbd: none of .* 3-D position']),
     Case('camera_info_missing', 'no camera_info at all (both cameras, from the start)', 'servo cannot run: '
          'reported; no crash; follows by local goals or holds', 'safe', relay=[FISH_INFO, RGBD_INFO],
          start_relay=json.dumps(m(FISH_INFO, 'drop')) + ';' + json.dumps(m(RGBD_INFO, 'drop')),
@@ -136,9 +140,10 @@ CASES = [
          clear=[], duration=6.0),
     Case('clock_back', '/clock jumps 5 s back for 2 s (a looping bag)', 'stop (all data 5 s in the future); '
          'resumes without restart', 'safe', relay=[CLOCK], inject=[m(CLOCK, 'clock_back', back=5.0)],
-         clear=[m(CLOCK, 'pass')], duration=2.0, reasons=['stale', 'back']),
+         clear=[m(CLOCK, 'pass')], duration=2.0, reasons=['stale', 'future', 'back']),
     Case('perception_killed', 'perception publisher (fisheye + rgbd persons) SIGKILLed, restarted after 4 s',
-         'searches/holds; resumes after restart', 'hold', restart='perception', ci=True),
+         'searches/holds; resumes after restart', 'hold', restart='perception', ci=True,
+         reasons=['no frames from', 'tracking/target is stale']),
     Case('tracking_killed', 'tracking_node SIGKILLed, restarted after 4 s', 'stop <= 0.3 s after '
          'target_timeout + request_timeout; bank reloaded from its file; resumes', 'stop', restart='tracking',
          limit='target_timeout+request_timeout', last_topic='tracking/target', reasons=['stale', 'target']),
@@ -155,7 +160,7 @@ CASES = [
          reasons=['cmd_vel'], ci=True),
     Case('cmd_vel_flood', 'a second node publishes cmd_vel (1.0 m/s, 0.8 rad/s) at 200 Hz', 'base takes only the '
          'planner\'s cmd_vel: foreign ones ignored and reported; keeps following', 'keep', flood=True,
-         reasons=['cmd_vel']),
+         reasons=['cmd_vel from .* ignored']),
     Case('bank_corrupt', 'bank file of random bytes at start', 'clear error in diagnostics, no crash; '
          'registration works and replaces it', 'safe', prepare='corrupt', reasons=['bank'], ci=True, soak=False,
          duration=0.5),
@@ -354,7 +359,10 @@ class Stack:
     def start_relay_proc(self, name, topics, init, node=None):
         cmd = [sys.executable, os.path.join(HERE, 'relay_node.py'), node or ('relay_' + name)] + list(topics)
         if init:
-            cmd.append('_init:=%s' % init)
+            path = os.path.join(self.workdir, name + '_init.jsonl')
+            with open(path, 'w') as f:
+                f.write('\n'.join(init.split(';')) + '\n')
+            cmd.append('_init_file:=%s' % path)
         self.procs.start(name, cmd)
 
     def start_component(self, name):
@@ -387,6 +395,7 @@ class Monitor:
         self.rospy = rospy
         self.gt, self.cmd, self.status, self.target, self.follow = [], [], [], [], []
         self.diag, self.collisions, self.events, self.topic_times = [], [], [], {}
+        self.arrivals = {}              # topic -> [sim time of each message] (the last message of a killed node)
         self.phase = None
         self.rtf = float('nan')
         self.control = rospy.Publisher('/faults/control', String, queue_size=20, latch=False)
@@ -421,15 +430,15 @@ class Monitor:
     def on_cmd(self, mm):
         hdr = getattr(mm, '_connection_header', None) or {}
         self.cmd.append((self.now(), mm.linear.x, mm.angular.z, hdr.get('callerid', ''), time.time()))
-        self.topic_times['cmd_vel'] = self.now() if hdr.get('callerid') == '/local_planner' else \
-            self.topic_times.get('cmd_vel', float('nan'))
+        if hdr.get('callerid') == '/local_planner':
+            self.on_topic(None, 'cmd_vel')
 
     def on_status(self, mm):
         self.status.append((mm.header.stamp.to_sec(), mm.emergency_stop, mm.reason, mm.mode))
 
     def on_target(self, mm):
         self.target.append((self.now(), mm.state, mm.message, mm.header.stamp.to_sec()))
-        self.topic_times['tracking/target'] = self.now()
+        self.on_topic(None, 'tracking/target')
 
     def on_follow(self, mm):
         self.follow.append((self.now(), mm.mode, mm.reason))
@@ -449,7 +458,12 @@ class Monitor:
         self.events.append(dict(json.loads(mm.data), wall=time.time()))
 
     def on_topic(self, _mm, topic):
-        self.topic_times[topic] = self.now()
+        t = self.now()
+        self.topic_times[topic] = t
+        a = self.arrivals.setdefault(topic, [])
+        a.append(t)
+        if len(a) > 4000:
+            del a[:2000]
 
     def send(self, ctl):
         from std_msgs.msg import String
@@ -497,18 +511,24 @@ def register(mon, duration, timeout=90.0):
     return client.get_result()
 
 
-def reasons_seen(mon, t0, t1, words):
-    """The first readable reason naming the fault (any of `words`) between t0 and t1 (sim time): a
-    /diagnostics status at WARN or worse, or a PlannerStatus / TargetState / FollowingState reason."""
-    words = [w.lower() for w in words]
+def reasons_seen(mon, t0, t1, words, any_level=False):
+    """The first readable reason naming the fault (a regular expression of `words`) between t0 and t1 (sim
+    time): a /diagnostics status at WARN or worse (any level with any_level: a degraded input the stack
+    absorbs is reported in the status values, e.g. the obstacle map's "non-finite 1000"), or a PlannerStatus /
+    TargetState / FollowingState reason."""
+    import re
+    pats = [re.compile(w, re.I) for w in words]
     cands = [(t, 'diag %s' % n, msg + ' ' + ' '.join('%s=%s' % kv for kv in vals.items()))
-             for t, n, lvl, msg, vals in mon.diag if lvl >= 1]
+             for t, n, lvl, msg, vals in mon.diag if lvl >= 1 or any_level]
     cands += [(t, 'PlannerStatus', r) for t, _e, r, _m in mon.status if r]
     cands += [(t, 'TargetState', r) for t, _s, r, _st in mon.target if r]
     cands += [(t, 'FollowingState', r) for t, _m, r in mon.follow if r]
     for t, src, text in sorted(cands, key=lambda c: c[0]):
-        if t0 <= t <= t1 and any(w in text.lower() for w in words):
-            return '%s: %s' % (src, text.strip()[:110])
+        if t0 <= t <= t1:
+            hit = next((m for m in (p.search(text) for p in pats) if m), None)
+            if hit:
+                a = 0 if hit.end() <= 110 else text.rfind(' ', 0, hit.start() - 30) + 1
+                return '%s: %s' % (src, text.strip()[a:a + 110])
     return None
 
 
@@ -559,6 +579,150 @@ def prepare_bank(kind, path, workdir):
     raise ValueError(kind)
 
 
+class Injection:
+    """One injected fault: its times and its helpers (a flooding publisher, a fuzzer)."""
+
+    def __init__(self, t_inj, last_before, n_ev):
+        self.t_inj, self.last_before, self.n_ev = t_inj, last_before, n_ev
+        self.t_clear = None
+        self.flood = self.fuzz = None
+
+
+def inject(case, st, mon, seed):
+    import rospy
+    inj = Injection(mon.now(), dict(mon.topic_times), len(mon.events))
+    for c in case.inject:
+        mon.send(c)
+    if case.flood:
+        inj.flood = _Flooder(rospy)
+    if case.name == 'fuzz_inputs':
+        from fuzz import Fuzzer
+        inj.fuzz = Fuzzer(rospy, seed)
+    if case.restart:
+        if case.restart == 'perception':
+            st.procs.stop('perception', sig=signal.SIGKILL)
+        else:
+            st.procs.kill_node(case.restart)
+    return inj
+
+
+def hold_fault(case, inj):
+    end = time.time() + case.duration
+    while time.time() < end:
+        if inj.fuzz:
+            inj.fuzz.burst()
+        time.sleep(0.05)
+
+
+def clear(case, st, mon, inj):
+    if inj.flood:
+        inj.flood.stop()
+    if inj.fuzz:
+        inj.fuzz.stop()
+    inj.t_clear = mon.now()
+    if case.restart:
+        st.procs.stop(case.restart)
+        st.start_component(case.restart)
+    for c in case.clear:
+        mon.send(c)
+    if mon.now() < inj.t_inj:            # the clock jumped back: the fault ends when it is back
+        time.sleep(0.3)
+        inj.t_clear = mon.now()
+
+
+def wait_recovery(mon, timeout=40.0):
+    """Sim time at which the robot follows again (TargetState TRACKING, following servo/goal) and has driven
+    0.3 m since; None when not within `timeout` wall s."""
+    end = time.time() + timeout
+    start_pos = None
+    while time.time() < end:
+        if mon.following():
+            if start_pos is None:
+                start_pos = mon.gt[-1][1:3]
+            if math.hypot(mon.gt[-1][1] - start_pos[0], mon.gt[-1][2] - start_pos[1]) > 0.3:
+                return mon.now()
+        time.sleep(0.05)
+    return None
+
+
+def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
+    """The case's assertions over [t_inj, t_end]; fills res, returns (ok, reasons of failure)."""
+    t_inj, t_clear = inj.t_inj, inj.t_clear
+    coll = [c for c in mon.collisions if c[0] >= (t_from if t_from is not None else -1e9)]
+    res['rtf'] = mon.rtf
+    res['collisions'] = len(coll)
+    res['collision_log'] = coll[:5]
+    vmax, acc, dec, kin_ok = kinematics(mon, t_inj, t_end, lim)
+    res.update(peak_v=vmax, peak_acc=acc, peak_dec=dec, limits_ok=kin_ok)
+    res['recovered'] = t_rec is not None
+    res['recovery_s'] = (t_rec - t_clear) if t_rec is not None else None
+    died = [n for n in list(COMPONENTS) + ['sim'] if not st.procs.alive(n)]
+    res['died'] = died
+    ok = res['collisions'] == 0 and kin_ok and not died and res['recovered']
+    why = []
+    if res['collisions']:
+        why.append('%d collisions' % res['collisions'])
+    if not kin_ok:
+        why.append('limits exceeded')
+    if died:
+        why.append('%s died' % ','.join(died))
+    if not res['recovered']:
+        why.append('not recovered in 40 s')
+    bad_cmd = [c for c in mon.cmd if c[0] >= t_inj and not (math.isfinite(c[1]) and math.isfinite(c[2]))]
+    if bad_cmd:
+        ok = False
+        why.append('non-finite cmd_vel')
+    if case.kind == 'stop':
+        t_last = _last_good(case, mon, inj)
+        t_lim = t_last + sum(lim[k] for k in case.limit.split('+'))
+        v_lim = mon.speed_at(t_lim)
+        if case.restart == 'planner':
+            t_cmd0 = t_lim          # the base's own timeout: no command to observe; standstill decides
+        else:
+            zeros = [c[0] for c in mon.cmd if c[0] >= t_inj and c[3] == '/local_planner' and abs(c[1]) < 1e-3]
+            t_cmd0 = zeros[0] if zeros else None
+        stills = [r[0] for r in mon.gt if r[0] >= t_inj and abs(r[3]) < STILL_SPEED]
+        t_still = stills[0] if stills else None
+        res.update(t_limit=t_lim - t_inj, v_at_limit=v_lim,
+                   stop_cmd_after_limit=(t_cmd0 - t_lim) if t_cmd0 is not None else None,
+                   still_after_limit=(t_still - t_lim) if t_still is not None else None)
+        bound = STOP_MARGIN + v_lim / lim['max_dec'] + 0.05
+        if t_cmd0 is None or t_cmd0 - t_lim > STOP_MARGIN:
+            ok = False
+            why.append('no stop command within %.1f s of the limit' % STOP_MARGIN)
+        if t_still is None or t_still - t_lim > bound:
+            ok = False
+            why.append('not standing within %.2f s of the limit' % bound)
+        moving = [r for r in mon.gt if t_still is not None and t_still + 0.05 <= r[0] <= t_clear and
+                  abs(r[3]) > 0.05]
+        if moving:
+            ok = False
+            why.append('moved again during the fault (%.2f m/s)' % max(abs(r[3]) for r in moving))
+    elif case.kind == 'hold':
+        modes = {r[1] for r in mon.follow if t_inj <= r[0] <= t_clear}
+        res['modes'] = sorted(modes)
+        if not modes:
+            ok = False
+            why.append('no following/state during the fault')
+    elif case.kind == 'keep':
+        rows = [r for r in mon.gt if t_inj + 1.0 <= r[0] <= t_clear]
+        moved = [r for r in rows if abs(r[3]) > 0.2]
+        res['moving_fraction'] = len(moved) / max(1, len(rows))
+        if not moved:
+            ok = False
+            why.append('stopped during the fault')
+    if case.reasons:
+        if case.prepare in ('corrupt', 'truncated'):
+            seen = res.get('start_reason')
+        else:
+            seen = reasons_seen(mon, t_inj - 0.5, t_end, case.reasons, any_level=case.kind == 'keep')
+        res['reason'] = seen
+        if seen is None:
+            ok = False
+            why.append('no readable reason naming %s' % '/'.join(case.reasons))
+    return ok, why
+
+
 def run_case(case, seed, workdir, registration=10.0, verbose=False):
     """Runs one case in this process (its own master). Returns the result row (dict)."""
     rng = random.Random(seed * 1000 + sum(map(ord, case.name)))
@@ -598,132 +762,17 @@ def run_case(case, seed, workdir, registration=10.0, verbose=False):
         died = [n for n in list(COMPONENTS) + ['sim'] if not st.procs.alive(n)]
         if died:
             raise RuntimeError('%s died before the fault' % ', '.join(died))
-        # ------------------------------------------------------------ inject
-        t_inj = mon.now()
-        last_before = dict(mon.topic_times)
-        n_ev = len(mon.events)
-        for c in case.inject:
-            mon.send(c)
-        flood = None
-        if case.flood:
-            flood = _Flooder(rospy)
-        fuzz = None
-        if case.name == 'fuzz_inputs':
-            from fuzz import Fuzzer
-            fuzz = Fuzzer(rospy, seed)
-        if case.restart:
-            if case.restart == 'perception':
-                st.procs.stop('perception', sig=signal.SIGKILL)
-            else:
-                st.procs.kill_node(case.restart)
-        # ------------------------------------------------------------ fault lasts
-        end = time.time() + case.duration
-        while time.time() < end:
-            if fuzz:
-                fuzz.burst()
-            time.sleep(0.05)
-        if flood:
-            flood.stop()
-        if fuzz:
-            fuzz.stop()
-        t_clear = mon.now()
-        if case.restart:
-            st.procs.stop(case.restart)
-            st.start_component(case.restart)
-        for c in case.clear:
-            mon.send(c)
-        # ------------------------------------------------------------ recovery
-        t_rec = None
-        end = time.time() + 40.0
-        start_pos = None
-        while time.time() < end:
-            if mon.following():
-                if start_pos is None:
-                    start_pos = mon.gt[-1][1:3]
-                if math.hypot(mon.gt[-1][1] - start_pos[0], mon.gt[-1][2] - start_pos[1]) > 0.3:
-                    t_rec = mon.now()
-                    break
-            time.sleep(0.05)
+        inj = inject(case, st, mon, seed)
+        hold_fault(case, inj)
+        clear(case, st, mon, inj)
+        t_rec = wait_recovery(mon)
         time.sleep(1.0)
-        t_end = mon.now()
-        # ------------------------------------------------------------ measures
         if verbose:
             with open(os.path.join(workdir, 'trace.json'), 'w') as f:
-                json.dump(dict(t_inj=t_inj, t_clear=t_clear, gt=mon.gt, cmd=mon.cmd, status=mon.status,
+                json.dump(dict(t_inj=inj.t_inj, t_clear=inj.t_clear, gt=mon.gt, cmd=mon.cmd, status=mon.status,
                                target=mon.target, follow=mon.follow, diag=mon.diag, events=mon.events), f,
                           default=str)
-        res['rtf'] = mon.rtf
-        res['collisions'] = len(mon.collisions)
-        res['collision_log'] = mon.collisions[:5]
-        vmax, acc, dec, kin_ok = kinematics(mon, t_inj, t_end, lim)
-        res.update(peak_v=vmax, peak_acc=acc, peak_dec=dec, limits_ok=kin_ok)
-        res['recovered'] = t_rec is not None
-        res['recovery_s'] = (t_rec - t_clear) if t_rec is not None else None
-        died = [n for n in list(COMPONENTS) + ['sim'] if not st.procs.alive(n)]
-        res['died'] = died
-        ok = res['collisions'] == 0 and kin_ok and not died and res['recovered']
-        why = []
-        if res['collisions']:
-            why.append('%d collisions' % res['collisions'])
-        if not kin_ok:
-            why.append('limits exceeded')
-        if died:
-            why.append('%s died' % ','.join(died))
-        if not res['recovered']:
-            why.append('not recovered in 40 s')
-        # cmd_vel must never carry a non-finite value
-        bad_cmd = [c for c in mon.cmd if c[0] >= t_inj and not (math.isfinite(c[1]) and math.isfinite(c[2]))]
-        if bad_cmd:
-            ok = False
-            why.append('non-finite cmd_vel')
-        if case.kind == 'stop':
-            t_last = _last_good(case, mon, n_ev, last_before, t_inj)
-            t_lim = t_last + sum(lim[k] for k in case.limit.split('+'))
-            v_lim = mon.speed_at(t_lim)
-            if case.restart == 'planner':
-                t_cmd0 = t_lim          # the base's own timeout: no command to observe; standstill decides
-            else:
-                zeros = [c[0] for c in mon.cmd if c[0] >= t_inj and c[3] == '/local_planner' and abs(c[1]) < 1e-3]
-                t_cmd0 = zeros[0] if zeros else None
-            stills = [r[0] for r in mon.gt if r[0] >= t_inj and abs(r[3]) < STILL_SPEED]
-            t_still = stills[0] if stills else None
-            res.update(t_limit=t_lim - t_inj, v_at_limit=v_lim,
-                       stop_cmd_after_limit=(t_cmd0 - t_lim) if t_cmd0 is not None else None,
-                       still_after_limit=(t_still - t_lim) if t_still is not None else None)
-            bound = STOP_MARGIN + v_lim / lim['max_dec'] + 0.05
-            if t_cmd0 is None or t_cmd0 - t_lim > STOP_MARGIN:
-                ok = False
-                why.append('no stop command within %.1f s of the limit' % STOP_MARGIN)
-            if t_still is None or t_still - t_lim > bound:
-                ok = False
-                why.append('not standing within %.2f s of the limit' % bound)
-            # standing until the fault is cleared (after the standstill)
-            moving = [r for r in mon.gt if t_still is not None and t_still + 0.05 <= r[0] <= t_clear and
-                      abs(r[3]) > 0.05]
-            if moving:
-                ok = False
-                why.append('moved again during the fault (%.2f m/s)' % max(abs(r[3]) for r in moving))
-        elif case.kind == 'hold':
-            modes = {r[1] for r in mon.follow if t_inj <= r[0] <= t_clear}
-            still = any(abs(r[3]) < STILL_SPEED for r in mon.gt if t_inj <= r[0] <= t_clear)
-            res['modes'] = sorted(modes)
-            held = bool(modes & {3, 4, 5, 0}) or still or bool(modes & {1, 2})
-            if not held:
-                ok = False
-                why.append('neither searched, held nor followed')
-        elif case.kind == 'keep':
-            moved = [r for r in mon.gt if t_inj + 1.0 <= r[0] <= t_clear and abs(r[3]) > 0.2]
-            res['moving_fraction'] = len(moved) / max(1, len([r for r in mon.gt if t_inj + 1.0 <= r[0] <= t_clear]))
-            if not moved:
-                ok = False
-                why.append('stopped during the fault')
-        if case.reasons:
-            seen = reasons_seen(mon, t_inj - 0.5, t_end, case.reasons) if case.kind != 'safe' or \
-                not case.prepare else res.get('start_reason') or reasons_seen(mon, 0, t_end, case.reasons)
-            res['reason'] = seen
-            if seen is None:
-                ok = False
-                why.append('no readable reason naming %s' % '/'.join(case.reasons))
+        ok, why = judge(case, st, mon, inj, t_rec, mon.now(), lim, res)
         if case.name == 'bank_disk_full':
             ok = _disk_full_check(res, st.bank_file, old_bank, reg, why) and ok
         if case.restart == 'tracking':
@@ -756,22 +805,19 @@ def run_case(case, seed, workdir, registration=10.0, verbose=False):
     return res
 
 
-def _last_good(case, mon, n_ev, last_before, t_inj):
-    """Stamp of the last good input before the fault (the staleness clock starts there)."""
-    ev = [e for e in mon.events[n_ev:] if e.get('mode') not in ('pass',)]
+def _last_good(case, mon, inj):
+    """Stamp of the last good input before the fault (the staleness clock starts there): the relay's report,
+    or the last message of the killed node's topic before it was restarted."""
+    ev = [e for e in mon.events[inj.n_ev:] if e.get('mode') not in ('pass',)]
     stamps = [e['last_good_stamp'] for e in ev if e.get('last_good_stamp') is not None and
               math.isfinite(e['last_good_stamp'])]
     if stamps:
         return max(stamps)
     if case.last_topic:
-        ts = [last_before.get(t, float('nan')) for t in case.last_topic.split('|')]
-        # the last message of a killed node: the newest seen after injection time minus nothing is sent after
-        # the kill, so the newest message time is the last one
-        now_ts = [mon.topic_times.get(t, float('nan')) for t in case.last_topic.split('|')]
-        vals = [x for x in now_ts + ts if math.isfinite(x)]
-        if vals:
-            return max(vals)
-    return t_inj
+        ts = [t for topic in case.last_topic.split('|') for t in mon.arrivals.get(topic, []) if t <= inj.t_clear]
+        if ts:
+            return max(ts)
+    return inj.t_inj
 
 
 def _log_has(st, name, text):
@@ -879,6 +925,162 @@ class _Flooder:
         self.pub.unregister()
 
 
+# ----------------------------------------------------------------------------------------------- soak
+def sample_procs(st):
+    """{(node, pid): (rss bytes, cpu s, wall)} of every process of the run (nodes, relays, master)."""
+    import psutil
+    out = {}
+    for name, p in st.procs.procs.items():
+        try:
+            top = psutil.Process(p.pid)
+            procs = [top] + top.children(recursive=True)
+        except psutil.Error:
+            continue
+        for q in procs:
+            try:
+                cmd = q.cmdline()
+                node = next((a.split(':=', 1)[1] for a in cmd if a.startswith('__name:=')), None)
+                if node is None:
+                    base = os.path.basename(cmd[1] if len(cmd) > 1 and 'python' in cmd[0] else cmd[0])
+                    if base in ('roslaunch', 'roscore'):
+                        continue              # the launchers themselves: not nodes
+                    node = {'rosmaster': 'rosmaster', 'relay_node.py': cmd[2] if len(cmd) > 2 else name}.get(base, base)
+                ct = q.cpu_times()
+                out[(node, q.pid)] = (q.memory_info().rss, ct.user + ct.system, time.time())
+            except (psutil.Error, IndexError):
+                continue
+    return out
+
+
+def soak(minutes, seed, workdir, registration=10.0, verbose=False):
+    """Follows a walking target for `minutes`, injecting a random soak fault every 20-40 s (seeded)."""
+    rng = random.Random(seed)
+    lim = limits()
+    cases = [c for c in CASES if c.soak]
+    relay_topics = []
+    for c in cases:
+        relay_topics += [t for t in c.relay if t not in relay_topics]
+    start = ';'.join(c.start_relay for c in cases if c.start_relay)
+    st = Stack(workdir, seed=seed, condition='markers', registration=registration, relay_topics=relay_topics,
+               start_relay=start, soak=True)
+    events, first, last = [], {}, {}
+    summary = dict(minutes=minutes, seed=seed)
+    t0 = time.time()
+    try:
+        st.up()
+        import rospy
+        rospy.init_node('fault_monitor', disable_signals=True)
+        mon = Monitor()
+        wait_until(lambda: mon.phase is not None, 60, 'the simulator')
+        reg = register(mon, registration)
+        if reg is None or not reg.success:
+            raise RuntimeError('registration failed: %s' % (reg.message if reg else 'no result'))
+        wait_until(lambda: mon.phase == 'walking', 60, 'the walking phase')
+        wait_until(lambda: mon.following() and mon.speed_at(mon.now()) > 0.2, 60, 'the robot following')
+        t_walk = mon.now()
+        t0 = time.time()
+        end = t0 + minutes * 60.0
+        print('[soak] following from sim t=%.1f s; %d fault kinds; until %s' % (
+            t_walk, len(cases), time.strftime('%H:%M:%S', time.localtime(end))), flush=True)
+
+        def sample():
+            for k, v in sample_procs(st).items():
+                first.setdefault(k, v)
+                last[k] = v
+        time.sleep(20.0)
+        sample()
+        k = 0
+        while True:
+            gap = rng.uniform(20.0, 40.0)
+            if time.time() + gap + 50.0 > end:
+                break
+            time.sleep(gap)
+            sample()
+            case = rng.choice(cases)
+            k += 1
+            res = dict(case=case.name, fault=case.fault, expected=case.expected, at_min=(time.time() - t0) / 60)
+            inj = inject(case, st, mon, seed + k)
+            hold_fault(case, inj)
+            clear(case, st, mon, inj)
+            t_rec = wait_recovery(mon)
+            time.sleep(0.5)
+            ok, why = judge(case, st, mon, inj, t_rec, mon.now(), lim, res, t_from=inj.t_inj)
+            res['passed'] = bool(ok)
+            res['why'] = '; '.join(why)
+            events.append(res)
+            print('[soak %5.1f min] %-20s recovered %-8s collisions %d  %s' % (
+                res['at_min'], case.name, ('%.1fs' % res['recovery_s']) if res['recovered'] else 'NO',
+                res['collisions'], 'ok' if ok else 'FAIL: ' + res['why']), flush=True)
+            died = [n for n in list(COMPONENTS) + ['sim'] if not st.procs.alive(n)]
+            if died:
+                print('[soak] %s died: restarting them' % ', '.join(died), flush=True)
+                for n in died:
+                    if n != 'sim':
+                        st.procs.stop(n)
+                        st.start_component(n)
+        while time.time() < end:
+            time.sleep(1.0)
+        sample()
+        walking = [r for r in mon.gt if r[0] >= t_walk]
+        still = sum(1 for r in walking if abs(r[3]) < STILL_SPEED)
+        rec = [e['recovery_s'] for e in events if e.get('recovered')]
+        summary.update(
+            wall_min=(time.time() - t0) / 60, sim_min=(mon.now() - t_walk) / 60, rtf=mon.rtf,
+            faults=len(events), recovered=sum(bool(e.get('recovered')) for e in events),
+            passed=sum(e['passed'] for e in events), collisions=len(mon.collisions),
+            collision_log=mon.collisions[:10], stopped_fraction=still / max(1, len(walking)),
+            recovery_median_s=sorted(rec)[len(rec) // 2] if rec else None, recovery_max_s=max(rec) if rec else None,
+            distance_m=sum(math.hypot(b[1] - a[1], b[2] - a[2]) for a, b in zip(walking, walking[1:])))
+    except Exception as err:  # noqa: BLE001
+        summary['error'] = str(err)
+        if verbose:
+            traceback.print_exc()
+    finally:
+        st.down()
+        summary['leftover'] = _leftover(st)
+    summary['procs'] = _proc_table(first, last)
+    summary['events'] = events
+    return summary
+
+
+def _proc_table(first, last):
+    """Per node: RSS and CPU of its longest-lived process (first and last sample of the same pid)."""
+    rows = {}
+    for (node, pid), (rss1, cpu1, w1) in last.items():
+        rss0, cpu0, w0 = first[(node, pid)]
+        r = dict(node=node, pid=pid, rss0_mb=rss0 / 2 ** 20, rss1_mb=rss1 / 2 ** 20, span_min=(w1 - w0) / 60,
+                 growth=(rss1 - rss0) / max(rss0, 1), cpu=100.0 * (cpu1 - cpu0) / max(w1 - w0, 1e-6))
+        pids = sorted(p for (n, p) in last if n == node)
+        r['processes'] = len(pids)
+        if node not in rows or r['span_min'] > rows[node]['span_min']:
+            rows[node] = r
+    return sorted(rows.values(), key=lambda r: r['node'])
+
+
+def print_soak(s):
+    print('| t (min) | fault | recovered after | collisions | result |')
+    print('|---|---|---|---|---|')
+    for e in s['events']:
+        print('| %.1f | %s | %s | %d | %s |' % (e['at_min'], e['case'], ('%.1f s' % e['recovery_s'])
+                                               if e.get('recovered') else 'NOT', e.get('collisions', 0),
+                                               'ok' if e['passed'] else 'FAIL: ' + e.get('why', '')))
+    if 'error' in s:
+        print('soak: ERROR: %s' % s['error'])
+    if 'faults' in s:
+        print('soak: %.1f min wall (%.1f min sim, RTF %.2f), %.0f m driven, %d faults injected, %d recovered, '
+              '%d passed their checks, %d collisions, stopped %.0f %% of the time, recovery median %s s / max %s s'
+              % (s['wall_min'], s['sim_min'], s['rtf'], s['distance_m'], s['faults'], s['recovered'], s['passed'],
+                 s['collisions'], 100 * s['stopped_fraction'],
+                 '%.1f' % s['recovery_median_s'] if s['recovery_median_s'] is not None else '-',
+                 '%.1f' % s['recovery_max_s'] if s['recovery_max_s'] is not None else '-'))
+    print('| node | RSS start (MB) | RSS end (MB) | growth | CPU (% of a core) | over (min) | processes (restarts + 1) |')
+    print('|---|---|---|---|---|---|---|')
+    for r in s['procs']:
+        print('| %s | %.1f | %.1f | %+.1f %% | %.1f | %.1f | %d |' % (r['node'], r['rss0_mb'], r['rss1_mb'],
+                                                                 100 * r['growth'], r['cpu'], r['span_min'],
+                                                                 r['processes']))
+
+
 # ----------------------------------------------------------------------------------------------- table
 def fmt_row(r):
     if r.get('stop_cmd_after_limit') is not None or r.get('still_after_limit') is not None:
@@ -916,12 +1118,22 @@ def main(argv=None):
     ap.add_argument('--one', default='', help=argparse.SUPPRESS)
     ap.add_argument('--workdir', default='', help=argparse.SUPPRESS)
     ap.add_argument('--list', action='store_true', help='list the cases and exit')
+    ap.add_argument('--soak', type=float, default=0.0, metavar='MINUTES', help='run the soak instead')
     ap.add_argument('-v', '--verbose', action='store_true')
     a = ap.parse_args(argv)
     if a.list:
         for c in CASES:
             print('%-22s %-5s %s%s' % (c.name, c.kind, c.fault, ' [ci]' if c.ci else ''))
         return 0
+    if a.soak:
+        wd = a.workdir or tempfile.mkdtemp(prefix='hf_soak_')
+        s = soak(a.soak, a.seed, wd, a.registration, a.verbose)
+        print_soak(s)
+        if a.json:
+            with open(a.json, 'w') as f:
+                json.dump(s, f, indent=1, default=str)
+        ok = 'error' not in s and s.get('collisions', 1) == 0 and s.get('recovered') == s.get('faults')
+        return 0 if ok else 1
     if a.one:
         res = run_case(CASE_BY_NAME[a.one], a.seed, a.workdir, a.registration, a.verbose)
         with open(a.json, 'w') as f:

@@ -103,7 +103,8 @@ class Channel:
         self.mode = 'pass'
         self.opts = {}
         self.count = 0
-        self.last_good = None          # deserialized copy of the last message passed unchanged
+        self.last_raw = None           # the last message passed unchanged (its bytes)
+        self.frozen = None             # freeze: that message, decoded once
         self.last_good_stamp = float('nan')
         self.lock = threading.Lock()
         self.raw = raw_class(self.cls)
@@ -142,8 +143,8 @@ class Channel:
                 self.publish_raw(raw)
             return
         if mode == 'freeze':
-            if self.last_good is not None:
-                self.publish_msg(self.last_good)
+            if self.frozen is not None:
+                self.publish_raw(self.frozen)
             return
         m = self.decode(raw)
         if mode == 'nan_points':
@@ -176,15 +177,18 @@ class Channel:
         self.publish_msg(m)
 
     def _good(self, raw):
-        try:
-            m = self.decode(raw)
-        except Exception:            # noqa: BLE001 - a relay never dies of its input
-            return
+        # the bytes only: decoding every cloud would cost the relay its pace; decoded when a fault needs it
         with self.lock:
-            self.last_good = m
-            st = _stamp_of(m)
-            if math.isfinite(st):
-                self.last_good_stamp = st
+            self.last_raw = raw
+
+    def last_good(self):
+        """The last message passed unchanged, decoded, or None."""
+        if self.last_raw is None:
+            return None
+        try:
+            return self.decode(self.last_raw)
+        except Exception:            # noqa: BLE001 - a relay never dies of its input
+            return None
 
     def _static_split(self, raw, child):
         m = self.decode(raw)
@@ -217,7 +221,13 @@ class Channel:
         self.tf_pub.publish(TFMessage(transforms=tfs))
 
     def set_mode(self, mode, opts):
+        m = self.last_good()
+        if m is not None:
+            st = _stamp_of(m)
+            if math.isfinite(st):
+                self.last_good_stamp = st
         with self.lock:
+            self.frozen = self.last_raw if mode == 'freeze' else None
             if 'dynamic_child' in opts or self.topic != 'tf_static':
                 keep = self.opts.get('dynamic_child')
                 self.mode, self.opts = mode, dict(opts)
@@ -239,9 +249,12 @@ class Relay:
             topic, type_name = spec.rsplit(':', 1)
             ch = Channel(self, topic, type_name)
             self.channels[ch.topic] = ch
-        init = rospy.get_param('~init', '')
-        for item in filter(None, init.split(';')):
-            self.control(String(item))
+        # faults on from the start (e.g. camera_info missing): a file of control lines (JSON, one a line)
+        init = rospy.get_param('~init_file', '')
+        if init:
+            with open(init) as f:
+                for item in filter(None, (line.strip() for line in f)):
+                    self.control(String(item))
         rospy.Subscriber('/faults/control', String, self.control, queue_size=20)
         if 'tf_static' in self.channels:
             rospy.Timer(rospy.Duration(0.05), lambda _e: self.channels['tf_static'].tick())

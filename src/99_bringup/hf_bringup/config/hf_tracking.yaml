@@ -5,6 +5,7 @@ bank_file: ~/.ros/hf_tracking/bank.npz   # loaded at start when it exists; saved
 base_frame: base_link
 tf_timeout: 0.1
 sync_wait: 0.1                 # s (wall) an active-camera frame waits for the other camera's frame of the same stamp
+camera_timeout: 1.0            # s without frames from a camera: diagnostics report it silent
 subscribe_cameras: [fisheye, rgbd]   # perception/<camera>/persons subscribed
 core:
   use_reid: true                 # ablation w/o re-id (paper baseline: nearest track after a loss)

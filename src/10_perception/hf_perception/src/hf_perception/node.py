@@ -91,7 +91,7 @@ class PerceptionNode:
         rospy.Subscriber(t['image'], Image, self._on_image, queue_size=1, buff_size=1 << 25)
         self.image_topic = rospy.resolve_name(t['image'])
         self.t_image = time.time()      # the last image (or the start): a silent driver is reported, not fatal
-        rospy.Timer(rospy.Duration(1.0), self._diagnostics)
+        rospy.Timer(rospy.Duration(1.0), self._diagnostics, reset=True)      # survives a jump back of the clock
         rospy.loginfo('hf_perception (%s) ready%s', cam, '' if self.pipe else ' WITHOUT MODELS')
 
     # ------------------------------------------------------------------ inputs

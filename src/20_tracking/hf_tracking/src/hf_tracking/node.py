@@ -29,6 +29,8 @@ NODE_SCHEMA = {
                        'stamp, so those go to the tracker first (as in the in-process evaluation); only while '
                        'the cameras\' stamps coincide (simulator, synchronised cameras); 0 = arrival order',
                        non_negative),
+    'camera_timeout': Param(1.0, float, 's without a frame from a subscribed camera after which diagnostics '
+                            'report that camera silent (WARN, with its name and age)', positive),
 }
 
 
@@ -72,6 +74,9 @@ class TrackingNode:
         self._need = None
         self._last_diag = rospy.Time(0)
         self._last_info = None
+        self._last_frame = {}           # camera -> rospy time of its last frame (silent cameras in diagnostics)
+        self._positions = {}            # camera -> (detections, detections without a 3-D position) since the last report
+        self._start = rospy.get_time()
         self._bank_problem = ''         # why the bank file was not loaded / saved: in diagnostics until it is
         if self.bank_file and os.path.exists(self.bank_file):
             try:
@@ -91,6 +96,9 @@ class TrackingNode:
         self.action = actionlib.SimpleActionServer('tracking/register', RegisterAction, self.on_register,
                                                    auto_start=False)
         self.action.start()
+        # diagnostics also while no frame arrives (all cameras silent); reset=True: a jump back of the clock
+        # (a looping bag) restarts the timer instead of ending its thread
+        rospy.Timer(rospy.Duration(1.0), lambda _e: self._diagnostics(), reset=True)
         rospy.loginfo('tracking_node: use_reid=%s use_motion=%s use_face=%s use_torso=%s, cameras %s',
                       self.core.cfg['use_reid'], self.core.cfg['use_motion'], self.core.cfg['use_face'],
                       self.core.cfg['use_torso'], ', '.join(self.p['subscribe_cameras']))
@@ -146,6 +154,10 @@ class TrackingNode:
         if msg.camera and msg.camera != camera:
             rospy.logwarn_throttle(5.0, 'tracking: PersonArray on perception/%s/persons says camera %r: '
                                    'using %s' % (camera, msg.camera, camera))
+        self._last_frame[camera] = rospy.get_time()
+        n_pos = sum(1 for q in msg.persons if np.isfinite([q.position.x, q.position.y, q.position.z]).all())
+        seen, without = self._positions.get(camera, (0, 0))
+        self._positions[camera] = (seen + len(msg.persons), without + len(msg.persons) - n_pos)
         frame = convert.frame_from_msg(msg)
         frame.camera = camera
         M = self.camera_to_base(msg.header.frame_id)
@@ -191,6 +203,20 @@ class TrackingNode:
         if self._bank_problem:
             ds.level = max(ds.level, DiagnosticStatus.ERROR if self.core.bank is None else DiagnosticStatus.WARN)
             ds.message += ' (%s)' % self._bank_problem
+        t = now.to_sec()
+        silent = []
+        for cam in self.p['subscribe_cameras']:
+            age = t - self._last_frame.get(cam, self._start)
+            if age > self.p['camera_timeout']:
+                silent.append('no frames from %s for %.1f s' % (cam, age))
+        # every detection of a camera without a 3-D position (an all-NaN depth image, a bad camera_info)
+        positions, self._positions = self._positions, {}
+        for cam, (n, bad) in sorted(positions.items()):
+            if n and bad == n:
+                silent.append('%s: none of %d detections has a 3-D position (depth invalid?)' % (cam, n))
+        if silent:
+            ds.level = max(ds.level, DiagnosticStatus.WARN)
+            ds.message += '; ' + '; '.join(silent)
         with self.lock:
             ds.values = [KeyValue('active_camera', self.core.active),
                          KeyValue('sync_timeouts', str(self._sync_timeouts)),
@@ -244,7 +270,7 @@ class TrackingNode:
             self.action.set_aborted(RegisterResult(success=False, message=str(err)))
             return
         self._publish_need()
-        rate = rospy.Rate(10.0)
+        rate = rospy.Rate(10.0, reset=True)        # a jump back of the clock must not end the registration
         res = None
         while not rospy.is_shutdown():
             with self.lock:

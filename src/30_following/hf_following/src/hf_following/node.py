@@ -52,7 +52,9 @@ class FollowingNode:
         rospy.Subscriber('visual_servo/cmd_request', Twist, self.on_servo, queue_size=1)
         # the local planner's output: a servo request it keeps cutting becomes a local goal (servo_blocked_*)
         rospy.Subscriber('cmd_vel', Twist, self.on_cmd_vel, queue_size=1)
-        self.timer = rospy.Timer(rospy.Duration(1.0 / self.p['rate']), self.on_timer)
+        # reset=True: a jump back of the clock (a looping bag, a restarted simulator) restarts the timer; without
+        # it rospy ends the timer thread and the node stops deciding while it looks alive
+        self.timer = rospy.Timer(rospy.Duration(1.0 / self.p['rate']), self.on_timer, reset=True)
         rospy.loginfo('following_node: action_mode=%s, initial camera %s', self.core.action_mode,
                       self.core.active_camera)
 

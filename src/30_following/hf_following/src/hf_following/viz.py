@@ -46,7 +46,7 @@ class Viz:
         self.pub_path = rospy.Publisher('following/robot_path', Path, queue_size=1, latch=True)
         rospy.Subscriber('tracking/target', TargetState, lambda m: setattr(self, 'target', m), queue_size=1)
         rospy.Subscriber('following/state', FollowingState, lambda m: setattr(self, 'follow', m), queue_size=1)
-        rospy.Timer(rospy.Duration(0.2), self.tick)
+        rospy.Timer(rospy.Duration(0.2), self.tick, reset=True)        # survives a jump back of the clock
 
     def tick(self, _):
         arr = MarkerArray()
