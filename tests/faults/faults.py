@@ -97,7 +97,7 @@ def m(topic, mode, **kw):
 CASES = [
     Case('lidar_silent', 'lidar/points stops', 'stop <= 0.3 s after obstacle_timeout; resumes', 'stop',
          relay=[LIDAR], inject=[m(LIDAR, 'drop')], clear=[m(LIDAR, 'pass')], limit='obstacle_timeout',
-         reasons=['stale', 'no accepted cloud'], ci=True),
+         reasons=['obstacle data stale', 'no accepted cloud'], ci=True),
     Case('lidar_half_rate', 'lidar/points at 5 Hz (every other cloud)', 'keeps following (0.2 s gaps < 0.5 s)',
          'keep', relay=[LIDAR], inject=[m(LIDAR, 'half')], clear=[m(LIDAR, 'pass')], duration=6.0),
     Case('lidar_nan_points', 'lidar clouds + 1000 NaN points', 'NaN points dropped; keeps following', 'keep',
@@ -118,20 +118,20 @@ CASES = [
     Case('camera_info_missing', 'no camera_info at all (both cameras, from the start)', 'servo cannot run: '
          'reported; no crash; follows by local goals or holds', 'safe', relay=[FISH_INFO, RGBD_INFO],
          start_relay=json.dumps(m(FISH_INFO, 'drop')) + ';' + json.dumps(m(RGBD_INFO, 'drop')),
-         inject=[], clear=[m(FISH_INFO, 'pass'), m(RGBD_INFO, 'pass')], reasons=['camera_info', 'camera info'],
+         inject=[], clear=[m(FISH_INFO, 'pass'), m(RGBD_INFO, 'pass')], reasons=['no camera_info'],
          soak=False),
     Case('camera_info_zero', 'camera_info all zero (K, P, R, D) on both cameras', 'rejected and reported; no NaN '
          'command; follows or holds', 'safe', relay=[FISH_INFO, RGBD_INFO],
          inject=[m(FISH_INFO, 'zero'), m(RGBD_INFO, 'zero')], clear=[m(FISH_INFO, 'pass'), m(RGBD_INFO, 'pass')],
-         reasons=['camera_info', 'camera info', 'intrinsics']),
+         reasons=['focal lengths must be finite', 'bad camera_info']),
     Case('tf_odom_lost', 'tf odom->base_link stops', 'obstacle map cannot place clouds: stop <= 0.3 s after '
          'obstacle_timeout; resumes', 'stop', relay=[TF], inject=[m(TF, 'tf_drop_child', child='base_link')],
-         clear=[m(TF, 'pass')], limit='obstacle_timeout', reasons=['stale', 'tf', 'transform', 'extrapolat']),
+         clear=[m(TF, 'pass')], limit='obstacle_timeout', reasons=['tf unavailable', 'obstacle data stale']),
     Case('tf_sensor_lost', 'tf base_link->livox_frame (published at 20 Hz) stops', 'clouds cannot be placed: '
          'stop <= 0.3 s after obstacle_timeout; resumes', 'stop', relay=[TF_STATIC],
          start_relay=json.dumps(m(TF_STATIC, 'pass', dynamic_child='livox_frame')),
          inject=[m(TF_STATIC, 'drop')], clear=[m(TF_STATIC, 'pass')], limit='obstacle_timeout',
-         reasons=['stale', 'tf', 'transform', 'extrapolat', 'livox']),
+         reasons=['tf unavailable', 'obstacle data stale']),
     Case('odom_frozen', 'odom repeats its last message (same stamp)', 'stop <= 0.3 s after odom_timeout; resumes',
          'stop', relay=[ODOM], inject=[m(ODOM, 'freeze')], clear=[m(ODOM, 'pass')], limit='odom_timeout',
          reasons=['odometry stale']),
@@ -140,35 +140,36 @@ CASES = [
          clear=[], duration=6.0),
     Case('clock_back', '/clock jumps 5 s back for 2 s (a looping bag)', 'stop (all data 5 s in the future); '
          'resumes without restart', 'safe', relay=[CLOCK], inject=[m(CLOCK, 'clock_back', back=5.0)],
-         clear=[m(CLOCK, 'pass')], duration=2.0, reasons=['stale', 'future', 'back']),
+         clear=[m(CLOCK, 'pass')], duration=2.0, reasons=['in the future', r'stale \(-']),
     Case('perception_killed', 'perception publisher (fisheye + rgbd persons) SIGKILLed, restarted after 4 s',
          'searches/holds; resumes after restart', 'hold', restart='perception', ci=True,
          reasons=['no frames from', 'tracking/target is stale']),
     Case('tracking_killed', 'tracking_node SIGKILLed, restarted after 4 s', 'stop <= 0.3 s after '
          'target_timeout + request_timeout; bank reloaded from its file; resumes', 'stop', restart='tracking',
-         limit='target_timeout+request_timeout', last_topic='tracking/target', reasons=['stale', 'target']),
+         limit='target_timeout+request_timeout', last_topic='tracking/target', reasons=['tracking/target is stale']),
     Case('following_killed', 'following_node SIGKILLed, restarted after 4 s', 'stop <= 0.3 s after '
          'request_timeout; resumes', 'stop', restart='following', limit='request_timeout',
-         last_topic='following/cmd_request|following/local_goal', reasons=['request']),
+         last_topic='following/cmd_request|following/local_goal', reasons=['request stale']),
     Case('servo_killed', 'visual servo SIGKILLed, restarted after 4 s', 'follows by local goal or holds; resumes',
-         'hold', restart='servo', reasons=['servo']),
+         'hold', restart='servo', reasons=['visual_servo/cmd_request (missing|stale)']),
     Case('obstacle_map_killed', 'obstacle map SIGKILLed, restarted after 4 s', 'stop <= 0.3 s after '
          'obstacle_timeout; resumes', 'stop', restart='obstacle_map', limit='obstacle_timeout',
-         last_topic='obstacles/points', reasons=['stale']),
+         last_topic='obstacles/points', reasons=['obstacle data stale']),
     Case('planner_killed', 'local planner SIGKILLed, restarted after 4 s', 'base stops on its own 0.5 s cmd_vel '
          'timeout; resumes', 'stop', restart='planner', limit='cmd_timeout', last_topic='cmd_vel',
-         reasons=['cmd_vel'], ci=True),
+         reasons=['no cmd_vel for'], ci=True),
     Case('cmd_vel_flood', 'a second node publishes cmd_vel (1.0 m/s, 0.8 rad/s) at 200 Hz', 'base takes only the '
          'planner\'s cmd_vel: foreign ones ignored and reported; keeps following', 'keep', flood=True,
          reasons=['cmd_vel from .* ignored']),
     Case('bank_corrupt', 'bank file of random bytes at start', 'clear error in diagnostics, no crash; '
-         'registration works and replaces it', 'safe', prepare='corrupt', reasons=['bank'], ci=True, soak=False,
-         duration=0.5),
+         'registration works and replaces it', 'safe', prepare='corrupt', reasons=['bank file rejected'], ci=True,
+         soak=False, duration=0.5),
     Case('bank_truncated', 'valid bank file cut to half its size at start', 'clear error in diagnostics, no '
-         'crash; registration works', 'safe', prepare='truncated', reasons=['bank'], soak=False, duration=0.5),
+         'crash; registration works', 'safe', prepare='truncated', reasons=['bank file rejected'], soak=False,
+         duration=0.5),
     Case('bank_disk_full', 'disk full (64 KiB tmpfs) while the bank is saved after registration',
          'save fails with a reason; the old bank file survives intact; keeps following', 'safe',
-         prepare='disk_full', reasons=['bank', 'space'], soak=False, duration=0.5),
+         prepare='disk_full', reasons=['bank NOT saved'], soak=False, duration=0.5),
     Case('fuzz_inputs', 'every subscribed input topic: random-field messages at 20 Hz for 5 s (as a second '
          'publisher)', 'no node crashes; safe; resumes', 'safe', duration=5.0, soak=False),
 ]
@@ -200,8 +201,12 @@ class Procs:
         return p
 
     def alive(self, name):
+        """The process runs and, for a roslaunch, its node too (a node with required="false" may die while
+        its roslaunch goes on)."""
         p = self.procs.get(name)
-        return p is not None and p.poll() is None
+        if p is None or p.poll() is not None:
+            return False
+        return name not in COMPONENTS and name != 'sim' or bool(self.children(name))
 
     def children(self, name):
         """pids in the process group of `name` (the roslaunch and its nodes)."""
@@ -259,7 +264,7 @@ class Procs:
 LAUNCH_INCLUDE = os.path.join(ROOT, 'src/99_bringup/hf_bringup/launch/include')
 
 
-def sim_launch(path, world, seed, condition, registration, relay_topics, flood_source, soak):
+def sim_launch(path, world, seed, condition, registration, relay_topics, flood_source, soak, interferers=0):
     remaps, args = [], {}
     for spec in relay_topics:
         t = spec.split(':')[0]
@@ -269,7 +274,7 @@ def sim_launch(path, world, seed, condition, registration, relay_topics, flood_s
         src = '/' + t if t in ('tf', 'tf_static', 'clock') else t
         remaps.append('<remap from="%s" to="/faults/raw/%s"/>' % (src, t))
     params = dict(registration_duration=registration, target_adapt='true', cmd_source=flood_source,
-                  time_limit=100000.0 if soak else 600.0)
+                  time_limit=100000.0 if soak else 600.0, n_interferers=interferers)
     if soak:
         params['n_markers'] = 100000
     xml = ['<launch>', '  <param name="/use_sim_time" value="true"/>', '  <group>']
@@ -311,7 +316,8 @@ class Stack:
     """Master + simulator + stack + relays of one run."""
 
     def __init__(self, workdir, world='office_a', seed=3, condition='courses', registration=10.0,
-                 relay_topics=(), start_relay='', bank_file=None, soak=False, perception_standin=True):
+                 relay_topics=(), start_relay='', bank_file=None, soak=False, perception_standin=True,
+                 interferers=0):
         self.workdir = workdir
         self.port = free_port()
         env = dict(os.environ)
@@ -330,6 +336,7 @@ class Stack:
         self.standin = perception_standin
         self.start_relay = start_relay
         self.soak = soak
+        self.interferers = interferers
 
     def up(self):
         self.procs.start('roscore', ['roscore', '-p', str(self.port)])
@@ -351,7 +358,7 @@ class Stack:
             self.start_relay_proc('perception', [FISH, RGBD], '', node='perception_standin')
         path = os.path.join(self.workdir, 'sim.launch')
         sim_launch(path, self.world, self.seed, self.condition, self.registration, topics, '/local_planner',
-                   self.soak)
+                   self.soak, self.interferers)
         self.procs.start('sim', ['roslaunch', '--disable-title', path])
         for name in COMPONENTS:
             self.start_component(name)
@@ -408,9 +415,9 @@ class Monitor:
         rospy.Subscriber('following/state', FollowingState, self.on_follow, queue_size=50)
         rospy.Subscriber('/diagnostics', DiagnosticArray, self.on_diag, queue_size=50)
         rospy.Subscriber('/faults/events', String, self.on_event, queue_size=20)
-        from geometry_msgs.msg import PoseStamped, TwistStamped
+        from geometry_msgs.msg import PoseStamped
         from sensor_msgs.msg import PointCloud2
-        for topic, cls in (('obstacles/points', PointCloud2), ('following/cmd_request', TwistStamped),
+        for topic, cls in (('obstacles/points', PointCloud2), ('following/cmd_request', Twist),
                            ('following/local_goal', PoseStamped)):
             rospy.Subscriber(topic, cls, self.on_topic, topic, queue_size=5)
 
@@ -533,8 +540,10 @@ def reasons_seen(mon, t0, t1, words, any_level=False):
 
 
 def kinematics(mon, t0, t1, lim):
-    """Peak speed and acceleration of the robot (ground truth) in [t0, t1]."""
-    rows = [r for r in mon.gt if t0 <= r[0] <= t1]
+    """Peak speed and acceleration of the robot (ground truth) in [t0, t1]; the instants of a contact are left
+    out (the simulator stops the base dead on contact: that deceleration is the collision, counted apart)."""
+    hits = [c[0] for c in mon.collisions]
+    rows = [r for r in mon.gt if t0 <= r[0] <= t1 and not any(abs(r[0] - h) < 0.15 for h in hits)]
     vmax = max((abs(r[3]) for r in rows), default=0.0)
     acc = dec = 0.0
     j = 0
@@ -723,7 +732,7 @@ def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
     return ok, why
 
 
-def run_case(case, seed, workdir, registration=10.0, verbose=False):
+def run_case(case, seed, workdir, registration=10.0, verbose=False, interferers=0):
     """Runs one case in this process (its own master). Returns the result row (dict)."""
     rng = random.Random(seed * 1000 + sum(map(ord, case.name)))
     lim = limits()
@@ -737,7 +746,7 @@ def run_case(case, seed, workdir, registration=10.0, verbose=False):
             note = 'bank on a 64 KiB tmpfs'
         res['notes'].append(note)
     st = Stack(workdir, seed=3, registration=registration, relay_topics=case.relay, start_relay=case.start_relay,
-               bank_file=bank_file)
+               bank_file=bank_file, interferers=interferers)
     t_wall0 = time.time()
     try:
         st.up()
@@ -746,9 +755,9 @@ def run_case(case, seed, workdir, registration=10.0, verbose=False):
         mon = Monitor()
         wait_until(lambda: mon.phase is not None, 60, 'the simulator (sim/ground_truth/phase)')
         if case.prepare in ('corrupt', 'truncated'):
-            wait_until(lambda: reasons_seen(mon, 0, 1e9, ['bank']) is not None, 20,
+            wait_until(lambda: reasons_seen(mon, 0, 1e9, case.reasons) is not None, 20,
                        'the bank error in /diagnostics')
-            res['start_reason'] = reasons_seen(mon, 0, 1e9, ['bank'])
+            res['start_reason'] = reasons_seen(mon, 0, 1e9, case.reasons)
         old_bank = None
         if case.prepare == 'disk_full':
             old_bank = _disk_full_prepare(st.bank_file)
@@ -952,7 +961,7 @@ def sample_procs(st):
     return out
 
 
-def soak(minutes, seed, workdir, registration=10.0, verbose=False):
+def soak(minutes, seed, workdir, registration=10.0, verbose=False, interferers=0):
     """Follows a walking target for `minutes`, injecting a random soak fault every 20-40 s (seeded)."""
     rng = random.Random(seed)
     lim = limits()
@@ -962,7 +971,7 @@ def soak(minutes, seed, workdir, registration=10.0, verbose=False):
         relay_topics += [t for t in c.relay if t not in relay_topics]
     start = ';'.join(c.start_relay for c in cases if c.start_relay)
     st = Stack(workdir, seed=seed, condition='markers', registration=registration, relay_topics=relay_topics,
-               start_relay=start, soak=True)
+               start_relay=start, soak=True, interferers=interferers)
     events, first, last = [], {}, {}
     summary = dict(minutes=minutes, seed=seed)
     t0 = time.time()
@@ -1115,6 +1124,8 @@ def main(argv=None):
     ap.add_argument('--seed', type=int, default=1)
     ap.add_argument('--registration', type=float, default=10.0, help='s of the registration turn')
     ap.add_argument('--json', default='', help='write the result rows here')
+    ap.add_argument('--interferers', type=int, default=0, help='people crossing the target (hf_sim n_interferers; '
+                    'default 0: a contact then is the fault\'s, not the following\'s, docs/reliability.md)')
     ap.add_argument('--one', default='', help=argparse.SUPPRESS)
     ap.add_argument('--workdir', default='', help=argparse.SUPPRESS)
     ap.add_argument('--list', action='store_true', help='list the cases and exit')
@@ -1127,7 +1138,7 @@ def main(argv=None):
         return 0
     if a.soak:
         wd = a.workdir or tempfile.mkdtemp(prefix='hf_soak_')
-        s = soak(a.soak, a.seed, wd, a.registration, a.verbose)
+        s = soak(a.soak, a.seed, wd, a.registration, a.verbose, a.interferers)
         print_soak(s)
         if a.json:
             with open(a.json, 'w') as f:
@@ -1135,7 +1146,7 @@ def main(argv=None):
         ok = 'error' not in s and s.get('collisions', 1) == 0 and s.get('recovered') == s.get('faults')
         return 0 if ok else 1
     if a.one:
-        res = run_case(CASE_BY_NAME[a.one], a.seed, a.workdir, a.registration, a.verbose)
+        res = run_case(CASE_BY_NAME[a.one], a.seed, a.workdir, a.registration, a.verbose, a.interferers)
         with open(a.json, 'w') as f:
             json.dump(res, f, default=str)
         return 0
@@ -1150,7 +1161,8 @@ def main(argv=None):
         wd = tempfile.mkdtemp(prefix='hf_fault_%s_' % n)
         out = os.path.join(wd, 'result.json')
         cmd = [sys.executable, os.path.abspath(__file__), '--one', n, '--seed', str(a.seed + i), '--json', out,
-               '--workdir', wd, '--registration', str(a.registration)] + (['-v'] if a.verbose else [])
+               '--workdir', wd, '--registration', str(a.registration), '--interferers', str(a.interferers)] + \
+            (['-v'] if a.verbose else [])
         try:
             subprocess.run(cmd, timeout=240, cwd=ROOT)
             r = json.load(open(out))

@@ -24,11 +24,12 @@ INPUTS = [
     ('tracking/target', 'hf_msgs/TargetState'),
     ('tracking/need_embeddings', 'std_msgs/Bool'),
     ('following/active_camera', 'std_msgs/String'),
-    ('following/cmd_request', 'geometry_msgs/TwistStamped'),
+    ('following/cmd_request', 'geometry_msgs/Twist'),
     ('following/local_goal', 'geometry_msgs/PoseStamped'),
-    ('visual_servo/cmd_request', 'geometry_msgs/TwistStamped'),
+    ('visual_servo/cmd_request', 'geometry_msgs/Twist'),
     ('obstacles/points', 'sensor_msgs/PointCloud2'),
     ('cmd_vel', 'geometry_msgs/Twist'),
+    ('/tf', 'tf2_msgs/TFMessage'),          # every node's tf listener (/clock is left out: clock_back is its case)
 ]
 
 _INT = {'int8': (-2 ** 7, 2 ** 7), 'uint8': (0, 2 ** 8), 'byte': (-2 ** 7, 2 ** 7), 'char': (0, 2 ** 8),

@@ -8,6 +8,7 @@ n_markers: 5
 time_limit: 240.0
 registration_duration: 20.0
 target_adapt: true
+n_interferers: 1
 torso_similarity: 0.80
 slip: 0.0
 robot_yaml: ''

@@ -40,6 +40,8 @@ NODE_SCHEMA = {
                               'm/s, slowest preferred walking speed of the target (scenario)', positive),
     'target_speed_max': Param(SCENARIO_SCHEMA['target_speed_max'].default, float,
                               'm/s, fastest preferred walking speed of the target (scenario)', positive),
+    'n_interferers': Param(SCENARIO_SCHEMA['n_interferers'].default, int, 'people who cross / pass the target '
+                           '(scenario n_interferers, 0-4)', lambda x: 0 <= x <= 4),
     'torso_similarity': Param(0.80, float, 'cosine between interferer and target clothing (sensor mode)',
                               lambda x: -1 <= x <= 1),
     'slip': Param(0.0, float, 'wheel-slip noise of the base (0 = odom exact)', non_negative),
@@ -145,7 +147,7 @@ class SimNode:
         scenario = {'condition': p['condition'], 'course': p['course'], 'n_markers': p['n_markers'],
                     'time_limit': p['time_limit'], 'registration_duration': p['registration_duration'],
                     'target_adapt': p['target_adapt'], 'target_speed_min': p['target_speed_min'],
-                    'target_speed_max': p['target_speed_max']}
+                    'target_speed_max': p['target_speed_max'], 'n_interferers': p['n_interferers']}
         try:
             self.sim = Simulation(world, seed=p['seed'], mode=p['mode'], scenario=scenario,
                                   robot_yaml=p['robot_yaml'] or None,
