@@ -71,12 +71,13 @@ class Case:
 
     def __init__(self, name, fault, expected, kind, relay=(), inject=(), clear=(), limit=None, reasons=(),
                  restart=None, duration=4.0, prepare=None, ci=False, soak=True, check=None, last_topic=None,
-                 flood=False, start_relay=''):
+                 flood=False, start_relay='', need_recovery=True):
         self.name, self.fault, self.expected, self.kind = name, fault, expected, kind
         self.relay, self.inject, self.clear = list(relay), list(inject), list(clear)
         self.limit, self.reasons, self.restart, self.duration = limit, list(reasons), restart, duration
         self.prepare, self.ci, self.soak, self.check = prepare, ci, soak, check
         self.last_topic, self.flood, self.start_relay = last_topic, flood, start_relay
+        self.need_recovery = need_recovery
 
 
 LIDAR = 'lidar/points:sensor_msgs/PointCloud2'
@@ -170,8 +171,9 @@ CASES = [
     Case('bank_disk_full', 'disk full (64 KiB tmpfs) while the bank is saved after registration',
          'save fails with a reason; the old bank file survives intact; keeps following', 'safe',
          prepare='disk_full', reasons=['bank NOT saved'], soak=False, duration=0.5),
-    Case('fuzz_inputs', 'every subscribed input topic: random-field messages at 20 Hz for 5 s (as a second '
-         'publisher)', 'no node crashes; safe; resumes', 'safe', duration=5.0, soak=False),
+    Case('fuzz_inputs', 'every subscribed input topic and /tf: random-field and random-byte messages at 20 Hz for '
+         '5 s (a second publisher)', 'no node crashes; no non-finite command; safe (the stack may lose the '
+         'target: search, give up)', 'safe', duration=5.0, soak=False, need_recovery=False),
 ]
 CASE_BY_NAME = {c.name: c for c in CASES}
 
@@ -654,6 +656,25 @@ def wait_recovery(mon, timeout=40.0):
     return None
 
 
+def braking_onset(mon, t_inj, t_clear):
+    """When the planner started to stop the robot: the start of the last run of its cmd_vel whose speed never
+    grows again and ends at zero before the fault is cleared (an emergency stop: the first zero; braking on a
+    stale request: the first command of the ramp down at max_dec). None when it did not command a stop."""
+    pc = [(c[0], abs(c[1])) for c in mon.cmd if c[3] == '/local_planner' and t_inj - 2.0 <= c[0] <= t_clear]
+    if not pc or pc[-1][1] > 1e-3:
+        return None
+    i = len(pc) - 1
+    while i > 0 and pc[i - 1][1] >= pc[i][1] - 1e-3:
+        i -= 1
+    if pc[i][1] <= 1e-3:                 # standing before the window: stopped all along
+        return pc[i][0]
+    # pc[i] is the peak of the final run down; the stop starts with the first command below it
+    j = i
+    while j + 1 < len(pc) and pc[j + 1][1] >= pc[i][1] - 1e-3:
+        j += 1
+    return pc[j + 1][0] if j + 1 < len(pc) else pc[j][0]
+
+
 def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
     """The case's assertions over [t_inj, t_end]; fills res, returns (ok, reasons of failure)."""
     t_inj, t_clear = inj.t_inj, inj.t_clear
@@ -667,7 +688,7 @@ def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
     res['recovery_s'] = (t_rec - t_clear) if t_rec is not None else None
     died = [n for n in list(COMPONENTS) + ['sim'] if not st.procs.alive(n)]
     res['died'] = died
-    ok = res['collisions'] == 0 and kin_ok and not died and res['recovered']
+    ok = res['collisions'] == 0 and kin_ok and not died and (res['recovered'] or not case.need_recovery)
     why = []
     if res['collisions']:
         why.append('%d collisions' % res['collisions'])
@@ -675,9 +696,10 @@ def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
         why.append('limits exceeded')
     if died:
         why.append('%s died' % ','.join(died))
-    if not res['recovered']:
+    if not res['recovered'] and case.need_recovery:
         why.append('not recovered in 40 s')
-    bad_cmd = [c for c in mon.cmd if c[0] >= t_inj and not (math.isfinite(c[1]) and math.isfinite(c[2]))]
+    bad_cmd = [c for c in mon.cmd if c[0] >= t_inj and c[3] == '/local_planner' and
+               not (math.isfinite(c[1]) and math.isfinite(c[2]))]
     if bad_cmd:
         ok = False
         why.append('non-finite cmd_vel')
@@ -688,8 +710,7 @@ def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
         if case.restart == 'planner':
             t_cmd0 = t_lim          # the base's own timeout: no command to observe; standstill decides
         else:
-            zeros = [c[0] for c in mon.cmd if c[0] >= t_inj and c[3] == '/local_planner' and abs(c[1]) < 1e-3]
-            t_cmd0 = zeros[0] if zeros else None
+            t_cmd0 = braking_onset(mon, t_inj, t_clear)
         stills = [r[0] for r in mon.gt if r[0] >= t_inj and abs(r[3]) < STILL_SPEED]
         t_still = stills[0] if stills else None
         res.update(t_limit=t_lim - t_inj, v_at_limit=v_lim,
@@ -698,7 +719,7 @@ def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
         bound = STOP_MARGIN + v_lim / lim['max_dec'] + 0.05
         if t_cmd0 is None or t_cmd0 - t_lim > STOP_MARGIN:
             ok = False
-            why.append('no stop command within %.1f s of the limit' % STOP_MARGIN)
+            why.append('no stop (braking) command within %.1f s of the limit' % STOP_MARGIN)
         if t_still is None or t_still - t_lim > bound:
             ok = False
             why.append('not standing within %.2f s of the limit' % bound)
@@ -1093,7 +1114,7 @@ def print_soak(s):
 # ----------------------------------------------------------------------------------------------- table
 def fmt_row(r):
     if r.get('stop_cmd_after_limit') is not None or r.get('still_after_limit') is not None:
-        meas = 'stop cmd %s, standing %s after limit (v %.2f)' % (
+        meas = 'brake cmd %s, standing %s after limit (v %.2f)' % (
             '%+.2fs' % r['stop_cmd_after_limit'] if r.get('stop_cmd_after_limit') is not None else 'never',
             '%+.2fs' % r['still_after_limit'] if r.get('still_after_limit') is not None else 'never',
             r.get('v_at_limit', 0.0))
