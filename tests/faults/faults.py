@@ -713,6 +713,8 @@ def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
             t_cmd0 = braking_onset(mon, t_inj, t_clear)
         stills = [r[0] for r in mon.gt if r[0] >= t_inj and abs(r[3]) < STILL_SPEED]
         t_still = stills[0] if stills else None
+        zeros = [c[0] for c in mon.cmd if t_inj <= c[0] <= t_clear and c[3] == '/local_planner' and abs(c[1]) < 1e-3]
+        res['zero_cmd_after_limit'] = (zeros[0] - t_lim) if zeros and case.restart != 'planner' else None
         res.update(t_limit=t_lim - t_inj, v_at_limit=v_lim,
                    stop_cmd_after_limit=(t_cmd0 - t_lim) if t_cmd0 is not None else None,
                    still_after_limit=(t_still - t_lim) if t_still is not None else None)
@@ -1114,10 +1116,11 @@ def print_soak(s):
 # ----------------------------------------------------------------------------------------------- table
 def fmt_row(r):
     if r.get('stop_cmd_after_limit') is not None or r.get('still_after_limit') is not None:
-        meas = 'brake cmd %s, standing %s after limit (v %.2f)' % (
-            '%+.2fs' % r['stop_cmd_after_limit'] if r.get('stop_cmd_after_limit') is not None else 'never',
-            '%+.2fs' % r['still_after_limit'] if r.get('still_after_limit') is not None else 'never',
-            r.get('v_at_limit', 0.0))
+        def rel(key):
+            return '%+.2f s' % r[key] if r.get(key) is not None else 'never'
+        meas = 'after the limit: braking %s, zero cmd %s, standing %s (v at limit %.2f m/s)' % (
+            rel('stop_cmd_after_limit'), rel('zero_cmd_after_limit') if 'zero_cmd_after_limit' in r and
+            r.get('case') != 'planner_killed' else 'n/a', rel('still_after_limit'), r.get('v_at_limit', 0.0))
     elif 'moving_fraction' in r:
         meas = 'moving %.0f %% of the fault' % (100 * r['moving_fraction'])
     elif 'modes' in r:
@@ -1150,12 +1153,24 @@ def main(argv=None):
     ap.add_argument('--one', default='', help=argparse.SUPPRESS)
     ap.add_argument('--workdir', default='', help=argparse.SUPPRESS)
     ap.add_argument('--list', action='store_true', help='list the cases and exit')
+    ap.add_argument('--table', default='', metavar='JSON', help='print the table of a saved run (--json) and exit')
     ap.add_argument('--soak', type=float, default=0.0, metavar='MINUTES', help='run the soak instead')
     ap.add_argument('-v', '--verbose', action='store_true')
     a = ap.parse_args(argv)
     if a.list:
         for c in CASES:
             print('%-22s %-5s %s%s' % (c.name, c.kind, c.fault, ' [ci]' if c.ci else ''))
+        return 0
+    if a.table:
+        rows = json.load(open(a.table))
+        if isinstance(rows, dict):           # a soak
+            print_soak(rows)
+            return 0
+        print(HEADER)
+        for r in rows:
+            print(fmt_row(r))
+        npass = sum(r['passed'] for r in rows)
+        print('%d passed, %d failed' % (npass, len(rows) - npass))
         return 0
     if a.soak:
         wd = a.workdir or tempfile.mkdtemp(prefix='hf_soak_')
