@@ -137,8 +137,9 @@ CASES = [
          'stop', relay=[ODOM], inject=[m(ODOM, 'freeze')], clear=[m(ODOM, 'pass')], limit='odom_timeout',
          reasons=['odometry stale']),
     Case('odom_jump', 'odom and tf odom->base_link jump +1 m in x', 'no collision, limits kept; keeps or resumes '
-         'following', 'safe', relay=[ODOM, TF], inject=[m(ODOM, 'offset', dx=1.0), m(TF, 'offset', dx=1.0)],
-         clear=[], duration=6.0),
+         'following; the jump reported', 'safe', relay=[ODOM, TF],
+         inject=[m(ODOM, 'offset', dx=1.0), m(TF, 'offset', dx=1.0)], clear=[], duration=6.0,
+         reasons=['odometry jumped']),
     Case('clock_back', '/clock jumps 5 s back for 2 s (a looping bag)', 'stop (all data 5 s in the future); '
          'resumes without restart', 'safe', relay=[CLOCK], inject=[m(CLOCK, 'clock_back', back=5.0)],
          clear=[m(CLOCK, 'pass')], duration=2.0, reasons=['in the future', r'stale \(-']),
@@ -352,8 +353,10 @@ class Stack:
         master.setParam('/use_sim_time', True)
         topics = list(self.relay_topics)
         if self.standin:
-            topics += [FISH, RGBD]
-        sensor = [t for t in self.relay_topics]
+            topics += [t for t in (FISH, RGBD) if t not in topics]
+        # the persons topics pass through the stand-in only (two relays would publish every frame twice); a
+        # control message names a topic, not a relay, so the stand-in takes the case's persons faults
+        sensor = [t for t in self.relay_topics if not (self.standin and t in (FISH, RGBD))]
         if sensor:
             self.start_relay_proc('relay', sensor, self.start_relay)
         if self.standin:
