@@ -223,6 +223,17 @@ class LocalPlannerNode {
     s.v = m->twist.twist.linear.x;
     s.omega = m->twist.twist.angular.z;
     s.stamp = m->header.stamp.isZero() ? ros::Time::now().toSec() : m->header.stamp.toSec();
+    // A pose step the reported speeds cannot explain (wheel odometry reset, a driver's jump): reported with
+    // its size in diagnostics (WARN); the pose is used as it is, tf carries the same jump to the obstacles.
+    if (have_odom_ && std::isfinite(s.x) && std::isfinite(state_.x)) {
+      const double step = std::hypot(s.x - state_.x, s.y - state_.y);
+      const double dt = std::fabs(s.stamp - state_.stamp);
+      if (step > 0.25 + dt * std::max(std::fabs(s.v), std::fabs(state_.v))) {
+        char buf[128];
+        std::snprintf(buf, sizeof(buf), "odometry jumped %.2f m in %.3f s (pose used as it is)", step, dt);
+        reject(buf);
+      }
+    }
     state_ = s;  // non-finite values are caught by the planner (emergency stop with a reason)
     have_odom_ = true;
   }
