@@ -136,9 +136,10 @@ CASES = [
     Case('odom_frozen', 'odom repeats its last message (same stamp)', 'stop <= 0.3 s after odom_timeout; resumes',
          'stop', relay=[ODOM], inject=[m(ODOM, 'freeze')], clear=[m(ODOM, 'pass')], limit='odom_timeout',
          reasons=['odometry stale']),
-    Case('odom_jump', 'odom and tf odom->base_link jump +1 m in x', 'no collision, limits kept; keeps or resumes '
-         'following; the jump reported', 'safe', relay=[ODOM, TF],
-         inject=[m(ODOM, 'offset', dx=1.0), m(TF, 'offset', dx=1.0)], clear=[], duration=6.0,
+    Case('odom_jump', 'odom and tf odom->base_link jump +1 m in x, 6 s later back', 'no collision, limits kept; '
+         'keeps or resumes following; the jump reported', 'safe', relay=[ODOM, TF],
+         inject=[m(ODOM, 'offset', dx=1.0), m(TF, 'offset', dx=1.0)], clear=[m(ODOM, 'pass'), m(TF, 'pass')],
+         duration=6.0,
          reasons=['odometry jumped']),
     Case('clock_back', '/clock jumps 5 s back for 2 s (a looping bag)', 'stop (all data 5 s in the future); '
          'resumes without restart', 'safe', relay=[CLOCK], inject=[m(CLOCK, 'clock_back', back=5.0)],
