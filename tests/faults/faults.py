@@ -257,10 +257,25 @@ class Procs:
         except ProcessLookupError:
             pass
 
-    def stop_all(self, last=('roscore',)):
-        for name in list(self.procs):
-            if name not in last:
-                self.stop(name)
+    def stop_all(self, last=('roscore',), wait=8.0):
+        """SIGINT to every process group at once (a roslaunch takes seconds to shut its node down: one after
+        the other, a case spent ~30 s in teardown), then SIGKILL what is left; the master last."""
+        first = [n for n in self.procs if n not in last]
+        for name in first:
+            p = self.procs[name]
+            if p.poll() is None:
+                try:
+                    os.killpg(p.pid, signal.SIGINT)
+                except ProcessLookupError:
+                    pass
+        end = time.time() + wait
+        for name in first:
+            try:
+                self.procs[name].wait(max(0.1, end - time.time()))
+            except subprocess.TimeoutExpired:
+                pass
+        for name in first:
+            self.stop(name, sig=signal.SIGKILL, wait=5.0)
         for name in last:
             self.stop(name)
 
@@ -923,18 +938,23 @@ def _disk_full_check(res, path, old_digest, reg, why):
     return ok
 
 
-def _leftover(st):
-    """Processes of this case still alive after teardown (there must be none)."""
-    left = []
-    for name, p in st.procs.procs.items():
-        try:
-            os.killpg(p.pid, 0)
-            left.append(name)
-        except ProcessLookupError:
-            pass
-        except PermissionError:
-            left.append(name)
-    return left
+def _leftover(st, grace=3.0):
+    """Process groups of this case still alive `grace` s after teardown (there must be none; a child killed
+    with its group needs a moment to be reaped)."""
+    end = time.time() + grace
+    while True:
+        left = []
+        for name, p in st.procs.procs.items():
+            try:
+                os.killpg(p.pid, 0)
+                left.append(name)
+            except ProcessLookupError:
+                pass
+            except PermissionError:
+                left.append(name)
+        if not left or time.time() > end:
+            return left
+        time.sleep(0.2)
 
 
 class _Flooder:
