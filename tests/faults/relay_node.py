@@ -257,7 +257,8 @@ class Relay:
                     self.control(String(item))
         rospy.Subscriber('/faults/control', String, self.control, queue_size=20)
         if 'tf_static' in self.channels:
-            rospy.Timer(rospy.Duration(0.05), lambda _e: self.channels['tf_static'].tick())
+            # reset=True: a jump back of the clock (clock_back) must not end the republishing thread
+            rospy.Timer(rospy.Duration(0.05), lambda _e: self.channels['tf_static'].tick(), reset=True)
 
     def control(self, msg):
         try:
