@@ -705,6 +705,11 @@ def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
     res.update(peak_v=vmax, peak_acc=acc, peak_dec=dec, limits_ok=kin_ok)
     res['recovered'] = t_rec is not None
     res['recovery_s'] = (t_rec - t_clear) if t_rec is not None else None
+    if case.restart in COMPONENTS:      # the relaunched roslaunch needs a few seconds to spawn its node
+        try:
+            wait_until(lambda: st.procs.alive(case.restart), 20.0, 'the relaunched %s' % case.restart, step=0.2)
+        except TimeoutError:
+            pass
     died = [n for n in list(COMPONENTS) + ['sim'] if not st.procs.alive(n)]
     res['died'] = died
     ok = res['collisions'] == 0 and kin_ok and not died and (res['recovered'] or not case.need_recovery)
