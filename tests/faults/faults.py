@@ -735,8 +735,14 @@ def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
             t_cmd0 = t_lim          # the base's own timeout: no command to observe; standstill decides
         else:
             t_cmd0 = braking_onset(mon, t_inj, t_clear)
-        stills = [r[0] for r in mon.gt if r[0] >= t_inj and abs(r[3]) < STILL_SPEED]
-        t_still = stills[0] if stills else None
+        # standing at the limit already (a pause at a marker, a turn in place): the limit is the standstill;
+        # otherwise the first standstill after it (a standstill before the limit that the robot left again,
+        # legitimately while its data was still fresh, is not the stop)
+        if v_lim < STILL_SPEED:
+            t_still = t_lim
+        else:
+            stills = [r[0] for r in mon.gt if r[0] >= t_lim and abs(r[3]) < STILL_SPEED]
+            t_still = stills[0] if stills else None
         zeros = [c[0] for c in mon.cmd if t_inj <= c[0] <= t_clear and c[3] == '/local_planner' and abs(c[1]) < 1e-3]
         res['zero_cmd_after_limit'] = (zeros[0] - t_lim) if zeros and case.restart != 'planner' else None
         res.update(t_limit=t_lim - t_inj, v_at_limit=v_lim,
