@@ -65,7 +65,11 @@ class LocalPlannerNode {
   void odomCb(const nav_msgs::Odometry::ConstPtr& m) {
     if (!m->header.frame_id.empty() && m->header.frame_id != np_.odom_frame)
       return reject("odometry in frame '" + m->header.frame_id + "', expected '" + np_.odom_frame + "'");
-    state_ = stateFromOdometry(*m, ros::Time::now().toSec());  // non-finite values: the planner's e-stop
+    const hf_local_planner::RobotState s = stateFromOdometry(*m, ros::Time::now().toSec());
+    // reported in diagnostics (WARN); the pose is used as it is, tf carries the same jump to the obstacles
+    const std::string jump = have_odom_ ? odometryJump(state_, s) : "";
+    if (!jump.empty()) reject(jump);
+    state_ = s;  // non-finite values: the planner's e-stop
     have_odom_ = true;
   }
 

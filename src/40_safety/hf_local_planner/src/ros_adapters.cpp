@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <unordered_set>
 
@@ -71,6 +72,16 @@ RobotState stateFromOdometry(const nav_msgs::Odometry& m, double now) {
   return RobotState::at(m.pose.pose.position.x, m.pose.pose.position.y, yawOf(m.pose.pose.orientation),
                         m.twist.twist.linear.x, m.twist.twist.angular.z,
                         m.header.stamp.isZero() ? now : m.header.stamp.toSec());
+}
+
+std::string odometryJump(const RobotState& prev, const RobotState& next) {
+  if (!std::isfinite(prev.x) || !std::isfinite(next.x)) return "";
+  const double step = std::hypot(next.x - prev.x, next.y - prev.y);
+  const double dt = std::fabs(next.stamp - prev.stamp);
+  if (step <= 0.25 + dt * std::max(std::fabs(next.v), std::fabs(prev.v))) return "";
+  char buf[128];
+  std::snprintf(buf, sizeof(buf), "odometry jumped %.2f m in %.3f s (pose used as it is)", step, dt);
+  return buf;
 }
 
 void setFreshPeople(const hf_obstacle_map::PeopleFrames& frames, double now, Planner* planner) {

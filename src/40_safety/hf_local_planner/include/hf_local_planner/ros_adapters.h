@@ -32,6 +32,9 @@ void splitParams(const ParamMap& values, const std::string& where, PlannerParams
 // The robot state of an odometry message (stamp: now when it has none).
 RobotState stateFromOdometry(const nav_msgs::Odometry& m, double now);
 double yawOf(const geometry_msgs::Quaternion& q);
+// "" or why the step from prev to next is an odometry jump: a pose step the reported speeds cannot explain
+// (more than 0.25 m + dt * the larger speed; a wheel odometry reset, a driver's jump).
+std::string odometryJump(const RobotState& prev, const RobotState& next);
 // The people of every camera whose last frame is fresh (within obstacle_timeout) go to the planner with the
 // oldest of those frames' stamps; fresh frames with nobody in them are news too (the tracks drop whoever left).
 void setFreshPeople(const hf_obstacle_map::PeopleFrames& frames, double now, Planner* planner);
