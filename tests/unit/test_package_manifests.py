@@ -36,7 +36,8 @@ SETUP_ONLY = {'catkin_pkg', 'setuptools', 'distutils'}
 CPP_DEPS = {'ros': 'roscpp', 'pcl': 'libpcl-all-dev', 'octomap': 'liboctomap-dev', 'visp3': 'visp', 'Eigen': 'eigen',
             'pybind11': 'pybind11-dev', 'gtest': 'rosunit'}
 CPP_SAME_NAME = {'tf2', 'tf2_ros', 'tf2_eigen', 'tf2_geometry_msgs', 'pcl_conversions', 'geometry_msgs', 'sensor_msgs',
-                 'std_msgs', 'nav_msgs', 'visualization_msgs', 'diagnostic_msgs', 'dynamic_reconfigure'}
+                 'std_msgs', 'nav_msgs', 'visualization_msgs', 'diagnostic_msgs', 'dynamic_reconfigure',
+                 'diagnostic_updater'}
 
 
 def packages():

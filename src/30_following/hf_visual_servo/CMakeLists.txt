@@ -7,7 +7,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 find_package(catkin REQUIRED COMPONENTS hf_geometry hf_param_check dynamic_reconfigure roscpp geometry_msgs sensor_msgs
-  diagnostic_msgs hf_msgs tf2 tf2_ros tf2_eigen)
+  diagnostic_msgs diagnostic_updater hf_msgs tf2 tf2_ros tf2_eigen)
 find_package(VISP REQUIRED COMPONENTS visp_core visp_vs visp_visual_features)
 find_package(Eigen3 REQUIRED)
 # Nothing the robot starts uses the pybind11 module servo_core (the nodes are C++): the evaluation harness and the
@@ -24,7 +24,7 @@ generate_dynamic_reconfigure_options(cfg/ServoGains.cfg)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
-  CATKIN_DEPENDS hf_geometry hf_param_check dynamic_reconfigure roscpp geometry_msgs sensor_msgs diagnostic_msgs
+  CATKIN_DEPENDS hf_geometry hf_param_check dynamic_reconfigure roscpp geometry_msgs sensor_msgs diagnostic_msgs diagnostic_updater
     hf_msgs tf2 tf2_ros tf2_eigen
   DEPENDS VISP)
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})

@@ -13,6 +13,7 @@
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
   <depend>hf_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
@@ -20,6 +21,7 @@
   <depend>visp</depend>
   <depend>eigen</depend>
   <build_depend>pybind11-dev</build_depend>
+  <test_depend>hf_common</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rospy</test_depend>

@@ -8,7 +8,7 @@ endif()
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(catkin REQUIRED COMPONENTS hf_param_check hf_geometry hf_obstacle_map dynamic_reconfigure pcl_conversions roscpp
-  std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs diagnostic_msgs tf2 tf2_ros tf2_geometry_msgs hf_msgs)
+  std_msgs geometry_msgs nav_msgs sensor_msgs visualization_msgs diagnostic_msgs diagnostic_updater tf2 tf2_ros tf2_geometry_msgs hf_msgs)
 # Nothing the robot starts uses the pybind11 module planner_core or the benchmark (the nodes are C++): the
 # evaluation harness, the benchmarks and the Python tests do. launch_scripts/setup.sh --robot builds without them (-DHF_WITH_HARNESS=OFF).
 option(HF_WITH_HARNESS "build the pybind11 module planner_core and navigation_benchmark (evaluation harness, Python tests)" ON)
@@ -21,7 +21,7 @@ catkin_python_setup()
 generate_dynamic_reconfigure_options(cfg/LocalPlanner.cfg)
 catkin_package(INCLUDE_DIRS include LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
   CATKIN_DEPENDS hf_param_check hf_geometry hf_obstacle_map dynamic_reconfigure pcl_conversions roscpp std_msgs geometry_msgs nav_msgs
-  sensor_msgs visualization_msgs diagnostic_msgs tf2 tf2_ros tf2_geometry_msgs hf_msgs)
+  sensor_msgs visualization_msgs diagnostic_msgs diagnostic_updater tf2 tf2_ros tf2_geometry_msgs hf_msgs)
 
 # the header-only hf_param_check and hf_geometry (params.h, nominal_controller.h) for every target
 include_directories(include ${hf_param_check_INCLUDE_DIRS} ${hf_geometry_INCLUDE_DIRS})

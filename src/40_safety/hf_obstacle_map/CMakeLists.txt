@@ -6,7 +6,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 find_package(catkin REQUIRED COMPONENTS hf_msgs hf_param_check roscpp sensor_msgs geometry_msgs visualization_msgs
-  diagnostic_msgs tf2 tf2_ros tf2_eigen pcl_conversions)
+  diagnostic_msgs diagnostic_updater tf2 tf2_ros tf2_eigen pcl_conversions)
 find_package(octomap REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common filters)
 find_package(Eigen3 REQUIRED)
@@ -17,7 +17,7 @@ find_package(Eigen3 REQUIRED)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
-  CATKIN_DEPENDS hf_msgs hf_param_check roscpp sensor_msgs geometry_msgs visualization_msgs diagnostic_msgs tf2
+  CATKIN_DEPENDS hf_msgs hf_param_check roscpp sensor_msgs geometry_msgs visualization_msgs diagnostic_msgs diagnostic_updater tf2
     tf2_ros tf2_eigen pcl_conversions
   DEPENDS OCTOMAP PCL EIGEN3)
 include_directories(include ${catkin_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})

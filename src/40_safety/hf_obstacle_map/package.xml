@@ -13,6 +13,7 @@
   <depend>geometry_msgs</depend>
   <depend>visualization_msgs</depend>
   <depend>diagnostic_msgs</depend>
+  <depend>diagnostic_updater</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
@@ -20,6 +21,7 @@
   <depend>liboctomap-dev</depend>
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
+  <test_depend>hf_common</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>rospy</test_depend>

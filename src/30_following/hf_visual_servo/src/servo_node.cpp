@@ -3,6 +3,7 @@
 //   -> visual_servo/cmd_request (geometry_msgs/Twist), only while state == TRACKING and the box is usable.
 // Parameters: params.h (declared once); the live ones through dynamic_reconfigure (cfg/ServoGains.cfg).
 // `servo_node --print-params` prints the docs table.
+#include <diagnostic_updater/DiagnosticStatusWrapper.h>
 #include <map>
 #include <memory>
 #include <string>
@@ -107,27 +108,21 @@ class ServoNode {
   void publishDiagnostics(const ros::TimerEvent&) {
     diagnostic_msgs::DiagnosticArray arr;
     arr.header.stamp = ros::Time::now();
-    diagnostic_msgs::DiagnosticStatus st;
+    diagnostic_updater::DiagnosticStatusWrapper st;
     st.name = ros::this_node::getName() + ": visual servo";
     st.hardware_id = "none";
     const bool problem = !last_problem_.empty() && last_problem_ != "target not TRACKING";
     st.level = problem ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
     st.message = last_problem_.empty() ? "ok" : last_problem_;
-    auto kv = [&st](const std::string& k, const std::string& v) {
-      diagnostic_msgs::KeyValue x;
-      x.key = k;
-      x.value = v;
-      st.values.push_back(x);
-    };
-    kv("targets received", std::to_string(received_));
-    kv("commands published", std::to_string(published_));
-    for (const auto& s : skipped_) kv("skipped: " + s.first, std::to_string(s.second));
-    kv("last v", std::to_string(last_.v));
-    kv("last omega", std::to_string(last_.omega));
-    kv("last bearing error (rad)", std::to_string(last_.error_bearing));
-    kv("last log height error", std::to_string(last_.error_height));
-    kv("fisheye camera_info", info_.count("fisheye") ? "yes" : "no");
-    kv("rgbd camera_info", info_.count("rgbd") ? "yes" : "no");
+    st.add("targets received", std::to_string(received_));
+    st.add("commands published", std::to_string(published_));
+    for (const auto& s : skipped_) st.add("skipped: " + s.first, std::to_string(s.second));
+    st.add("last v", std::to_string(last_.v));
+    st.add("last omega", std::to_string(last_.omega));
+    st.add("last bearing error (rad)", std::to_string(last_.error_bearing));
+    st.add("last log height error", std::to_string(last_.error_height));
+    st.add("fisheye camera_info", info_.count("fisheye") ? "yes" : "no");
+    st.add("rgbd camera_info", info_.count("rgbd") ? "yes" : "no");
     arr.status.push_back(st);
     pub_diag_.publish(arr);
   }

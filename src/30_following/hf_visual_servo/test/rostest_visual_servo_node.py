@@ -1,7 +1,6 @@
 #!/usr/bin/env python3
 """rostest: servo_node publishes visual_servo/cmd_request with the right signs, only for usable TRACKING boxes."""
 import math
-import threading
 import unittest
 
 import dynamic_reconfigure.client
@@ -9,7 +8,8 @@ import rospy
 import rostest
 import tf2_ros
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import TransformStamped, Twist
+from geometry_msgs.msg import Twist
+from hf_common.ros_testing import optical_tf, record, statuses_named
 from hf_msgs.msg import TargetState
 from sensor_msgs.msg import CameraInfo
 
@@ -28,37 +28,15 @@ def camera_info(frame, f, model, D):
     return m
 
 
-def optical_tf(frame, x, z):
-    t = TransformStamped()
-    t.header.stamp = rospy.Time.now()
-    t.header.frame_id = 'base_link'
-    t.child_frame_id = frame
-    t.transform.translation.x, t.transform.translation.z = x, z
-    # optical frame: z forward, x right, y down  (rpy = -pi/2, 0, -pi/2)
-    t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w = -0.5, 0.5, -0.5, 0.5
-    return t
-
-
 class TestServoNode(unittest.TestCase):
     def setUp(self):
-        self.lock = threading.Lock()
-        self.cmds = []
-        self.diag = []
-        rospy.Subscriber('visual_servo/cmd_request', Twist, self._on_cmd)
-        rospy.Subscriber('diagnostics', DiagnosticArray, self._on_diag)
+        record(self, 'cmds', 'visual_servo/cmd_request', Twist)
+        record(self, 'diag', 'diagnostics', DiagnosticArray, statuses_named('visual servo'))
         self.pub_t = rospy.Publisher('tracking/target', TargetState, queue_size=10)
         self.pub_f = rospy.Publisher('fisheye/camera_info', CameraInfo, queue_size=1, latch=True)
         self.pub_r = rospy.Publisher('rgbd/rgb/camera_info', CameraInfo, queue_size=1, latch=True)
         self.pub_f.publish(camera_info('fisheye_optical_frame', F, 'equidistant', [0.0, 0.0, 0.0, 0.0]))
         self.pub_r.publish(camera_info('rgbd_optical_frame', F_RGBD, 'plumb_bob', [0.0] * 5))
-
-    def _on_cmd(self, msg):
-        with self.lock:
-            self.cmds.append(msg)
-
-    def _on_diag(self, msg):
-        with self.lock:
-            self.diag.extend(s for s in msg.status if 'visual servo' in s.name)
 
     def target(self, box, camera='fisheye', state=TargetState.TRACKING):
         m = TargetState()

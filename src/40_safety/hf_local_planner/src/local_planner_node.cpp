@@ -53,7 +53,8 @@ class LocalPlannerNode {
             topics[k], 2, [this, k](const hf_msgs::PersonArray::ConstPtr& m) { personsCb(k, *m); }));
     }
     dyn_ = std::make_unique<hf_param_check::DynamicParams<PlannerParams, LocalPlannerConfig>>(
-        plannerDeclarations(), pnh, pp, [this](const PlannerParams& p) { pending_ = std::make_unique<PlannerParams>(p); });
+        plannerDeclarations(), ros::NodeHandle(pnh, kLiveNamespace), pp, [this](const PlannerParams& p) { pending_ = std::make_unique<PlannerParams>(p); },
+        [this](const PlannerParams& p) { return withinLimits(p, hard_); });
     timer_ = nh_.createTimer(ros::Duration(pp.control_period), &LocalPlannerNode::cycle, this);
     diag_timer_ = nh_.createTimer(ros::Duration(np.diagnostics_period), &LocalPlannerNode::diagnostics, this);
     ROS_INFO("local_planner: mode=%s margin=%.2f m footprint=%.2f m period=%.3f s e-stop=%s raw lidar=%s",
@@ -181,8 +182,8 @@ class LocalPlannerNode {
   }
 
   void cycle(const ros::TimerEvent&) {
-    // a dynamic_reconfigure change (same spinner thread), between cycles: limits never above the robot's
-    if (pending_) planner_.setParams(withinLimits(*pending_, hard_));
+    // a dynamic_reconfigure change (same spinner thread, already within hard_), between cycles
+    if (pending_) planner_.setParams(*pending_);
     pending_.reset();
     const ros::Time stamp = ros::Time::now();
     RobotState s = state_;

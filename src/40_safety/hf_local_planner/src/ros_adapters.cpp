@@ -1,4 +1,5 @@
 #include "hf_local_planner/ros_adapters.h"
+#include <diagnostic_updater/DiagnosticStatusWrapper.h>
 
 #include <algorithm>
 #include <cmath>
@@ -60,6 +61,9 @@ void loadParams(const ros::NodeHandle& pnh, PlannerParams* planner, NodeParams* 
   const std::string ns = pnh.getNamespace() + "/";
   for (const auto& full : names) {
     if (full.compare(0, ns.size(), ns) != 0) continue;
+    // the dynamic_reconfigure server's own namespace: it writes its values there, and a restarted node starts
+    // from the launch values (and robot.yaml's limits), not from the last live tuning
+    if (full.compare(ns.size(), std::string(kLiveNamespace).size() + 1, std::string(kLiveNamespace) + "/") == 0) continue;
     XmlRpc::XmlRpcValue raw;
     if (pnh.getParam(full, raw)) flat[full.substr(ns.size())] = hf_param_check::fromXmlRpc(raw);
   }
@@ -202,34 +206,28 @@ visualization_msgs::MarkerArray rolloutMarkers(const std::vector<Rollout>& rs, i
 
 diagnostic_msgs::DiagnosticStatus diagnosticsMsg(const PlanStatus& st, const NodeCounters& c, const std::string& mode,
                                                  size_t obstacle_points, size_t people) {
-  diagnostic_msgs::DiagnosticStatus d;
+  diagnostic_updater::DiagnosticStatusWrapper d;
   d.hardware_id = "local_planner";
   d.level = st.emergency_stop ? diagnostic_msgs::DiagnosticStatus::ERROR
             : (st.intervened || c.rejections > c.reported_rejections) ? diagnostic_msgs::DiagnosticStatus::WARN
                                                                      : diagnostic_msgs::DiagnosticStatus::OK;
   d.message = st.reason.empty() ? "nominal" : st.reason;
-  auto kv = [&](const std::string& k, const std::string& v) {
-    diagnostic_msgs::KeyValue x;
-    x.key = k;
-    x.value = v;
-    d.values.push_back(x);
-  };
-  kv("mode", mode);
-  kv("cycles", std::to_string(c.cycles));
-  kv("interventions", std::to_string(st.interventions));
-  kv("emergency_stops", std::to_string(c.estops));
-  kv("last_cycle_ms", std::to_string(st.cycle_ms));
-  kv("min_clearance_m", std::to_string(st.min_clearance));
-  kv("obstacle_clouds", std::to_string(c.clouds));
-  kv("obstacle_points", std::to_string(obstacle_points));
-  kv("lidar_clouds", std::to_string(c.lidar_clouds));
-  kv("lidar_points (raw scan cells in use)", std::to_string(c.lidar_points));
-  kv("empty_clouds (free space)", std::to_string(c.empty_clouds));
-  kv("people (detected, in use)", std::to_string(people));
-  kv("people the path may pass (last cycle)", std::to_string(st.people));
-  kv("dropped_non_finite_points", std::to_string(c.dropped));
-  kv("rejected_inputs", std::to_string(c.rejections));
-  kv("last_rejection", c.last_rejection);
+  d.add("mode", mode);
+  d.add("cycles", std::to_string(c.cycles));
+  d.add("interventions", std::to_string(st.interventions));
+  d.add("emergency_stops", std::to_string(c.estops));
+  d.add("last_cycle_ms", std::to_string(st.cycle_ms));
+  d.add("min_clearance_m", std::to_string(st.min_clearance));
+  d.add("obstacle_clouds", std::to_string(c.clouds));
+  d.add("obstacle_points", std::to_string(obstacle_points));
+  d.add("lidar_clouds", std::to_string(c.lidar_clouds));
+  d.add("lidar_points (raw scan cells in use)", std::to_string(c.lidar_points));
+  d.add("empty_clouds (free space)", std::to_string(c.empty_clouds));
+  d.add("people (detected, in use)", std::to_string(people));
+  d.add("people the path may pass (last cycle)", std::to_string(st.people));
+  d.add("dropped_non_finite_points", std::to_string(c.dropped));
+  d.add("rejected_inputs", std::to_string(c.rejections));
+  d.add("last_rejection", c.last_rejection);
   return d;
 }
 

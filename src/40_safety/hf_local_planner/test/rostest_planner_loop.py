@@ -15,6 +15,7 @@ import math
 import threading
 import unittest
 
+import dynamic_reconfigure.client
 import rospy
 import rostest
 import tf2_ros
@@ -376,6 +377,28 @@ class TestPlannerNode(unittest.TestCase):
                 self.assertGreater(L.y - oy, 0.4, 'the person as furniture: the path goes to the far door '
                                    '(y=%.2f)' % (L.y - oy))
             oy += 12.0
+
+    def test_h_live_limits_through_dynamic_reconfigure(self):
+        """A live max_v applies to the next commands; a max_v above the start-up value (the robot's limit) is
+        capped, and one the declarations reject (0, which the .cfg slider allows) leaves the value in effect."""
+        client = dynamic_reconfigure.client.Client('local_planner/live', timeout=20)
+        before = client.get_configuration(timeout=5)
+        try:
+            self.assertAlmostEqual(client.update_configuration({'max_v': 0.4})['max_v'], 0.4)
+            self.loop.reset(walls=[], request=('velocity', 0.8, 0.0), oy=24.0)
+            self.run_for(3.0)
+            with self.loop.lock:
+                vs = [v for _, v, _ in self.loop.cmds]
+            self.assertGreater(len(vs), 20)
+            self.assertLessEqual(max(vs), 0.4 + 1e-6, 'a command above the live max_v')
+            self.assertGreater(max(vs), 0.3, 'the robot did not drive up to the live max_v')
+            self.assertLessEqual(client.update_configuration({'max_v': before['max_v'] + 1.0})['max_v'],
+                                 before['max_v'] + 1e-9)
+            answer = client.update_configuration({'max_v': 0.0})
+            self.assertGreater(answer['max_v'], 0.0)
+        finally:
+            client.update_configuration({'max_v': before['max_v']})
+            self.loop.reset()
 
 
 if __name__ == '__main__':

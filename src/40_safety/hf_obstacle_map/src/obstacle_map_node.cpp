@@ -4,6 +4,7 @@
 //   perception/{fisheye,rgbd}/persons (hf_msgs/PersonArray, when people_radius > 0): voxels hit near a detected
 //   person decay when no longer hit (ObstacleMap).
 // Parameters: node_params.h (one declaration each); `obstacle_map_node --print-params` prints the docs table.
+#include <diagnostic_updater/DiagnosticStatusWrapper.h>
 #include <map>
 #include <memory>
 #include <string>
@@ -150,7 +151,7 @@ class ObstacleMapNode {
   void publishDiagnostics(const ros::TimerEvent&) {
     diagnostic_msgs::DiagnosticArray arr;
     arr.header.stamp = ros::Time::now();
-    diagnostic_msgs::DiagnosticStatus st;
+    diagnostic_updater::DiagnosticStatusWrapper st;
     st.name = ros::this_node::getName() + ": obstacle map";
     st.hardware_id = "lidar";
     const double since = last_accepted_.isZero() ? -1.0 : (ros::Time::now() - last_accepted_).toSec();
@@ -165,25 +166,19 @@ class ObstacleMapNode {
       st.level = last_problem_.empty() ? S::OK : S::WARN;
       st.message = last_problem_.empty() ? "ok" : "last cloud rejected: " + last_problem_;
     }
-    auto kv = [&st](const std::string& k, const std::string& v) {
-      diagnostic_msgs::KeyValue x;
-      x.key = k;
-      x.value = v;
-      st.values.push_back(x);
-    };
-    kv("clouds received", std::to_string(received_));
-    kv("clouds accepted", std::to_string(accepted_));
-    for (const auto& r : rejected_) kv("rejected: " + r.first, std::to_string(r.second));
-    kv("seconds since accepted cloud", std::to_string(since));
-    kv("last filter", last_filter_.summary());
-    kv("last insert ms", std::to_string(last_update_.insert_ms));
-    kv("obstacle cells (2D)", std::to_string(last_obstacles_));
-    kv("octree leaves", std::to_string(map_.numLeaves()));
+    st.add("clouds received", std::to_string(received_));
+    st.add("clouds accepted", std::to_string(accepted_));
+    for (const auto& r : rejected_) st.add("rejected: " + r.first, std::to_string(r.second));
+    st.add("seconds since accepted cloud", std::to_string(since));
+    st.add("last filter", last_filter_.summary());
+    st.add("last insert ms", std::to_string(last_update_.insert_ms));
+    st.add("obstacle cells (2D)", std::to_string(last_obstacles_));
+    st.add("octree leaves", std::to_string(map_.numLeaves()));
     if (people_.size() > 0) {
-      kv("people (last cloud)", std::to_string(last_people_));
-      kv("dynamic voxels", std::to_string(map_.numDynamic()));
-      kv("decayed voxels (last cloud)", std::to_string(last_update_.decayed));
-      kv("persons messages rejected", std::to_string(people_rejected_));
+      st.add("people (last cloud)", std::to_string(last_people_));
+      st.add("dynamic voxels", std::to_string(map_.numDynamic()));
+      st.add("decayed voxels (last cloud)", std::to_string(last_update_.decayed));
+      st.add("persons messages rejected", std::to_string(people_rejected_));
     }
     arr.status.push_back(st);
     pub_diag_.publish(arr);

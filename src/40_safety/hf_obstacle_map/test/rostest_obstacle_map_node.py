@@ -2,7 +2,6 @@
 """rostest: obstacle_map_node turns generated lidar clouds into obstacles/points and survives bad input."""
 import math
 import random
-import threading
 import unittest
 
 import rospy
@@ -10,6 +9,7 @@ import rostest
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from hf_common.ros_testing import record, statuses_named
 from sensor_msgs import point_cloud2
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Header
@@ -45,20 +45,9 @@ def scan_points(with_wall=True):
 
 class TestObstacleMapNode(unittest.TestCase):
     def setUp(self):
-        self.lock = threading.Lock()
-        self.clouds = []
-        self.diags = []
-        rospy.Subscriber('obstacles/points', PointCloud2, self._on_points)
-        rospy.Subscriber('diagnostics', DiagnosticArray, self._on_diag)
+        record(self, 'clouds', 'obstacles/points', PointCloud2)
+        record(self, 'diags', 'diagnostics', DiagnosticArray, statuses_named('obstacle map'))
         self.pub = rospy.Publisher('lidar/points', PointCloud2, queue_size=5)
-
-    def _on_points(self, msg):
-        with self.lock:
-            self.clouds.append(msg)
-
-    def _on_diag(self, msg):
-        with self.lock:
-            self.diags.extend(s for s in msg.status if 'obstacle map' in s.name)
 
     def publish(self, pts, frame='livox_frame', age=0.0):
         h = Header(frame_id=frame, stamp=rospy.Time.now() - rospy.Duration(age))

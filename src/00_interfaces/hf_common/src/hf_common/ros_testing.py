@@ -1,4 +1,6 @@
 """Helpers shared by the packages' rostests (ROS: imports rospy and geometry_msgs; not used at run time)."""
+import threading
+
 import rospy
 from geometry_msgs.msg import TransformStamped
 
@@ -13,3 +15,25 @@ def optical_tf(child='fisheye_optical_frame', x=0.2, z=0.9, parent='base_link'):
     t.transform.rotation.x, t.transform.rotation.y = -0.5, 0.5
     t.transform.rotation.z, t.transform.rotation.w = -0.5, 0.5
     return t
+
+
+def record(owner, name, topic, msg_type, items=None):
+    """Subscribe `topic` and keep its messages in the list owner.<name> under owner.lock (made if missing).
+    items(msg) -> iterable keeps parts of each message instead (statuses_named). A test may reset
+    owner.<name> = [] under the lock: the callback looks the list up on every message."""
+    if not hasattr(owner, 'lock'):
+        owner.lock = threading.Lock()
+    setattr(owner, name, [])
+
+    def keep(msg):
+        with owner.lock:
+            if items is None:
+                getattr(owner, name).append(msg)
+            else:
+                getattr(owner, name).extend(items(msg))
+    return rospy.Subscriber(topic, msg_type, keep)
+
+
+def statuses_named(part):
+    """items= for record() on /diagnostics: the statuses whose name contains `part`."""
+    return lambda msg: [s for s in msg.status if part in s.name]

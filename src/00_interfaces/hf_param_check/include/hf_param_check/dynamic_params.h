@@ -110,12 +110,15 @@ template <class P, class Config>
 class DynamicParams {
  public:
   using OnChange = std::function<void(const P&)>;
+  using Adjust = std::function<P(const P&)>;
 
   // Starts the dynamic_reconfigure server in pnh's namespace with the (already loaded) `current` values;
-  // on_change gets every accepted change.
-  DynamicParams(const Declarations<P>& decl, const ros::NodeHandle& pnh, const P& current, OnChange on_change)
+  // on_change gets every accepted change. adjust (optional) shapes a valid change before it takes effect, e.g.
+  // caps limits at the robot's; the server then shows the values in effect, not the ones asked for.
+  DynamicParams(const Declarations<P>& decl, const ros::NodeHandle& pnh, const P& current, OnChange on_change,
+                Adjust adjust = nullptr)
       : decl_(decl), where_(pnh.getNamespace()), current_(current), on_change_(std::move(on_change)),
-        server_(mutex_, pnh) {
+        adjust_(std::move(adjust)), server_(mutex_, pnh) {
     server_.updateConfig(mapToConfig(Config::__getDefault__(), decl_.toMap(current_)));
     server_.setCallback([this](Config& c, uint32_t) { onReconfigure(c); });
   }
@@ -124,8 +127,10 @@ class DynamicParams {
  private:
   void onReconfigure(Config& c) {
     try {
-      const P next = decl_.update(current_, configToMap(c), where_);
+      P next = decl_.update(current_, configToMap(c), where_);
+      if (adjust_) next = adjust_(next);
       const ValueMap before = decl_.toMap(current_), after = decl_.toMap(next);
+      c = mapToConfig(c, after);  // the server publishes what is in effect
       std::string changed;
       for (const auto& kv : after)
         if (!(before.at(kv.first) == kv.second)) changed += " " + kv.first + "=" + formatValue(kv.second);
@@ -143,6 +148,7 @@ class DynamicParams {
   std::string where_;
   P current_;
   OnChange on_change_;
+  Adjust adjust_;
   boost::recursive_mutex mutex_;
   dynamic_reconfigure::Server<Config> server_;
 };

@@ -22,6 +22,9 @@
 
 namespace hf_local_planner {
 
+// The private sub-namespace of the dynamic_reconfigure server (~live): loadParams leaves it out.
+constexpr const char* kLiveNamespace = "live";
+
 // Every private parameter, strictly. robot.yaml's tree (robot/..., sensors/...) may be loaded into the
 // private namespace: robot/limits/* and robot/footprint_radius feed the planner, robot/base_frame,
 // robot/odom_frame and robot/height the node, the rest of robot.yaml is ignored. Throws ParamError.
