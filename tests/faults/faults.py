@@ -513,6 +513,16 @@ class Monitor:
         return self.target[-1][1] == 2 and self.follow[-1][1] in (1, 2)
 
 
+def start_monitor(stack):
+    """Bring the stack up, join it as the fault monitor and wait for the simulator's first ground truth."""
+    stack.up()
+    import rospy
+    rospy.init_node('fault_monitor', disable_signals=True)
+    mon = Monitor()
+    wait_until(lambda: mon.phase is not None, 60, 'the simulator (sim/ground_truth/phase)')
+    return mon
+
+
 def wait_until(cond, timeout, what, step=0.05):
     end = time.time() + timeout
     while not cond():
@@ -802,11 +812,7 @@ def run_case(case, seed, workdir, registration=10.0, verbose=False, interferers=
                bank_file=bank_file, interferers=interferers)
     t_wall0 = time.time()
     try:
-        st.up()
-        import rospy
-        rospy.init_node('fault_monitor', disable_signals=True)
-        mon = Monitor()
-        wait_until(lambda: mon.phase is not None, 60, 'the simulator (sim/ground_truth/phase)')
+        mon = start_monitor(st)
         if case.prepare in ('corrupt', 'truncated'):
             wait_until(lambda: reasons_seen(mon, 0, 1e9, case.reasons) is not None, 20,
                        'the bank error in /diagnostics')
@@ -1034,11 +1040,7 @@ def soak(minutes, seed, workdir, registration=10.0, verbose=False, interferers=0
     summary = dict(minutes=minutes, seed=seed)
     t0 = time.time()
     try:
-        st.up()
-        import rospy
-        rospy.init_node('fault_monitor', disable_signals=True)
-        mon = Monitor()
-        wait_until(lambda: mon.phase is not None, 60, 'the simulator')
+        mon = start_monitor(st)
         reg = register(mon, registration)
         if reg is None or not reg.success:
             raise RuntimeError('registration failed: %s' % (reg.message if reg else 'no result'))
