@@ -513,6 +513,18 @@ class Monitor:
         return self.target[-1][1] == 2 and self.follow[-1][1] in (1, 2)
 
 
+def save_random_bank(path, n, seed, names):
+    """A valid bank of n unit-norm random face and torso samples (the bank cases' files)."""
+    import numpy as np
+    from hf_tracking.bank import FeatureBank
+    rng = np.random.default_rng(seed)
+    face = rng.normal(size=(n, 128)).astype(np.float32)
+    torso = rng.normal(size=(n, 512)).astype(np.float32)
+    face /= np.linalg.norm(face, axis=1, keepdims=True)
+    torso /= np.linalg.norm(torso, axis=1, keepdims=True)
+    FeatureBank(face, torso, names[0], names[1], np.zeros(n, int), np.zeros(n, int)).save(path)
+
+
 def start_monitor(stack):
     """Bring the stack up, join it as the fault monitor and wait for the simulator's first ground truth."""
     stack.up()
@@ -592,19 +604,13 @@ def kinematics(mon, t0, t1, lim):
 # ----------------------------------------------------------------------------------------------- one case
 def prepare_bank(kind, path, workdir):
     """Files a case prepares before start. Returns (bank path, note)."""
-    from hf_tracking.bank import FeatureBank
     import numpy as np
     if kind == 'corrupt':
         with open(path, 'wb') as f:
             f.write(np.random.default_rng(0).bytes(4096))
         return path, 'random bytes'
     if kind == 'truncated':
-        rng = np.random.default_rng(1)
-        face = rng.normal(size=(20, 128)).astype(np.float32)
-        torso = rng.normal(size=(20, 512)).astype(np.float32)
-        face /= np.linalg.norm(face, axis=1, keepdims=True)
-        torso /= np.linalg.norm(torso, axis=1, keepdims=True)
-        FeatureBank(face, torso, 'x', 'y', np.zeros(20, int), np.zeros(20, int)).save(path)
+        save_random_bank(path, 20, seed=1, names=('x', 'y'))
         size = os.path.getsize(path)
         with open(path, 'r+b') as f:
             f.truncate(size // 2)
@@ -917,14 +923,7 @@ def _disk_full_prepare(path):
     """A valid old bank on the tiny file system, then the rest of it filled: the save after registration
     cannot write its temporary file."""
     import hashlib
-    import numpy as np
-    from hf_tracking.bank import FeatureBank
-    rng = np.random.default_rng(2)
-    face = rng.normal(size=(4, 128)).astype(np.float32)
-    torso = rng.normal(size=(4, 512)).astype(np.float32)
-    face /= np.linalg.norm(face, axis=1, keepdims=True)
-    torso /= np.linalg.norm(torso, axis=1, keepdims=True)
-    FeatureBank(face, torso, 'old', 'old', np.zeros(4, int), np.zeros(4, int)).save(path)
+    save_random_bank(path, 4, seed=2, names=('old', 'old'))
     filler = os.path.join(os.path.dirname(path), 'filler')
     try:
         with open(filler, 'wb') as f:
