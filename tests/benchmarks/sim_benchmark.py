@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """hf_sim benchmark: real-time factors (sensor / rendered mode), rendered frames with the real detector's
-boxes, and the detector's recall on rendered people at 1-6 m. No /work/shared data is needed.
+boxes, and the detector's recall on rendered people at 1-6 m
+(tests/benchmarks/sim_perception_benchmark.py: recall / viewpoint / faces / re-ID by yaw bin at 1-8 m). No /work/shared data is needed.
 
     tests/benchmarks/sim_benchmark.py [--out DIR] [--sensor-trials N] [--render-seconds S] [--skip-recall]
 
@@ -89,32 +90,6 @@ def rendered_rtf(seconds):
     return sim.t - s0, wall, cpu, frames, scans
 
 
-def truth_box(cam, T_map_base, person, view, tex_alpha_box):
-    """Projected box of a person's billboard (the silhouette's bounding rectangle) in `cam`."""
-    x, y = T_map_base[0, 3], T_map_base[1, 3]
-    to_robot = math.atan2(y - person.pos[1], x - person.pos[0])
-    u0, u1, v0, v1 = tex_alpha_box[:4]
-    H = person.height
-    W = H * tex_alpha_box[4]
-    ys = np.linspace((u0 - 0.5) * W, (u1 - 0.5) * W, 15)
-    zs = np.linspace(H * (1 - v1), H * (1 - v0), 25)
-    pts = [(0, yy, zz) for yy in ys for zz in (zs[0], zs[-1])] + [(0, yy, zz) for zz in zs for yy in (ys[0], ys[-1])]
-    pts = np.array(pts, float)
-    c, s = math.cos(to_robot), math.sin(to_robot)
-    world = np.c_[person.pos[0] + c * pts[:, 0] - s * pts[:, 1], person.pos[1] + s * pts[:, 0] + c * pts[:, 1], pts[:, 2]]
-    T = T_map_base @ cam.T_base_cam
-    pc = (world - T[:3, 3]) @ T[:3, :3]
-    uv, ok = cam.project(pc)
-    uv = uv[ok]
-    if not len(uv):
-        return None
-    x0, y0 = np.clip(uv.min(0), 0, [cam.width, cam.height])
-    x1, y1 = np.clip(uv.max(0), 0, [cam.width, cam.height])
-    if x1 - x0 < 2 or y1 - y0 < 2:
-        return None
-    return (x0, y0, x1 - x0, y1 - y0)
-
-
 def iou(a, b):
     ax1, ay1, bx1, by1 = a[0] + a[2], a[1] + a[3], b[0] + b[2], b[1] + b[3]
     iw = max(0.0, min(ax1, bx1) - max(a[0], b[0]))
@@ -137,13 +112,6 @@ def recall(out_dir):
     people = [Person('target', 'target', 0, np.array([3.0, 5.0]), math.pi, height=1.76),
               Person('interferer', 'interferer', 1, np.array([3.0, 5.0]), math.pi, height=1.76)]
     rend = render.Renderer(world, people, cfg, cams, seed=0, lidar=False)
-    boxes = {}
-    for t in range(2):
-        for v in ('front', 'back', 'side'):
-            a = render._load_rgba(os.path.join(render.TEXTURE_DIR, 'person%d_%s.png' % (t, v)))[:, :, 3]
-            ys, xs = np.nonzero(a > 127)
-            boxes[(t, v)] = (xs.min() / a.shape[1], (xs.max() + 1) / a.shape[1], ys.min() / a.shape[0],
-                             (ys.max() + 1) / a.shape[0], a.shape[1] / float(a.shape[0]))
     T = np.eye(4)
     T[:2, 3] = (1.0, 5.0)
     far = np.array([-50.0, -50.0])
@@ -168,7 +136,7 @@ def recall(out_dir):
                         view = 'front' if abs(vp) < 50 else 'back' if abs(vp) > 130 else 'side'
                         imgs = rend.render_cameras(T, people, [cam_name], 0.0)
                         rgb = imgs[cam_name]['rgb']
-                        tb = truth_box(cam, T, p, view, boxes[(who, view)])
+                        tb = imgs[cam_name]['truth'][who]['box']        # projected posed mesh
                         if tb is None:
                             continue
                         bgr = np.ascontiguousarray(rgb[:, :, ::-1])
@@ -278,7 +246,7 @@ def main(argv=None):
     stats, view_stats, saved = recall(a.out)
     d = PoseDetector()
     print('\ndetector (hf_perception YOLO11n-pose ONNX, input %d, score > %.2f) recall on rendered people, '
-          'IoU >= 0.5 with the projected silhouette box' % (d.input_size, d.score_threshold))
+          'IoU >= 0.5 with the projected body mesh box' % (d.input_size, d.score_threshold))
     print('| camera | ' + ' | '.join('%.1f m' % d for d in np.arange(1.0, 6.01, 0.5)) + ' | all |')
     print('|---' * 13 + '|')
     for cam in ('fisheye', 'rgbd'):

@@ -22,19 +22,6 @@ def _egl_ok():
 pytestmark = pytest.mark.skipif(not _egl_ok(), reason='no EGL/OpenGL for MuJoCo rendering')
 
 
-def test_silhouette_mesh_covers_the_alpha():
-    from hf_sim.render import silhouette_mesh
-    a = np.zeros((200, 80), np.uint8)
-    a[20:200, 20:60] = 255
-    v, f, t, w = silhouette_mesh(a, 1.8)
-    assert w == pytest.approx(0.72)
-    assert v[:, 2].max() == pytest.approx(1.8 * (1 - 20 / 200), abs=0.03)
-    assert abs(v[:, 1]).max() == pytest.approx(0.18, abs=0.02)
-    n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
-    assert (n[:, 0] > 0).all()                      # every triangle faces +x (the viewer)
-    assert ((t >= 0) & (t <= 1)).all()
-
-
 @pytest.fixture(scope='module')
 def sim():
     from hf_sim.simulation import Simulation
@@ -59,8 +46,9 @@ def test_rendered_frames(sim):
     assert d.dtype == np.float32 and d.shape == (480, 640)
     valid = d[np.isfinite(d)]
     assert (valid > 0).all() and (valid <= 10.0).all()
-    # the registering target stands 1.5 m ahead of the robot, i.e. 1.32 m ahead of the rgbd camera
-    assert np.nanmedian(d[220:260, 310:330]) == pytest.approx(1.32, abs=0.1)
+    # the registering target stands 1.5 m ahead of the robot, i.e. its axis 1.32 m ahead of the rgbd camera;
+    # the camera sees the front of its body (chest / belly / hands, 0.1-0.15 m before the axis)
+    assert np.nanmedian(d[220:260, 310:330]) == pytest.approx(1.32 - 0.12, abs=0.07)
     # depth is registered to rgb: the person's pixels (depth < 2 m) differ in colour from the wall behind
     near = d < 2.0
     assert near.mean() > 0.02
@@ -96,3 +84,40 @@ def test_lidar_sees_people_where_they_are_now(sim):
         d = np.hypot(pw[:, 0] - tgt.pos[0], pw[:, 1] - tgt.pos[1])
         hits += ((d < tgt.radius + 0.05) & (pw[:, 2] > 0.1) & (pw[:, 2] < 1.5)).sum()
     assert hits > 100
+
+
+def test_people_are_articulated_and_match_their_ground_truth(sim):
+    """The target drawn in the rgbd image fills its true box (projected posed mesh); a walking person shows
+    the walk cycle's key poses, a standing one the standing pose; the truth rides along with the images."""
+    import copy
+    r = sim.renderer
+    T = sim.T_map_base()
+    people = copy.deepcopy(sim.people)
+    tgt = people[0]
+    for other in people[1:]:
+        other.pos = np.array([-50.0, -50.0])
+    ahead = T[:2, :2] @ np.array([2.5, 0.0])
+    tgt.pos = T[:2, 3] + ahead
+    tgt.vel = np.zeros(2)
+    out = r.render_cameras(T, people, ['rgbd'], 0.0)
+    truth = out['rgbd']['truth'][0]
+    assert truth['name'] == tgt.name and truth['pose'] == 0
+    x, y, w, h = truth['box']
+    d = out['rgbd']['depth']
+    away = copy.deepcopy(tgt)
+    away.pos = np.array([-50.0, -50.0])
+    empty = r.render_cameras(T, [away] + people[1:], ['rgbd'], 0.0)['rgbd']['depth']
+    person = np.isfinite(d) & ~(np.abs(np.nan_to_num(empty) - d) < 0.01)     # the pixels the body covers
+    ys, xs = np.nonzero(person)
+    assert len(xs) > 2000
+    # the drawn body and the true box agree within a few pixels
+    assert xs.min() == pytest.approx(x, abs=4) and xs.max() == pytest.approx(x + w, abs=4)
+    assert ys.min() == pytest.approx(y, abs=4) and ys.max() == pytest.approx(y + h, abs=4)
+    # walking: the geom cycles through the walk poses (a new pose every few centimetres)
+    shown = set()
+    tgt.vel = np.array([1.3, 0.0])
+    for i in range(30):
+        tgt.pos = tgt.pos + np.array([0.0, 0.04])
+        r.render_cameras(T, people, [], 0.0)
+        shown.add(int(r.model.geom_dataid[r._geom[0]]))
+    assert len(shown) >= 8

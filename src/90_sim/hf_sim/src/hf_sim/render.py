@@ -1,10 +1,10 @@
-"""Rendered mode: MuJoCo scene of a World, photo-textured people, RGB-D + fisheye rendering, Mid-360 lidar.
+"""Rendered mode: MuJoCo scene of a World, articulated textured people, RGB-D + fisheye rendering, Mid-360 lidar.
 
 * The world's boxes/cylinders become MuJoCo geoms (group 0), with a floor and a ceiling.
-* Each person is a set of silhouette meshes textured with a photo cut-out (textures/person<k>_*.png,
-  made by hf_sim.make_textures): front, back, left and right views. The view matching the person's
-  yaw relative to the robot is placed facing the robot (a view-dependent billboard), the others are
-  parked under the floor. A hidden cylinder per person (group 3) is what the lidar sees.
+* Each person is an articulated MakeHuman body (hf_sim.bodies, people_assets/): one mocap body per person
+  with one textured mesh geom; per frame the geom shows the posed mesh of the person's walk phase
+  ('stand' + a 12-pose walk cycle) and turns with the person's yaw. A hidden cylinder per person
+  (group 3) is what the lidar sees.
 * RGB-D: one pinhole render (colour + depth, so depth is registered to rgb); depth in metres along
   the optical axis, NaN beyond max_depth.
 * Fisheye: three pinhole renders (yaw -60, 0, +60 deg, 110 deg vertical FOV) remapped to the
@@ -17,48 +17,6 @@ import math
 import os
 
 import numpy as np
-
-TEXTURE_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'textures')
-VIEWS = ('front', 'back', 'left', 'right')
-GRID = (36, 100)        # silhouette mesh cells (x, y)
-
-
-def _load_rgba(path):
-    import cv2
-    im = cv2.imread(path, cv2.IMREAD_UNCHANGED)
-    if im is None or im.ndim != 3 or im.shape[2] != 4:
-        raise FileNotFoundError('person texture %s missing or not RGBA (run python3 -m hf_sim.make_textures)' % path)
-    return im
-
-
-def silhouette_mesh(alpha, height, mirror=False):
-    """Vertices (Nx3, plane x=0 facing +x, y to the viewer's right = +y) , faces, texcoords of the cells
-    of the alpha mask that are at least half opaque. Returns (vertex, face, texcoord, width_m)."""
-    import cv2
-    h, w = alpha.shape
-    width = height * w / float(h)
-    gx, gy = GRID
-    cov = cv2.resize((alpha > 127).astype(np.float32), (gx, gy), interpolation=cv2.INTER_AREA)
-    if mirror:
-        cov = cov[:, ::-1]
-    vid = -np.ones((gy + 1, gx + 1), int)
-    verts, tex, faces = [], [], []
-
-    def v(i, j):
-        if vid[i, j] < 0:
-            vid[i, j] = len(verts)
-            u = j / gx
-            verts.append((0.0, (u - 0.5) * width, height * (1 - i / gy)))
-            tex.append((1 - u if mirror else u, i / gy))
-        return vid[i, j]
-
-    for i in range(gy):
-        for j in range(gx):
-            if cov[i, j] >= 0.5:
-                a, b, c, d = v(i, j), v(i, j + 1), v(i + 1, j + 1), v(i + 1, j)
-                # counter-clockwise seen from +x (the viewer): normal +x
-                faces += [(a, d, c), (a, c, b)]
-    return np.array(verts), np.array(faces), np.array(tex), width
 
 
 def _fmt(a):
@@ -75,16 +33,26 @@ class Renderer:
         self.cameras = cameras
         self.robot_cfg = robot_cfg
         self.rng = np.random.default_rng(seed)
-        self.tex_of = self._assign_textures(people)
+        from hf_sim.bodies import BodyAssets, Gait
+        self.assets = BodyAssets.get()
+        self.gait = Gait(self.assets)
+        self.mesh_files = {}
+        self.tex_of = self._assign_appearance(people)
         self.sub_h = int(fisheye_sub_height)
         self.sub_w = int(math.ceil(self.sub_h * 0.45 / 2) * 2)
         xml, self.person_bodies = self._mjcf()
-        self.model = mujoco.MjModel.from_xml_string(xml)
+        self.model = mujoco.MjModel.from_xml_string(xml, self.mesh_files)
+        self.mesh_files = None
         self.data = mujoco.MjData(self.model)
         self.robot_body = self.model.body('robot').id
         self._mocap = {}
         for k, views in self.person_bodies.items():
             self._mocap[k] = {v: self.model.body_mocapid[self.model.body(name).id] for v, name in views.items()}
+        # per person: its geom and the mesh ids of its poses (the geom's mesh is switched per frame)
+        self._geom = {k: self.model.geom('person%d_geom' % k).id for k in self.person_bodies}
+        self._pose_mesh = {k: np.array([self.model.mesh('m%d_%d' % (k, i)).id for i in range(len(self.assets.poses))])
+                           for k in self.person_bodies}
+        self.pose_of = {k: 0 for k in self.person_bodies}
         self._robot_mocap = self.model.body_mocapid[self.robot_body]
         rg = cameras['rgbd']
         self.r_rgbd = mujoco.Renderer(self.model, rg.height, rg.width)
@@ -95,20 +63,9 @@ class Renderer:
             self._lidar_init()
 
     # ------------------------------------------------------------------ scene
-    @staticmethod
-    def _assign_textures(people):
-        n_tex = len([f for f in os.listdir(TEXTURE_DIR) if f.endswith('_front.png')]) if os.path.isdir(TEXTURE_DIR) else 0
-        if n_tex < 2:
-            raise FileNotFoundError('hf_sim: person textures missing in %s (python3 -m hf_sim.make_textures)' % TEXTURE_DIR)
-        out = {}
-        nxt = 1
-        for k, p in enumerate(people):
-            if p.role == 'target':
-                out[k] = 0
-            else:
-                out[k] = nxt % n_tex if nxt % n_tex != 0 else 1
-                nxt += 1
-        return out
+    def _assign_appearance(self, people):
+        """Person index -> shipped identity (hf_sim.bodies): the simulated identity, modulo the pool."""
+        return {k: self.assets.appearance(p.identity) for k, p in enumerate(people)}
 
     def _mjcf(self):
         """The MJCF model of the world, the people's view billboards and the robot with its cameras; returns
@@ -156,39 +113,33 @@ class Renderer:
         return assets, geoms
 
     def _people_xml(self, assets):
-        """(bodies, person index -> {view: body name}) of the people's textured view billboards (one mocap body
-        per view) and their ray-cast cylinders; their textures and meshes are appended to `assets`."""
+        """(bodies, person index -> {'body': body name, 'col': body name}) of the people: one mocap body per
+        person with one textured mesh geom whose mesh is switched per frame between the person's posed
+        meshes (hf_sim.bodies: 'stand' + the walk cycle), and a ray-cast cylinder; the textures and the
+        meshes (MSH files in self.mesh_files) are appended to `assets`."""
         bodies = []
         person_bodies = {}
-        used = sorted(set(self.tex_of.values()))
-        for t in used:
-            for view, fname in (('front', 'front'), ('back', 'back'), ('side', 'side')):
-                path = os.path.join(TEXTURE_DIR, 'person%d_%s.png' % (t, fname))
-                _load_rgba(path)
-                assets.append('<texture name="p%d_%s" type="2d" file="%s"/>' % (t, view, path))
-                assets.append('<material name="p%d_%s" texture="p%d_%s" specular="0.05" shininess="0.1"/>'
-                              % (t, view, t, view))
+        for t in sorted(set(self.tex_of.values())):
+            path = self.assets.texture_path(t)
+            if not os.path.isfile(path):
+                raise FileNotFoundError('hf_sim: person texture %s missing (scripts/generate_people.py)' % path)
+            assets.append('<texture name="id%d" type="2d" file="%s"/>' % (t, path))
+            assets.append('<material name="id%d" texture="id%d" specular="0.1" shininess="0.2"/>' % (t, t))
         for k, p in enumerate(self.people):
             t = self.tex_of[k]
-            views = {}
-            for view in VIEWS:
-                src = 'side' if view in ('left', 'right') else view
-                al = _load_rgba(os.path.join(TEXTURE_DIR, 'person%d_%s.png' % (t, src)))[:, :, 3]
-                vert, face, tex, _ = silhouette_mesh(al, p.height, mirror=(view == 'right'))
-                mname = 'm%d_%s' % (k, view)
-                assets.append('<mesh name="%s" vertex="%s" face="%s" texcoord="%s" inertia="shell"/>'
-                              % (mname, _fmt(vert), ' '.join(str(int(i)) for i in face.ravel()), _fmt(tex)))
-                bname = 'person%d_%s' % (k, view)
-                bodies.append('<body name="%s" mocap="true" pos="0 0 -20"><geom type="mesh" mesh="%s" '
-                              'material="p%d_%s" contype="0" conaffinity="0" group="1"/></body>'
-                              % (bname, mname, t, 'side' if view in ('left', 'right') else view))
-                views[view] = bname
+            shape = self.assets.identities[t]['shape']
+            sc = self.assets.scale(t, p.height)
+            for i, pose in enumerate(self.assets.poses):
+                fname = 'p%d_%s.msh' % (k, pose)
+                self.mesh_files[fname] = self.assets.msh(shape, i, sc)
+                assets.append('<mesh name="m%d_%d" file="%s" inertia="shell"/>' % (k, i, fname))
+            bodies.append('<body name="person%d" mocap="true" pos="0 0 -20"><geom name="person%d_geom" type="mesh" '
+                          'mesh="m%d_0" material="id%d" contype="0" conaffinity="0" group="1"/></body>' % (k, k, k, t))
             # opaque on purpose: mj_ray skips geoms with alpha 0; group 3 is not drawn by the cameras
             bodies.append('<body name="person%d_col" mocap="true" pos="0 0 -20"><geom type="cylinder" size="%g %g" '
                           'pos="0 0 %g" rgba=".5 .5 .5 1" contype="0" conaffinity="0" group="3"/></body>'
                           % (k, p.radius, p.height / 2, p.height / 2))
-            views['col'] = 'person%d_col' % k
-            person_bodies[k] = views
+            person_bodies[k] = {'body': 'person%d' % k, 'col': 'person%d_col' % k}
         return bodies, person_bodies
 
     def _robot_xml(self):
@@ -218,18 +169,12 @@ class Renderer:
         d.mocap_quat[self._robot_mocap] = (math.cos(yaw / 2), 0, 0, math.sin(yaw / 2))
         for k, p in enumerate(people):
             ids = self._mocap[k]
-            to_robot = math.atan2(y - p.pos[1], x - p.pos[0])
-            vp = math.atan2(math.sin(p.yaw - to_robot), math.cos(p.yaw - to_robot))
-            a = abs(math.degrees(vp))
-            view = 'front' if a < 50 else 'back' if a > 130 else ('left' if vp > 0 else 'right')
-            for v, mid in ids.items():
-                if v == 'col':
-                    d.mocap_pos[mid] = (p.pos[0], p.pos[1], 0.0)
-                elif v == view:
-                    d.mocap_pos[mid] = (p.pos[0], p.pos[1], 0.0)
-                    d.mocap_quat[mid] = (math.cos(to_robot / 2), 0, 0, math.sin(to_robot / 2))
-                else:
-                    d.mocap_pos[mid] = (p.pos[0], p.pos[1], -20.0)
+            pose = self.gait.pose_index(k, p.pos, p.height, p.speed)
+            self.pose_of[k] = pose
+            self.model.geom_dataid[self._geom[k]] = self._pose_mesh[k][pose]
+            d.mocap_pos[ids['body']] = (p.pos[0], p.pos[1], 0.0)
+            d.mocap_quat[ids['body']] = (math.cos(p.yaw / 2), 0, 0, math.sin(p.yaw / 2))
+            d.mocap_pos[ids['col']] = (p.pos[0], p.pos[1], 0.0)
         self.mj.mj_forward(self.model, d)
 
     # ------------------------------------------------------------------ cameras
@@ -279,6 +224,23 @@ class Renderer:
             img = cv2.remap(big, self.map_x, self.map_y, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT)
             img[~self.fe_valid] = 0
             out['fisheye'] = {'rgb': img, 'stamp': stamp}
+        for name in out:
+            out[name]['truth'] = self.truth(T_map_base, people, name)
+        return out
+
+    def truth(self, T_map_base, people, cam_name):
+        """Ground truth of the last rendered frame in one camera: per person a dict name, identity
+        (the shipped appearance), pose (index into BodyAssets.poses) + hf_sim.bodies.person_truth's box,
+        keypoints, yaw_deg, distance."""
+        from hf_sim.bodies import person_transform, person_truth
+        cam = self.cameras[cam_name]
+        T_map_cam = T_map_base @ cam.T_base_cam
+        out = []
+        for k, p in enumerate(people):
+            t = person_truth(self.assets, self.tex_of[k], self.pose_of[k], p.height,
+                             person_transform(p.pos[0], p.pos[1], p.yaw), T_map_cam, cam)
+            t.update(name=p.name, identity=self.tex_of[k], pose=self.pose_of[k])
+            out.append(t)
         return out
 
     # ------------------------------------------------------------------ lidar
