@@ -91,6 +91,10 @@ d = m['details']
 print('  avg speed %.2f m/s, avg following distance %.2f m, obstacle distance avg %.2f / min %.2f m'
       % (d['avg_speed'], d['avg_follow_dist'], d['avg_obstacle_dist'], d['min_obstacle_dist']))
 print('  collisions %d, lost %s, wrong person %s' % (d['collisions'], d['lost'], d['wrong_person']))
+if 'registration_bins_covered' in d:
+    print('  registration: %d/8 viewpoint bins covered (%s), %d face + %d torso samples'
+          % (d['registration_bins_covered'], ', '.join(d['registration_bins']) or 'none',
+             d['registration_face_samples'], d['registration_torso_samples']))
 for f in ('metrics.json', 'paths.png', 'timeline.png', 'run.bag'):
     p = os.path.join(out, f)
     print('  %-13s %s' % (f, ('%d bytes' % os.path.getsize(p)) if os.path.exists(p) else 'MISSING'))

@@ -3,7 +3,7 @@
 
     tests/benchmarks/sim_perception_benchmark.py [--reps N] [--out DIR] [--seed S]
 
-One person at a time in a 16 x 10 m room (sim_benchmark.ROOM), robot at (1, 5) facing +x; every shipped
+One person at a time in a 24 x 20 m hall (ROOM), robot at (2, 10) facing +x; every shipped
 identity (hf_sim/people_assets, 8) in turn; distances 1-8 m (1 m steps), 3 bearings per camera (fisheye
 -50/0/+50 deg, rgbd -22/0/+22 deg), the true body yaw to the camera at every 45-degree bin centre +-15 deg
 (seeded jitter), half of the samples standing, half in a random key pose of the walk cycle. Per sample the
@@ -34,8 +34,27 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import numpy as np  # noqa: E402
 
-from sim_benchmark import ROOM, iou  # noqa: E402
+from sim_benchmark import iou  # noqa: E402
 
+# big enough that a person 8 m away at +-50 deg stands inside (sim_benchmark's 16 x 10 m room is not)
+ROOM = """name: perception_room
+description: 24 x 20 m hall for the perception-on-renders benchmark (furniture along the walls)
+bounds: [0, 0, 24, 20]
+walls:
+  - {from: [0, 0], to: [24, 0]}
+  - {from: [24, 0], to: [24, 20]}
+  - {from: [24, 20], to: [0, 20]}
+  - {from: [0, 20], to: [0, 0]}
+obstacles:
+  - {type: cabinet, center: [23.6, 6.0], size: [0.5, 1.6]}
+  - {type: cabinet, center: [23.6, 14.0], size: [0.5, 1.6]}
+  - {type: desk, center: [12.0, 19.4], size: [1.6, 0.8]}
+  - {type: desk, center: [6.0, 0.6], size: [1.6, 0.8]}
+  - {type: shelf, center: [16.0, 19.7], size: [2.0, 0.4]}
+markers: {A: [3, 10], B: [8, 10]}
+start: {robot: [[2.0, 10.0, 0]], interferers: [[20, 18, 180]]}
+"""
+ROBOT_XY = (2.0, 10.0)
 BINS = ('front', 'front_left', 'left', 'back_left', 'back', 'back_right', 'right', 'front_right')
 BEARINGS = {'fisheye': (-50.0, 0.0, 50.0), 'rgbd': (-22.0, 0.0, 22.0)}
 DISTANCES = tuple(float(d) for d in range(1, 9))
@@ -68,7 +87,7 @@ def collect(reps, seed, out_dir, progress=True):
                      height=heights[k]) for k in range(n_id)]
     rend = Renderer(world, people, cfg, cams, seed=0, lidar=False)
     T = np.eye(4)
-    T[:2, 3] = (1.0, 5.0)
+    T[:2, 3] = ROBOT_XY
     samples = []
     jobs = [(cam, d, b, yb, r) for r in range(reps) for cam in ('fisheye', 'rgbd') for d in DISTANCES
             for b in BEARINGS[cam] for yb in range(8)]
@@ -108,6 +127,8 @@ def collect(reps, seed, out_dir, progress=True):
                  false=sum(1 for q in frame.persons if iou(q.bbox, truth['box']) < 0.3))
         if s['hit']:
             s['vp'] = viewpoint(best)
+            s['kps'] = best.keypoints
+            s['person'] = best
             s['vp_perception'] = best.viewpoint_deg
             s['face'] = best.face_bbox is not None
             s['face_emb'] = best.face_embedding
@@ -158,19 +179,36 @@ def report(samples):
         fp = [s['false'] for s in samples if s['camera'] == cam]
         p('| %s | ' % cam + ' | '.join(_cell(r) for r in row) + ' | %.3f |' % (np.mean(fp) if fp else float('nan')))
     p('\n### Viewpoint bin (hf_tracking.viewpoint.viewpoint of the matched detection) vs the true yaw\n')
-    p('| camera | true bin | n | exact | within one bin | undecided |')
-    p('|---|---|---|---|---|---|')
-    from hf_tracking.viewpoint import viewpoint_bin
+    from hf_tracking.viewpoint import FrontalRatio, viewpoint
+    # self-calibrated: each identity's frontal shoulder ratio per camera from its own samples (all yaws, as
+    # in a 360-degree registration; hf_tracking's registration does this with the samples seen so far)
+    ratio = {}
+    for s in samples:
+        if s['hit']:
+            ratio.setdefault((s['identity'], s['camera']), FrontalRatio()).add(s['kps'])
+    for s in samples:
+        if s['hit']:
+            s['vp_cal'] = viewpoint(s['person'], frontal_ratio=ratio[(s['identity'], s['camera'])].value)
+    p('| estimate | camera | true bin | n | exact | within one bin | undecided |')
+    p('|---|---|---|---|---|---|---|')
     rows = [('both', b) for b in range(8)] + [('fisheye', 'all'), ('rgbd', 'all'), ('both', 'all')]
-    for cam, b in rows:
-        ss = [s for s in samples if s['hit'] and cam in ('both', s['camera']) and b in ('all', s['bin'])]
-        if not ss:
-            continue
-        est = [viewpoint_bin(s['vp']) for s in ss]
+    for key, label in (('vp', 'viewpoint(p)'), ('vp_cal', 'viewpoint(p, frontal_ratio)')):
+        for cam, b in rows:
+            row_stats(p, samples, key, label, cam, b)
+
+
+def row_stats(p, samples, key, label, cam, b):
+    from hf_tracking.viewpoint import viewpoint_bin
+    ss = [s for s in samples if s['hit'] and cam in ('both', s['camera']) and b in ('all', s['bin'])]
+    if ss:
+        est = [viewpoint_bin(s[key]) for s in ss]
         exact = [e == s['bin'] for e, s in zip(est, ss)]
         near = [e >= 0 and min((e - s['bin']) % 8, (s['bin'] - e) % 8) <= 1 for e, s in zip(est, ss)]
-        p('| %s | %s | %d | %.2f | %.2f | %.2f |' % (cam, BINS[b] if b != 'all' else 'all', len(ss), np.mean(exact),
-                                                   np.mean(near), np.mean([e < 0 for e in est])))
+        p('| %s | %s | %s | %d | %.2f | %.2f | %.2f |' % (label, cam, BINS[b] if b != 'all' else 'all', len(ss),
+                                                        np.mean(exact), np.mean(near), np.mean([e < 0 for e in est])))
+
+
+def face_tables(p, samples):
     p('\n### Face detection rate (face box assigned to the matched person), by true yaw bin, <= 4 m\n')
     p('| camera | ' + ' | '.join(BINS) + ' |')
     p('|---' * 9 + '|')
@@ -185,6 +223,14 @@ def report(samples):
         row = [[s['face'] for s in samples if s['hit'] and s['camera'] == cam and s['bin'] == 0 and s['distance'] == d]
                for d in DISTANCES]
         p('| %s | ' % cam + ' | '.join(_cell(r) for r in row) + ' |')
+    return out
+
+
+def report_all(samples):
+    out = []
+    out_vp = report(samples)
+    face_tables(out_vp.append, samples)
+    out += out_vp
     out += reid(samples)
     return '\n'.join(out)
 
@@ -253,7 +299,7 @@ def main(argv=None):
     t0 = time.time()
     samples = collect(a.reps, a.seed, a.out)
     print('%d samples in %.0f s' % (len(samples), time.time() - t0))
-    print(report(samples))
+    print(report_all(samples))
     print('\nPNGs (red: true box, green: detections, magenta: faces): %s' % a.out)
     return 0
 

@@ -10,7 +10,7 @@ from hf_common import types as T
 from hf_common.params import ParamError
 from hf_tracking.bank import BankError
 from hf_tracking.target_tracker import TargetTracker
-from hf_tracking.viewpoint import BIN_NAMES, viewpoint, viewpoint_bin
+from hf_tracking.viewpoint import BIN_NAMES, FrontalRatio, viewpoint, viewpoint_bin
 
 C2B = S.camera_to_base()
 
@@ -35,6 +35,27 @@ def test_viewpoint_bins_from_keypoints():
     p = S.person(None, 320, 300, 90, emb=False, viewpoint_deg=100.0)   # unsigned from perception + side
     assert BIN_NAMES[viewpoint_bin(viewpoint(p))] == 'left'
     assert viewpoint_bin(float('nan')) == -1
+
+
+def test_viewpoint_with_the_persons_own_frontal_ratio():
+    # narrower shoulders than the fixed 0.75 x torso (0.6: what YOLO11n-pose gives on hf_sim's rendered
+    # people): the fixed ratio reads the frontal view as ~37 deg, which is no bin without a side
+    def narrow(yaw):
+        p = S.person(None, 320, 300, yaw, emb=False)
+        k = p.keypoints
+        for j in ('l_shoulder', 'r_shoulder', 'l_hip', 'r_hip'):
+            k[T.KP[j], 0] = 320 + (k[T.KP[j], 0] - 320) * 0.6 / 0.75
+        return p
+    assert viewpoint_bin(viewpoint(narrow(0))) != 0
+    fr = FrontalRatio()
+    assert fr.value is None
+    for yaw in range(0, 360, 15):                  # one 360-degree turn
+        fr.add(narrow(yaw).keypoints)
+    assert fr.value == pytest.approx(0.6, abs=0.03)
+    for yaw, name in [(0, 'front'), (45, 'front_left'), (90, 'left'), (135, 'back_left'), (180, 'back'),
+                      (-135, 'back_right'), (-90, 'right'), (-45, 'front_right')]:
+        v = viewpoint(narrow(yaw), frontal_ratio=fr.value)
+        assert BIN_NAMES[viewpoint_bin(v)] == name, (yaw, v)
 
 
 def test_registration_covers_bins_and_builds_bank(world):

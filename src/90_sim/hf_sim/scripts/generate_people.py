@@ -34,13 +34,19 @@ COCO = ('nose', 'left_eye', 'right_eye', 'left_ear', 'right_ear', 'left_shoulder
         'left_elbow', 'right_elbow', 'left_wrist', 'right_wrist', 'left_hip', 'right_hip', 'left_knee',
         'right_knee', 'left_ankle', 'right_ankle')
 
-# body shapes: MakeHuman macro targets (file stem under targets/macrodetails -> weight)
+# body shapes: MakeHuman targets (file stem under targets/ -> weight)
+M = 'macrodetails/'
 SHAPES = {
-    'male': {'caucasian-male-young': 1.0},
-    'male_heavy': {'african-male-young': 1.0, 'universal-male-young-averagemuscle-maxweight': 0.7},
-    'female': {'caucasian-female-young': 1.0},
-    'female_slim': {'asian-female-young': 1.0, 'universal-female-young-averagemuscle-minweight': 0.6},
+    'male': {M + 'caucasian-male-young': 1.0},
+    'male_heavy': {M + 'african-male-young': 1.0, M + 'universal-male-young-averagemuscle-maxweight': 0.7},
+    'female': {M + 'caucasian-female-young': 1.0},
+    'female_slim': {M + 'asian-female-young': 1.0, M + 'universal-female-young-averagemuscle-minweight': 0.6},
 }
+# every shape: shoulders a little broader than MakeHuman's neutral base. With the base's shoulders the
+# pose detector put both shoulder keypoints ~6 cm inside the joints (span 0.68 x the true one) and the
+# shoulder/torso ratio of frontal views was 0.42-0.53, where YOLO11n-pose on 591 Market-1501 pedestrians
+# (mostly front/back views) gives a median of 0.64 and a 90th percentile of 0.80
+COMMON = {'torso/measure-shoulder-dist-incr': 0.8, 'torso/torso-vshape-incr': 0.4}
 
 # identities: shape, height (m), colours (RGB 0-255) per region, face (skin, hair, eyebrows, lips, beard)
 # 0 and 1 are the look-alike pair: the same clothes and body, different faces and hair.
@@ -280,11 +286,11 @@ def main(argv=None):
     shapes = {}
     joints = {}
     poses = ['stand'] + ['walk%02d' % i for i in range(N_WALK)]
-    arm_down = math.radians(46)
+    arm_down = math.radians(38)     # arms hang with a small gap to the body
     for sname, targets in SHAPES.items():
         v = rest.copy()
-        for stem, w in targets.items():
-            p = os.path.join(a.mpfb2, 'targets', 'macrodetails', stem + '.target.gz')
+        for stem, w in list(targets.items()) + list(COMMON.items()):
+            p = os.path.join(a.mpfb2, 'targets', stem + '.target.gz')
             if not os.path.isfile(p):
                 fail('%s: shape target missing' % p)
             idx, d = load_target(p)
@@ -356,9 +362,12 @@ def make_texture(ident, tri_region, uv_tris, tris, uv, rest_rv, groups, pv):
     """The identity's texture: clothing colours per region, skin, hair, painted face features."""
     import cv2
     skin = np.array(ident['skin'])
+    # sleeves a shade darker than the body of the shirt (seams, shading): with one flat colour the arms
+    # merged with the torso and the pose detector put the shoulders inside the body's outline
+    sleeve = (np.array(ident['shirt']) * 0.8).astype(int)
     col = {'head': skin, 'neck': skin, 'hand': skin, 'eye': np.array((235, 235, 230)),
-           'torso': np.array(ident['shirt']), 'upperarm': np.array(ident['shirt']),
-           'forearm': np.array(ident['shirt']) if ident['sleeve'] == 'long' else skin,
+           'torso': np.array(ident['shirt']), 'upperarm': sleeve,
+           'forearm': sleeve if ident['sleeve'] == 'long' else skin,
            'legs': np.array(ident['trousers']), 'foot': np.array(ident['shoes'])}
     tex = np.zeros((TEX, TEX, 3), np.uint8)
     tex[:] = skin

@@ -33,7 +33,7 @@ from hf_common.params import Param, ParamError, non_negative, one_of, positive, 
 from hf_tracking import reid
 from hf_tracking.bank import BankError, FeatureBank, check_embedding
 from hf_tracking.sort_tracker import SORT_SCHEMA, SortTracker
-from hf_tracking.viewpoint import BIN_NAMES, N_BINS, viewpoint, viewpoint_bin
+from hf_tracking.viewpoint import BIN_NAMES, N_BINS, FrontalRatio, viewpoint, viewpoint_bin
 
 NAN = float('nan')
 
@@ -183,6 +183,7 @@ class _Registration:
         self.face, self.torso, self.face_bins, self.torso_bins = [], [], [], []
         self.face_model = self.torso_model = ''
         self.bins = [0] * N_BINS
+        self.frontal = FrontalRatio()     # the subject's own frontal shoulder/torso ratio (viewpoint bins)
         self.skipped_overlap = 0
         self.hint_box = None              # recorded video: the subject's box in this frame (set_registration_box)
         self.hinted = False
@@ -639,7 +640,8 @@ class TargetTracker:
                 r.skipped_overlap += 1    # someone nearer covers the crop: the embeddings may be theirs
             elif c['use_reid']:
                 fv, tv = emb[idx]
-                b = viewpoint_bin(viewpoint(p))
+                r.frontal.add(p.keypoints)
+                b = viewpoint_bin(viewpoint(p, frontal_ratio=r.frontal.value))
                 got = False
                 if fv is not None:
                     r.face.append(fv)

@@ -9,6 +9,13 @@ the camera (they look toward the image left), -90 = their right side. Cues, as i
 
 `Person.viewpoint_deg` (when finite; hf_perception gives the unsigned 0..180, hf_sim a signed value with the
 opposite sign convention) fixes only the magnitude; the side always comes from the keypoints. A sample whose bin cannot be decided gets bin -1 (kept, but not counted).
+
+The frontal shoulder/torso ratio depends on the person (build, clothes) and on the camera (height, lens):
+`FrontalRatio` learns it from a person's own samples (a high percentile of |span| / torso over a 360-degree
+registration, which starts facing the robot), and viewpoint(person, frontal_ratio=r) then takes the
+magnitude from the keypoints with that ratio instead of Person.viewpoint_deg. hf_sim's rendered people
+showed why: YOLO11n-pose's frontal ratio on them is ~0.6 (the fixed 0.75 read every frontal view as ~40 deg,
+never 'front', and the registration covered 2-4 of 8 bins).
 """
 import math
 
@@ -58,10 +65,47 @@ def keypoint_yaw(kps, min_conf=0.3, frontal_ratio=0.75):
     return yaw, side
 
 
-def viewpoint(person, min_conf=0.3):
-    """Signed viewpoint in degrees (NaN when unknown) of an hf_common.types.Person."""
-    yaw, side = keypoint_yaw(person.keypoints, min_conf)
-    v = float(person.viewpoint_deg) if person.viewpoint_deg is not None else math.nan
+def shoulder_ratio(kps, min_conf=0.3):
+    """|shoulder span| / shoulder-to-hip length (NaN without both shoulders and both hips)."""
+    kps = np.asarray(kps, np.float64).reshape(17, 3)
+    if not all(_ok(kps, n, min_conf) for n in ('l_shoulder', 'r_shoulder', 'l_hip', 'r_hip')):
+        return math.nan
+    ls, rs = kps[KP['l_shoulder'], :2], kps[KP['r_shoulder'], :2]
+    hips = (kps[KP['l_hip'], :2] + kps[KP['r_hip'], :2]) / 2.0
+    torso = float(np.hypot(*(hips - (ls + rs) / 2.0)))
+    return abs(float(ls[0] - rs[0])) / torso if torso > 1.0 else math.nan
+
+
+class FrontalRatio:
+    """Running estimate of one person's frontal shoulder/torso ratio: the `percentile` of the ratios seen
+    (a turning person shows every yaw; the high end is the frontal/back view), clipped to [lo, hi]; None
+    before `min_samples` ratios."""
+
+    def __init__(self, percentile=90.0, min_samples=5, lo=0.4, hi=1.0):
+        self.percentile, self.min_samples, self.lo, self.hi = percentile, min_samples, lo, hi
+        self.ratios = []
+
+    def add(self, kps, min_conf=0.3):
+        r = shoulder_ratio(kps, min_conf)
+        if math.isfinite(r):
+            self.ratios.append(r)
+
+    @property
+    def value(self):
+        if len(self.ratios) < self.min_samples:
+            return None
+        return float(np.clip(np.percentile(self.ratios, self.percentile), self.lo, self.hi))
+
+
+def viewpoint(person, min_conf=0.3, frontal_ratio=None):
+    """Signed viewpoint in degrees (NaN when unknown) of an hf_common.types.Person. With frontal_ratio
+    (this person's, see FrontalRatio) the magnitude comes from the keypoints alone."""
+    if frontal_ratio is not None:
+        yaw, side = keypoint_yaw(person.keypoints, min_conf, frontal_ratio)
+        v = math.nan
+    else:
+        yaw, side = keypoint_yaw(person.keypoints, min_conf)
+        v = float(person.viewpoint_deg) if person.viewpoint_deg is not None else math.nan
     if math.isfinite(v):
         # only the magnitude is used: Person.msg defines 0..180, and signed sources disagree on the sign
         # (hf_sim's sign is the opposite of ours); the side always comes from the keypoints

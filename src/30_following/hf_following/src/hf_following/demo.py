@@ -34,6 +34,7 @@ def main():
     try:
         mon.register(timeout_wall=timeout)
         m = mon.run(timeout)
+        m.update(mon.registration_metrics())
         report.write_metrics(os.path.join(out, 'metrics.json'), m, variant, condition)
         report.plot_paths(os.path.join(out, 'paths.png'), mon.trace, world,
                           'robot, target and interferer paths (%s)' % (world_name or 'map'))
@@ -42,6 +43,9 @@ def main():
                                                                'min_obstacle_dist', 'min_obstacle_clearance',
                                                                'collisions', 'lost',
                                                                'wrong_person')}}
+        status['metrics'].update({k: v for k, v in mon.registration_metrics().items()
+                                  if k in ('registration_bins_covered', 'registration_face_samples',
+                                           'registration_torso_samples')})
         print('\n[demo] report written to %s: metrics.json, paths.png, timeline.png' % out, flush=True)
         print('[demo] ' + json.dumps(status['metrics']), flush=True)
     except RunError as err:

@@ -25,6 +25,16 @@ class RunError(RuntimeError):
     pass
 
 
+# a bin counts as covered with this many samples: hf_tracking's registration_min_per_bin default
+MIN_PER_BIN = 3
+
+
+def registration_bins(result, min_per_bin=MIN_PER_BIN):
+    """Names of the viewpoint bins a Register result covered (hf_tracking.viewpoint.BIN_NAMES order)."""
+    from hf_tracking.viewpoint import BIN_NAMES
+    return [BIN_NAMES[i] for i, n in enumerate(result.samples_per_bin) if i < len(BIN_NAMES) and n >= min_per_bin]
+
+
 class RunMonitor:
     def __init__(self, world=None, registration_time=20.0, progress=True):
         self.world = world
@@ -156,9 +166,21 @@ class RunMonitor:
         if res is None or not res.success:
             raise RunError('registration failed: %s' % (res.message if res else 'no result'))
         self.reg_result = res
-        self.say('registered: %d face + %d torso samples (%s)' % (res.face_samples, res.torso_samples,
-                                                                  res.message))
+        names = registration_bins(res)
+        self.say('registered: %d face + %d torso samples, %d/8 viewpoint bins covered (%s) (%s)'
+                 % (res.face_samples, res.torso_samples, len(names), ', '.join(names) or 'none', res.message))
         return res
+
+    def registration_metrics(self):
+        """registration_bins_covered (0-8), the bins' names and the face / torso sample counts (for metrics.json)."""
+        res = self.reg_result
+        if res is None:
+            return {}
+        names = registration_bins(res)
+        return {'registration_bins_covered': len(names), 'registration_bins': names,
+                'registration_samples_per_bin': [int(b) for b in res.samples_per_bin],
+                'registration_face_samples': int(res.face_samples),
+                'registration_torso_samples': int(res.torso_samples)}
 
     def run(self, timeout_wall=600.0):
         self.wait_for(lambda: self.phase in ('walking', 'done'), 120.0, 'the walking phase')
