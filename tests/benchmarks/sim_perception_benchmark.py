@@ -24,6 +24,7 @@ Needs hf_perception's models (HF_MODEL_DIR); says so and exits 0 without them. N
 import argparse
 import math
 import os
+import pickle
 import sys
 import time
 
@@ -195,6 +196,7 @@ def report(samples):
     for key, label in (('vp', 'viewpoint(p)'), ('vp_cal', 'viewpoint(p, frontal_ratio)')):
         for cam, b in rows:
             row_stats(p, samples, key, label, cam, b)
+    return out
 
 
 def row_stats(p, samples, key, label, cam, b):
@@ -223,14 +225,11 @@ def face_tables(p, samples):
         row = [[s['face'] for s in samples if s['hit'] and s['camera'] == cam and s['bin'] == 0 and s['distance'] == d]
                for d in DISTANCES]
         p('| %s | ' % cam + ' | '.join(_cell(r) for r in row) + ' |')
-    return out
 
 
 def report_all(samples):
-    out = []
-    out_vp = report(samples)
-    face_tables(out_vp.append, samples)
-    out += out_vp
+    out = report(samples)
+    face_tables(out.append, samples)
     out += reid(samples)
     return '\n'.join(out)
 
@@ -283,6 +282,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     ap.add_argument('--reps', type=int, default=1, help='repetitions of the sweep (384 samples each)')
     ap.add_argument('--seed', type=int, default=24)
+    ap.add_argument('--report-only', action='store_true', help='tables from the samples of the last run (OUT/samples.pkl)')
     ap.add_argument('--out', default=os.path.join(os.environ.get('HF_ROOT', '.'), 'build', 'hf_sim_perception'))
     a = ap.parse_args(argv)
     try:
@@ -297,7 +297,14 @@ def main(argv=None):
     print('hf_sim perception-on-renders benchmark (machine: %d CPUs, load %.2f), %d rep(s), seed %d'
           % (os.cpu_count(), os.getloadavg()[0], a.reps, a.seed))
     t0 = time.time()
-    samples = collect(a.reps, a.seed, a.out)
+    cache = os.path.join(a.out, 'samples.pkl')
+    if a.report_only:
+        with open(cache, 'rb') as f:
+            samples = pickle.load(f)
+    else:
+        samples = collect(a.reps, a.seed, a.out)
+        with open(cache, 'wb') as f:
+            pickle.dump(samples, f)
     print('%d samples in %.0f s' % (len(samples), time.time() - t0))
     print(report_all(samples))
     print('\nPNGs (red: true box, green: detections, magenta: faces): %s' % a.out)
