@@ -374,6 +374,9 @@ def make_texture(ident, tri_region, uv_tris, tris, uv, rest_rv, groups, pv):
     colours = np.array([col[r] for r in tri_region])
     # hair: head triangles above the forehead / behind the ears
     rv = rest_rv[tris].mean(1)                        # triangle centres (rest, person frame)
+    zmin, zmax = rest_rv[:, 2].min(), rest_rv[:, 2].max()
+    COLLAR_Z = zmin + COLLAR * (zmax - zmin)
+    WAIST_Z = zmin + WAIST * (zmax - zmin)
     lo, hi = groups['joint-l-eye'][0]
     head = tri_region == 'head'
     zc = rv[:, 2]
@@ -391,6 +394,24 @@ def make_texture(ident, tri_region, uv_tris, tris, uv, rest_rv, groups, pv):
     else:
         hair = head & (zc > ztop - 0.02)          # a little stubble at the crown
     colours[hair] = ident['hair'] if ident['hair_style'] != 'bald' else (skin * 0.85).astype(int)
+    # the front of the clothes differs from the back, as real clothes do (a V neckline, a darker button
+    # placket, a breast-pocket patch; trouser flies): with front and back painted alike the pose detector
+    # mixed up the left and right shoulders of frontal views (shoulder span near 0 or negative with the face
+    # clearly seen)
+    fwd, lat = rv[:, 0], rv[:, 1]
+    torso = tri_region == 'torso'
+    front = torso & (fwd > np.percentile(rv[torso, 0], 55))
+    vneck = front & (zc > COLLAR_Z - 0.02 - 2.0 * np.abs(lat)) & (np.abs(lat) < 0.06)
+    colours[vneck] = skin
+    shirt = np.array(ident['shirt'], float)
+    accent = np.clip(255 - shirt, 0, 255) * 0.6 + shirt * 0.4          # a contrasting colour
+    placket = front & ~vneck & (np.abs(lat) < 0.012)
+    colours[placket] = shirt * 0.55
+    pocket = front & (lat > 0.05) & (lat < 0.11) & (zc > COLLAR_Z - 0.20) & (zc < COLLAR_Z - 0.12)
+    colours[pocket] = accent
+    legs = tri_region == 'legs'
+    fly = legs & (fwd > np.percentile(rv[legs, 0], 80)) & (np.abs(lat) < 0.015) & (zc > WAIST_Z - 0.18)
+    colours[fly] = np.array(ident['trousers']) * 0.6
     paint_regions(tex, uv_tris, colours)
     # face features on the head's UV area: positions from the rest mesh (eyes, brows, lips, nostrils)
     face_features(tex, ident, rest_rv, uv, groups, pv)
