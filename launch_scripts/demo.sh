@@ -3,7 +3,7 @@
 # with a 360-degree turn (tracking/register action), then walks a course while an interferer crosses;
 # the robot follows. Writes a report folder:
 #   metrics.json (results.json metric names), paths.png (robot/target/interferer over the map),
-#   timeline.png (state / camera / similarity), run.bag (the run, with the annotated camera images; no /clock:
+#   timeline.png (state / camera / similarity), cameras.png (both cameras right after the registration), run.bag (the run, with the annotated camera images; no /clock:
 #   replay it with replay.launch stack:=false, docs/setup.md), status.json, launch.log
 # Usage: launch_scripts/demo.sh [--out DIR] [--world NAME] [--seed N] [--mode rendered|sensor]
 #                               [--condition courses|markers] [--timeout S] [--registration S] [--record-images] [--no-setup]
@@ -95,7 +95,7 @@ if 'registration_bins_covered' in d:
     print('  registration: %d/8 viewpoint bins covered (%s), %d face + %d torso samples'
           % (d['registration_bins_covered'], ', '.join(d['registration_bins']) or 'none',
              d['registration_face_samples'], d['registration_torso_samples']))
-for f in ('metrics.json', 'paths.png', 'timeline.png', 'run.bag'):
+for f in ('metrics.json', 'paths.png', 'timeline.png', 'cameras.png', 'run.bag'):
     p = os.path.join(out, f)
     print('  %-13s %s' % (f, ('%d bytes' % os.path.getsize(p)) if os.path.exists(p) else 'MISSING'))
 PY

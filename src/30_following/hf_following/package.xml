@@ -33,5 +33,5 @@
   <exec_depend>hf_local_planner</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <test_depend>rostest</test_depend>
-  <test_depend>sensor_msgs</test_depend>
+  <exec_depend>sensor_msgs</exec_depend>
 </package>

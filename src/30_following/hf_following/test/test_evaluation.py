@@ -350,3 +350,17 @@ def test_cli_rejects_a_misspelled_override():
         parse_args(['--override', '{"contoller": {}}'])
     assert parse_args(['--override', '{"robot_limits": {"max_acc": 2.0}}']).override == {'robot_limits': {'max_acc': 2.0}}
 
+
+
+def test_camera_grab_puts_the_cameras_side_by_side(tmp_path):
+    import cv2
+    from hf_following.evaluation import report
+    fe = np.full((480, 640, 3), 40, np.uint8)
+    rg = np.full((240, 320, 3), 200, np.uint8)
+    shape = report.write_camera_grab(str(tmp_path / 'cameras.png'), [fe, rg], ['fisheye', 'rgbd'])
+    im = cv2.imread(str(tmp_path / 'cameras.png'))
+    assert shape == im.shape == (480, 1280, 3)
+    assert abs(int(im[400, 100, 0]) - 40) <= 1 and abs(int(im[400, 1000, 0]) - 200) <= 1
+    assert report.write_camera_grab(str(tmp_path / 'none.png'), []) is None
+    with pytest.raises(ValueError):
+        report.write_camera_grab(str(tmp_path / 'bad.png'), [np.zeros((4, 4), np.uint8)])

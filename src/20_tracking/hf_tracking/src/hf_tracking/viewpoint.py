@@ -31,10 +31,18 @@ def _ok(kps, name, min_conf):
     return kps[KP[name], 2] >= min_conf
 
 
-def keypoint_yaw(kps, min_conf=0.3, frontal_ratio=0.75):
-    """(unsigned yaw 0..180 or NaN, side +1 left / -1 right / 0 unknown) from keypoints."""
+def keypoint_yaw(kps, min_conf=0.3, frontal_ratio=0.75, face_conf=0.5, apart=0.3, ear_gap=0.2):
+    """(unsigned yaw 0..180 or NaN, side +1 left / -1 right / 0 unknown) from keypoints.
+
+    Front or back half: when the shoulders are clearly apart (|cos yaw| > `apart`) their left/right order
+    decides unless the whole face (nose and both eyes >= `face_conf`) is seen; otherwise any face (nose + an
+    eye) means front. Side: the nose offset from the shoulder centre, else the one visible ear, else the
+    clearly more confident ear (by > `ear_gap`). On hf_sim's rendered people (sim_perception_benchmark.py)
+    the pose detector still gave nose and one eye at 0.3-0.8 in back-oblique views (120-150 deg), which
+    the face-only rule read as front; the ear rule decides the side of many back-oblique views."""
     kps = np.asarray(kps, np.float64).reshape(17, 3)
     face = _ok(kps, 'nose', min_conf) and (_ok(kps, 'l_eye', min_conf) or _ok(kps, 'r_eye', min_conf))
+    whole_face = min(kps[KP['nose'], 2], kps[KP['l_eye'], 2], kps[KP['r_eye'], 2]) >= face_conf
     side = 0
     yaw = math.nan
     if _ok(kps, 'l_shoulder', min_conf) and _ok(kps, 'r_shoulder', min_conf):
@@ -47,8 +55,11 @@ def keypoint_yaw(kps, min_conf=0.3, frontal_ratio=0.75):
             torso = float(np.hypot(*(hips - centre)))
             if torso > 1.0:
                 c = min(abs(span) / (frontal_ratio * torso), 1.0)
-        # front half: the face is visible (or at least the nose, with the shoulders in frontal order)
-        front = face or (_ok(kps, 'nose', min_conf) and span > 0)
+        if math.isfinite(c) and c > apart:
+            front = whole_face or (span > 0 and face)
+        else:
+            # front half: the face is visible (or at least the nose, with the shoulders in frontal order)
+            front = face or (_ok(kps, 'nose', min_conf) and span > 0)
         if math.isfinite(c):
             a = math.degrees(math.acos(c))
             yaw = a if front else 180.0 - a
@@ -62,6 +73,8 @@ def keypoint_yaw(kps, min_conf=0.3, frontal_ratio=0.75):
             le, re = _ok(kps, 'l_ear', min_conf), _ok(kps, 'r_ear', min_conf)
             if le != re:
                 side = 1 if le else -1
+            elif le and re and abs(kps[KP['l_ear'], 2] - kps[KP['r_ear'], 2]) > ear_gap:
+                side = 1 if kps[KP['l_ear'], 2] > kps[KP['r_ear'], 2] else -1
     return yaw, side
 
 

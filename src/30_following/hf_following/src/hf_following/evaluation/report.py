@@ -81,3 +81,27 @@ def plot_timeline(path, trace, title=''):
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
+
+
+def write_camera_grab(path, images, labels=None):
+    """One PNG of the cameras side by side (images: list of HxWx3 BGR uint8, scaled to the tallest one's
+    height), each labelled (demo report: what the robot's cameras saw, e.g. at the end of the registration)."""
+    import cv2
+    import numpy as np
+    images = [np.asarray(im) for im in images if im is not None]
+    if not images:
+        return None
+    h = max(im.shape[0] for im in images)
+    tiles = []
+    for k, im in enumerate(images):
+        if im.ndim != 3 or im.shape[2] != 3:
+            raise ValueError('write_camera_grab: image %d is not HxWx3 BGR' % k)
+        if im.shape[0] != h:
+            im = cv2.resize(im, (int(round(im.shape[1] * h / float(im.shape[0]))), h))
+        im = np.ascontiguousarray(im, np.uint8).copy()
+        if labels and k < len(labels):
+            cv2.putText(im, labels[k], (8, 22), cv2.FONT_HERSHEY_SIMPLEX, 0.7, (255, 255, 255), 2)
+        tiles.append(im)
+    out = np.concatenate(tiles, axis=1)
+    cv2.imwrite(path, out)
+    return out.shape
