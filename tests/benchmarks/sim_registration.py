@@ -22,12 +22,22 @@ os.environ.setdefault('MUJOCO_GL', 'egl')
 import numpy as np  # noqa: E402
 
 
+def grab(out, latest, t):
+    from hf_following.evaluation import report
+    os.makedirs(out, exist_ok=True)
+    path = os.path.join(out, 'cameras_t%04.1f.png' % t)
+    report.write_camera_grab(path, [np.ascontiguousarray(latest[c][:, :, ::-1]) for c in ('fisheye', 'rgbd')],
+                             ['fisheye t=%.1f s' % t, 'rgbd'])
+    print('camera grab: %s' % path)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     ap.add_argument('--world', default='office_a')
     ap.add_argument('--seed', type=int, default=3)
     ap.add_argument('--condition', default='courses')
     ap.add_argument('--duration', type=float, default=20.0)
+    ap.add_argument('--out', default=os.path.join(os.environ.get('HF_ROOT', '.'), 'build', 'hf_sim_registration'))
     a = ap.parse_args(argv)
     try:
         from hf_perception.pipeline import PerceptionPipeline
@@ -48,8 +58,14 @@ def main(argv=None):
     last_emb = -1.0
     pairs = []            # (true bin, tracker bin) of the frames with the target matched
     res = None
+    latest = {}
+    grabbed = False
     while sim.t < a.duration + 5.0 and res is None:
         obs = sim.step(0.0, 0.0)
+        latest.update({c: v['rgb'] for c, v in obs.images.items()})
+        if not grabbed and obs.t >= 8.0 and len(latest) == 2:       # mid-turn: the target shows its side
+            grab(a.out, latest, obs.t)
+            grabbed = True
         im = obs.images.get('fisheye')
         if im is None:
             continue
