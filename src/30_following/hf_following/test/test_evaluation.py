@@ -364,3 +364,12 @@ def test_camera_grab_puts_the_cameras_side_by_side(tmp_path):
     assert report.write_camera_grab(str(tmp_path / 'none.png'), []) is None
     with pytest.raises(ValueError):
         report.write_camera_grab(str(tmp_path / 'bad.png'), [np.zeros((4, 4), np.uint8)])
+
+
+def test_registration_bins_named_for_the_demo_metrics():
+    pytest.importorskip('rospy')
+    pytest.importorskip('actionlib')
+    from hf_following.run_monitor import registration_bins
+    res = SimpleNamespace(samples_per_bin=[3, 0, 5, 2, 3, 3, 3, 9])
+    assert registration_bins(res) == ['front', 'left', 'back', 'back_right', 'right', 'front_right']
+    assert registration_bins(res, min_per_bin=6) == ['front_right']
