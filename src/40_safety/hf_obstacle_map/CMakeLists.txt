@@ -11,9 +11,9 @@ find_package(octomap REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common filters)
 find_package(Eigen3 REQUIRED)
 
-# Exported: the ROS-free core (CloudFilter, ObstacleMap, PeopleFrames, the node's declarations) and its ROS
-# adapters (PointCloud2 checks, PersonArray -> map xy, tf lookups, output messages), which hf_local_planner's
-# node uses too.
+# Exported: the ROS-free core (CloudFilter, ObstacleMap, PeopleFrames, RateMonitor, the node's declarations)
+# and its ROS adapters (PointCloud2 checks, Checked<M> subscriptions, PersonArray -> map xy, tf lookups, output
+# messages), which hf_local_planner's node uses too.
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_ros
@@ -24,7 +24,8 @@ include_directories(include ${catkin_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS} ${PCL
 add_definitions(${PCL_DEFINITIONS})
 
 # ROS-free core library (PCL + OctoMap + Eigen; hf_param_check's header-only table)
-add_library(${PROJECT_NAME}_core src/cloud_filter.cpp src/obstacle_map.cpp src/people_frames.cpp src/node_params.cpp)
+add_library(${PROJECT_NAME}_core src/cloud_filter.cpp src/obstacle_map.cpp src/people_frames.cpp src/node_params.cpp
+  src/rate_monitor.cpp)
 target_link_libraries(${PROJECT_NAME}_core ${OCTOMAP_LIBRARIES} ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES})
 
 # ROS adapters of the core (grid_map_ros style)
@@ -62,6 +63,7 @@ install(DIRECTORY test DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   hf_add_gtest(test_${PROJECT_NAME}_filter test/test_filter.cpp LIBRARIES ${PROJECT_NAME}_core)
   hf_add_gtest(test_${PROJECT_NAME}_map test/test_map.cpp LIBRARIES ${PROJECT_NAME}_test_utils ${PROJECT_NAME}_core)
+  hf_add_gtest(test_${PROJECT_NAME}_rate_monitor test/test_rate_monitor.cpp LIBRARIES ${PROJECT_NAME}_core)
   hf_add_gtest(test_${PROJECT_NAME}_params test/test_params.cpp LIBRARIES ${PROJECT_NAME}_core)
   if(TARGET test_${PROJECT_NAME}_params)
     target_compile_definitions(test_${PROJECT_NAME}_params PRIVATE

@@ -73,6 +73,9 @@ const hf_param_check::Declarations<NodeParams>& nodeDeclarations() {
           "s to wait for the transforms at the cloud stamp");
     d.add("marker_rate", &NodeParams::marker_rate, 2.0, Range::nonNegative(),
           "Hz of `obstacles/markers` (0 = off; only when subscribed)");
+    d.add("expected_cloud_rate", &NodeParams::expected_cloud_rate, 10.0, Range::nonNegative(),
+          "Hz the lidar publishes (robot.yaml `sensors/lidar/rate`); below 75 % of it over 2 s the diagnostics "
+          "warn with the measured rate (0 = not checked)");
     d.check([](const NodeParams& p) {
       if (p.odom_frame.empty() || p.base_frame.empty()) return std::string("odom_frame/base_frame empty");
       try {  // the cores' cross-field rules (ground_z < ceiling_z, clamp_min < threshold < clamp_max, ...)

@@ -3,11 +3,15 @@
 //   obstacles/markers (MarkerArray), obstacles/filtered_points (base_link, only when subscribed), diagnostics.
 //   perception/{fisheye,rgbd}/persons (hf_msgs/PersonArray, when people_radius > 0): voxels hit near a detected
 //   person decay when no longer hit (ObstacleMap).
+// Every input is subscribed through Checked<M>: a frame that does not deserialize is counted and reported with
+// the others rejected; the lidar's arrival rate is checked against expected_cloud_rate (RateMonitor).
 // Parameters: node_params.h (one declaration each); `obstacle_map_node --print-params` prints the docs table.
 #include <diagnostic_updater/DiagnosticStatusWrapper.h>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <hf_param_check/ros_params.h>
@@ -16,9 +20,11 @@
 #include <ros/ros.h>
 #include <tf2_ros/transform_listener.h>
 
+#include "hf_obstacle_map/checked_message.h"
 #include "hf_obstacle_map/node_params.h"
 #include "hf_obstacle_map/obstacle_map.h"
 #include "hf_obstacle_map/people_frames.h"
+#include "hf_obstacle_map/rate_monitor.h"
 #include "hf_obstacle_map/ros_adapters.h"
 
 namespace hf_obstacle_map {
@@ -29,18 +35,22 @@ class ObstacleMapNode {
       : p_(withDerivedBands(hf_param_check::loadPrivate(nodeDeclarations(), pnh))),
         tf_listener_(tf_buffer_),
         filter_(p_.filter),
-        map_(p_.map) {
+        map_(p_.map),
+        cloud_rate_(p_.expected_cloud_rate) {
     pub_points_ = nh.advertise<sensor_msgs::PointCloud2>("obstacles/points", 2);
     pub_markers_ = nh.advertise<visualization_msgs::MarkerArray>("obstacles/markers", 1);
     pub_filtered_ = nh.advertise<sensor_msgs::PointCloud2>("obstacles/filtered_points", 1);
     pub_diag_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("diagnostics", 5);
-    sub_ = nh.subscribe("lidar/points", 1, &ObstacleMapNode::onCloud, this);
+    sub_ = nh.subscribe<Checked<sensor_msgs::PointCloud2>>("lidar/points", 1, &ObstacleMapNode::onCloud, this);
     if (p_.map.people_radius > 0) {
       const char* topics[] = {"perception/fisheye/persons", "perception/rgbd/persons"};
       people_ = PeopleFrames(2);
       for (std::size_t k = 0; k < 2; ++k)
-        people_subs_.push_back(nh.subscribe<hf_msgs::PersonArray>(
-            topics[k], 2, [this, k](const hf_msgs::PersonArray::ConstPtr& m) { onPersons(k, *m); }));
+        people_subs_.push_back(nh.subscribe<Checked<hf_msgs::PersonArray>>(
+            topics[k], 2, [this, k, topic = std::string(topics[k])](const Checked<hf_msgs::PersonArray>::ConstPtr& m) {
+              if (!m->error.empty()) return rejectPersons(malformedReason(topic, *m));
+              onPersons(k, m->msg);
+            }));
     }
     diag_timer_ = nh.createTimer(ros::Duration(1.0), &ObstacleMapNode::publishDiagnostics, this);
     ROS_INFO("hf_obstacle_map: resolution %.2f m, radius %.1f m, body r %.2f+%.2f m h %.2f m, z band [%.2f, %.2f] m",
@@ -51,13 +61,23 @@ class ObstacleMapNode {
  private:
   void reject(const std::string& reason, const std::string& detail) {
     ++rejected_[reason];
-    last_problem_ = reason + (detail.empty() ? "" : ": " + detail);
+    ++rejected_total_;
+    last_problem_ = last_rejection_ = reason + (detail.empty() ? "" : ": " + detail);
     ROS_WARN_THROTTLE(2.0, "hf_obstacle_map: cloud rejected (%s)", last_problem_.c_str());
   }
 
-  void onCloud(const sensor_msgs::PointCloud2ConstPtr& msg) {
+  void rejectPersons(const std::string& why) {
+    ++people_rejected_;
+    last_people_rejection_ = why;
+    ROS_WARN_THROTTLE(5.0, "hf_obstacle_map: %s", why.c_str());
+  }
+
+  void onCloud(const Checked<sensor_msgs::PointCloud2>::ConstPtr& msg) {
+    ++received_;
+    cloud_rate_.tick(ros::Time::now().toSec());
+    if (!msg->error.empty()) return reject("malformed message", malformedReason(sub_.getTopic(), *msg));
     try {
-      processCloud(*msg);
+      processCloud(msg->msg);
     } catch (const std::exception& e) {  // never die on bad input: report and keep running
       reject("internal error", e.what());
     }
@@ -74,7 +94,6 @@ class ObstacleMapNode {
   }
 
   void processCloud(const sensor_msgs::PointCloud2& msg) {
-    ++received_;
     const ros::Time now = ros::Time::now();
     if (msg.header.frame_id.empty()) return reject("no frame_id", "");
     CloudCheck check = checkCloud(msg);
@@ -133,11 +152,8 @@ class ObstacleMapNode {
   void onPersons(std::size_t k, const hf_msgs::PersonArray& m) {
     std::vector<Eigen::Vector2d> centres;
     std::string error;
-    if (!personsToMap(m, tf_buffer_, p_.odom_frame, p_.tf_timeout, 0.0, &centres, &error)) {
-      ++people_rejected_;
-      ROS_WARN_THROTTLE(5.0, "hf_obstacle_map: %s", error.c_str());
-      return;
-    }
+    if (!personsToMap(m, tf_buffer_, p_.odom_frame, p_.tf_timeout, 0.0, &centres, &error))
+      return rejectPersons(error);
     people_.set(k, m.header.stamp.toSec(), std::move(centres));
   }
   // The people of every camera whose last frame is within people_max_age of the cloud.
@@ -156,6 +172,18 @@ class ObstacleMapNode {
     st.hardware_id = "lidar";
     const double since = last_accepted_.isZero() ? -1.0 : (ros::Time::now() - last_accepted_).toSec();
     using S = diagnostic_msgs::DiagnosticStatus;
+    // what went wrong since the last report: a low input rate, rejected clouds or persons messages
+    std::vector<std::string> problems;
+    const std::string rate = cloud_rate_.problem(sub_.getTopic(), ros::Time::now().toSec());
+    if (!rate.empty()) problems.push_back("input rate low: " + rate);
+    if (rejected_total_ > reported_rejected_)
+      problems.push_back(std::to_string(rejected_total_ - reported_rejected_) +
+                         " clouds rejected since the last report (last: " + last_rejection_ + ")");
+    if (people_rejected_ > reported_people_rejected_)
+      problems.push_back(std::to_string(people_rejected_ - reported_people_rejected_) +
+                         " persons messages rejected since the last report (last: " + last_people_rejection_ + ")");
+    reported_rejected_ = rejected_total_;
+    reported_people_rejected_ = people_rejected_;
     if (accepted_ == 0 || since > 2.0) {
       st.level = S::ERROR;
       st.message = accepted_ == 0 ? (received_ == 0 ? "no cloud received on lidar/points"
@@ -163,11 +191,16 @@ class ObstacleMapNode {
                                   : "no accepted cloud for " + std::to_string(since) + " s" +
                                         (last_problem_.empty() ? "" : " (" + last_problem_ + ")");
     } else {
-      st.level = last_problem_.empty() ? S::OK : S::WARN;
+      st.level = last_problem_.empty() && problems.empty() ? S::OK : S::WARN;
       st.message = last_problem_.empty() ? "ok" : "last cloud rejected: " + last_problem_;
     }
+    for (const auto& p : problems) st.message += "; " + p;
     st.add("clouds received", std::to_string(received_));
     st.add("clouds accepted", std::to_string(accepted_));
+    const double hz = cloud_rate_.rate(ros::Time::now().toSec());
+    st.add("cloud rate (Hz, last 2 s)", std::isfinite(hz) ? std::to_string(hz) : std::string("not measured yet"));
+    st.add("expected cloud rate (Hz)", cloud_rate_.expected() > 0 ? std::to_string(cloud_rate_.expected())
+                                                                    : std::string("not checked"));
     for (const auto& r : rejected_) st.add("rejected: " + r.first, std::to_string(r.second));
     st.add("seconds since accepted cloud", std::to_string(since));
     st.add("last filter", last_filter_.summary());
@@ -179,6 +212,7 @@ class ObstacleMapNode {
       st.add("dynamic voxels", std::to_string(map_.numDynamic()));
       st.add("decayed voxels (last cloud)", std::to_string(last_update_.decayed));
       st.add("persons messages rejected", std::to_string(people_rejected_));
+      if (!last_people_rejection_.empty()) st.add("last persons rejection", last_people_rejection_);
     }
     arr.status.push_back(st);
     pub_diag_.publish(arr);
@@ -198,7 +232,10 @@ class ObstacleMapNode {
   ros::Time last_markers_, last_accepted_;
   std::size_t received_ = 0, accepted_ = 0, last_obstacles_ = 0;
   std::map<std::string, std::size_t> rejected_;
-  std::string last_problem_;
+  std::size_t rejected_total_ = 0, reported_rejected_ = 0, reported_people_rejected_ = 0;
+  std::string last_problem_;                          // of the last cloud; cleared by an accepted one
+  std::string last_rejection_, last_people_rejection_;  // kept for the report
+  RateMonitor cloud_rate_;
   FilterStats last_filter_;
   UpdateStats last_update_;
 };

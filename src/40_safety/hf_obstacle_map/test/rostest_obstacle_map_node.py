@@ -9,7 +9,7 @@ import rostest
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from hf_common.ros_testing import record, statuses_named
+from hf_common.ros_testing import raw_class, record, statuses_named
 from sensor_msgs import point_cloud2
 from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import Header
@@ -48,6 +48,8 @@ class TestObstacleMapNode(unittest.TestCase):
         record(self, 'clouds', 'obstacles/points', PointCloud2)
         record(self, 'diags', 'diagnostics', DiagnosticArray, statuses_named('obstacle map'))
         self.pub = rospy.Publisher('lidar/points', PointCloud2, queue_size=5)
+        self.raw = raw_class(PointCloud2)
+        self.pub_raw = rospy.Publisher('lidar/points', self.raw, queue_size=5)   # frames that do not deserialize
 
     def publish(self, pts, frame='livox_frame', age=0.0):
         h = Header(frame_id=frame, stamp=rospy.Time.now() - rospy.Duration(age))
@@ -83,7 +85,8 @@ class TestObstacleMapNode(unittest.TestCase):
             self.assertAlmostEqual(x, ROBOT_XY[0] + 3.0, delta=0.15)   # only the wall (floor removed)
             self.assertLess(abs(y - ROBOT_XY[1]), 1.15)
 
-        # 2) Bad input: unknown frame, too old, empty, all-NaN. No output for them, diagnostics say why.
+        # 2) Bad input: unknown frame, too old, empty, all-NaN, random bytes. No output for them, diagnostics
+        # say why.
         rospy.sleep(0.5)   # let the last good cloud's output arrive
         with self.lock:
             n_before = len(self.clouds)
@@ -95,13 +98,19 @@ class TestObstacleMapNode(unittest.TestCase):
             for bad in ([], [(float('nan'),) * 3] * 10):
                 self.publish(bad)
                 rospy.sleep(0.15)
+            self.pub_raw.publish(self.raw(bytes(random.Random(7).getrandbits(8) for _ in range(300))))
+            rospy.sleep(0.15)
         self.assertTrue(self.wait_for(lambda: any(d.level != DiagnosticStatus.OK for d in self.diags), 5.0),
                         'diagnostics did not report the rejected clouds')
+        rospy.sleep(1.2)   # the next report too: the counts are cumulative
         with self.lock:
             self.assertEqual(len(self.clouds), n_before, 'a rejected cloud produced obstacles')
             text = ' '.join(d.message + ' ' + ' '.join(kv.key for kv in d.values) for d in self.diags)
-        for reason in ('unknown frame', 'too old', 'empty cloud', 'no finite points'):
+            counts = {kv.key: kv.value for kv in self.diags[-1].values}
+        for reason in ('unknown frame', 'too old', 'empty cloud', 'no finite points', 'malformed message'):
             self.assertIn(reason, text)
+        self.assertIn('300-byte message is not a sensor_msgs/PointCloud2', text)
+        self.assertEqual(counts.get('rejected: malformed message'), '3', counts)
 
         # 3) Still alive: the wall goes away (free space ray-cast through it from the far wall) and clears.
         # Rays to a far wall (6 m) and to the floor between 3.3 and 6 m pass through every voxel of the old wall.

@@ -7,6 +7,10 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 
+#include <geometry_msgs/PoseStamped.h>
+#include <ros/serialization.h>
+
+#include "hf_obstacle_map/checked_message.h"
 #include "hf_obstacle_map/people_frames.h"
 #include "hf_obstacle_map/ros_adapters.h"
 
@@ -110,4 +114,71 @@ int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   ros::Time::init();
   return RUN_ALL_TESTS();
+}
+
+namespace {
+// What roscpp does with a received frame for a subscriber of M: deserialize it from the bytes.
+template <class M>
+hf_obstacle_map::Checked<M> receive(std::vector<uint8_t> bytes) {
+  hf_obstacle_map::Checked<M> out;
+  ros::serialization::IStream s(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  ros::serialization::deserialize(s, out);
+  return out;
+}
+template <class M>
+std::vector<uint8_t> bytesOf(const M& m) {
+  std::vector<uint8_t> b(ros::serialization::serializationLength(m));
+  ros::serialization::OStream s(b.data(), static_cast<uint32_t>(b.size()));
+  ros::serialization::serialize(s, m);
+  return b;
+}
+}  // namespace
+
+TEST(Checked, HasTheTypeOfItsMessage) {
+  using C = hf_obstacle_map::Checked<sensor_msgs::PointCloud2>;
+  EXPECT_STREQ(ros::message_traits::md5sum<C>(), ros::message_traits::md5sum<sensor_msgs::PointCloud2>());
+  EXPECT_STREQ(ros::message_traits::datatype<C>(), "sensor_msgs/PointCloud2");
+  EXPECT_STREQ(ros::message_traits::definition<C>(), ros::message_traits::definition<sensor_msgs::PointCloud2>());
+}
+
+TEST(Checked, AValidFrameIsItsMessage) {
+  auto m = cloud(5);
+  m.header.frame_id = "livox_frame";
+  const auto got = receive<sensor_msgs::PointCloud2>(bytesOf(m));
+  EXPECT_EQ(got.error, "");
+  EXPECT_EQ(got.msg.width, 5u);
+  EXPECT_EQ(got.msg.header.frame_id, "livox_frame");
+  EXPECT_EQ(got.msg.data, m.data);
+}
+
+TEST(Checked, TruncatedFrameIsReported) {
+  geometry_msgs::PoseStamped o;
+  o.header.frame_id = "odom";
+  auto b = bytesOf(o);
+  b.resize(b.size() / 2);
+  const auto got = receive<geometry_msgs::PoseStamped>(b);
+  EXPECT_NE(got.error.find("is not a geometry_msgs/PoseStamped (it reads past its end)"), std::string::npos) << got.error;
+  EXPECT_EQ(got.bytes, b.size());
+  EXPECT_EQ(got.msg.header.frame_id, "");  // nothing half-read is left in msg
+}
+
+TEST(Checked, BytesLeftOverAreReported) {
+  geometry_msgs::PoseStamped o;
+  auto b = bytesOf(o);
+  b.insert(b.end(), 7, 0);
+  const auto got = receive<geometry_msgs::PoseStamped>(b);
+  EXPECT_NE(got.error.find("7 bytes left over"), std::string::npos) << got.error;
+}
+
+TEST(Checked, RandomBytesNeverThrow) {
+  std::srand(3);
+  int bad = 0;
+  for (int k = 0; k < 200; ++k) {
+    std::vector<uint8_t> b(std::rand() % 2048);
+    for (auto& x : b) x = static_cast<uint8_t>(std::rand());
+    hf_obstacle_map::Checked<sensor_msgs::PointCloud2> got;
+    EXPECT_NO_THROW(got = receive<sensor_msgs::PointCloud2>(b));
+    bad += !got.error.empty();
+  }
+  EXPECT_GT(bad, 190);  // a random frame is almost never a cloud
 }

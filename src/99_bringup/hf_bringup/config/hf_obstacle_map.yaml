@@ -34,3 +34,4 @@ publish_dynamic: true         # false leaves people out of obstacles/points (liv
 max_cloud_age: 0.5            # s; older clouds are rejected (diagnostics + warning)
 tf_timeout: 0.1               # s to wait for odom -> base_link at the cloud stamp
 marker_rate: 2.0              # Hz of obstacles/markers (0 = off)
+expected_cloud_rate: 10.0     # Hz, robot.yaml sensors/lidar/rate: diagnostics warn below 75 % of it (0 = off)

@@ -1,6 +1,7 @@
 """Helpers shared by the packages' rostests (ROS: imports rospy and geometry_msgs; not used at run time)."""
 import threading
 
+import genpy
 import rospy
 from geometry_msgs.msg import TransformStamped
 
@@ -37,3 +38,26 @@ def record(owner, name, topic, msg_type, items=None):
 def statuses_named(part):
     """items= for record() on /diagnostics: the statuses whose name contains `part`."""
     return lambda msg: [s for s in msg.status if part in s.name]
+
+
+def raw_class(cls):
+    """A message class of cls's type and md5sum carrying already serialized bytes: a typed subscriber accepts
+    it (rospy.AnyMsg publishers cannot serve typed subscribers) and nothing is deserialized to pass it on. The
+    fault suite's relays pass frames on with it; rostests send frames that do not deserialize with it."""
+    class Raw(genpy.Message):
+        _type = cls._type
+        _md5sum = cls._md5sum
+        _full_text = cls._full_text
+        _has_header = False          # rospy would set header.seq: the bytes go out as they came
+        __slots__ = ['buff']
+        _slot_types = ['uint8[]']
+
+        def __init__(self, buff=b''):
+            self.buff = buff
+
+        def serialize(self, out):
+            out.write(self.buff)
+
+        def deserialize(self, _str):
+            return self
+    return Raw

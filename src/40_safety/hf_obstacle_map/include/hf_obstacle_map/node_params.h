@@ -24,6 +24,7 @@ struct NodeParams {
   double tf_timeout = 0.1;      // s
   double marker_rate = 2.0;     // Hz
   double people_max_age = 0.5;  // s
+  double expected_cloud_rate = 10.0;  // Hz of lidar/points (robot.yaml sensors/lidar/rate); 0 = not checked
 };
 
 const hf_param_check::Declarations<NodeParams>& nodeDeclarations();
