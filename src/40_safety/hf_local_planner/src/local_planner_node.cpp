@@ -1,8 +1,12 @@
 // local_planner_node: wires ROS to the ROS-free Planner (odometry, obstacle clouds, the raw lidar scan through
 // hf_obstacle_map's CloudFilter, detected people, requests in; cmd_vel, status, markers, diagnostics out).
+// Every input is subscribed through hf_obstacle_map's Checked<M>: a frame that does not deserialize is counted
+// per topic and reported; the rates of the clouds and of odometry are checked against the expected ones.
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -10,7 +14,9 @@
 #include <geometry_msgs/Twist.h>
 #include <hf_msgs/PersonArray.h>
 #include <hf_msgs/PlannerStatus.h>
+#include <hf_obstacle_map/checked_message.h>
 #include <hf_obstacle_map/people_frames.h>
+#include <hf_obstacle_map/rate_monitor.h>
 #include <hf_obstacle_map/ros_adapters.h>
 #include <hf_param_check/dynamic_params.h>
 #include <nav_msgs/Odometry.h>
@@ -28,29 +34,31 @@ namespace hf_local_planner {
 namespace {
 
 constexpr double kTfSlack = 0.1;  // s: a pose at most this far from a scan's / an image's stamp
+using hf_obstacle_map::Checked;
 
 class LocalPlannerNode {
  public:
   LocalPlannerNode(ros::NodeHandle& nh, ros::NodeHandle& pnh, const PlannerParams& pp, const NodeParams& np)
-      : nh_(nh), np_(np), hard_(pp.limits), planner_(pp), filter_(lidarFilterParams(pp, np)), tf_listener_(tf_) {
+      : nh_(nh), np_(np), hard_(pp.limits), planner_(pp), filter_(lidarFilterParams(pp, np)), tf_listener_(tf_),
+        cloud_rate_(np.expected_cloud_rate), lidar_rate_(np.expected_cloud_rate), odom_rate_(np.expected_odom_rate) {
     cmd_pub_ = nh_.advertise<geometry_msgs::Twist>("cmd_vel", 1);
     status_pub_ = nh_.advertise<hf_msgs::PlannerStatus>("local_planner/status", 1);
     interventions_pub_ = nh_.advertise<std_msgs::UInt32>("local_planner/interventions", 1);
     traj_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("local_planner/trajectories", 1);
     diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("diagnostics", 1);
-    subs_.push_back(nh_.subscribe("odom", 5, &LocalPlannerNode::odomCb, this, ros::TransportHints().tcpNoDelay()));
-    subs_.push_back(nh_.subscribe("obstacles/points", 2, &LocalPlannerNode::cloudCb, this));
+    const auto nodelay = ros::TransportHints().tcpNoDelay();
+    subscribe<nav_msgs::Odometry>("odom", 5, &LocalPlannerNode::odomCb, &odom_rate_, nodelay);
+    subscribe<sensor_msgs::PointCloud2>("obstacles/points", 2, &LocalPlannerNode::cloudCb, &cloud_rate_);
     if (np_.lidar_obstacles)
-      subs_.push_back(nh_.subscribe("lidar/points", 1, &LocalPlannerNode::lidarCb, this, ros::TransportHints().tcpNoDelay()));
-    subs_.push_back(nh_.subscribe("following/cmd_request", 5, &LocalPlannerNode::cmdCb, this));
-    subs_.push_back(nh_.subscribe("following/local_goal", 5, &LocalPlannerNode::goalCb, this));
+      subscribe<sensor_msgs::PointCloud2>("lidar/points", 1, &LocalPlannerNode::lidarCb, &lidar_rate_, nodelay);
+    subscribe<geometry_msgs::Twist>("following/cmd_request", 5, &LocalPlannerNode::cmdCb);
+    subscribe<geometry_msgs::PoseStamped>("following/local_goal", 5, &LocalPlannerNode::goalCb);
     if (pp.nav_people_radius > 0 || pp.people_predict_decel > 0) {
       // one subscription per camera; people seen by both are merged by the planner's tracks
       const std::vector<std::string> topics{"perception/fisheye/persons", "perception/rgbd/persons"};
       people_ = hf_obstacle_map::PeopleFrames(topics.size());
       for (size_t k = 0; k < topics.size(); ++k)
-        subs_.push_back(nh_.subscribe<hf_msgs::PersonArray>(
-            topics[k], 2, [this, k](const hf_msgs::PersonArray::ConstPtr& m) { personsCb(k, *m); }));
+        subscribe<hf_msgs::PersonArray>(topics[k], 2, [this, k](const hf_msgs::PersonArray& m) { personsCb(k, m); });
     }
     dyn_ = std::make_unique<hf_param_check::DynamicParams<PlannerParams, LocalPlannerConfig>>(
         plannerDeclarations(), ros::NodeHandle(pnh, kLiveNamespace), pp, [this](const PlannerParams& p) { pending_ = std::make_unique<PlannerParams>(p); },
@@ -63,10 +71,37 @@ class LocalPlannerNode {
   }
 
  private:
-  void odomCb(const nav_msgs::Odometry::ConstPtr& m) {
-    if (!m->header.frame_id.empty() && m->header.frame_id != np_.odom_frame)
-      return reject("odometry in frame '" + m->header.frame_id + "', expected '" + np_.odom_frame + "'");
-    const hf_local_planner::RobotState s = stateFromOdometry(*m, ros::Time::now().toSec());
+  // `topic` through Checked<M>: a frame that is not an M is counted and reported, never given to `use`;
+  // every frame counts for the topic's rate (when `rate` is given).
+  template <class M, class Use>
+  void subscribe(const std::string& topic, uint32_t queue, Use use, hf_obstacle_map::RateMonitor* rate = nullptr,
+                 const ros::TransportHints& hints = ros::TransportHints()) {
+    const std::function<void(const M&)> f = [this, use](const M& m) { invoke(use, m); };
+    const std::string name = nh_.resolveName(topic);
+    subs_.push_back(nh_.subscribe<Checked<M>>(
+        topic, queue,
+        [this, name, f, rate](const typename Checked<M>::ConstPtr& m) {
+          if (rate) rate->tick(ros::Time::now().toSec());
+          if (!m->error.empty()) return malformed(name, hf_obstacle_map::malformedReason(name, *m));
+          f(m->msg);
+        },
+        ros::VoidConstPtr(), hints));
+    if (rate) rates_.emplace_back(name, rate);
+  }
+  template <class M>
+  void invoke(void (LocalPlannerNode::*cb)(const M&), const M& m) { (this->*cb)(m); }
+  template <class M, class F>
+  void invoke(const F& cb, const M& m) { cb(m); }
+
+  void malformed(const std::string& topic, const std::string& why) {
+    ++counters_.malformed[topic];
+    reject(why);
+  }
+
+  void odomCb(const nav_msgs::Odometry& m) {
+    if (!m.header.frame_id.empty() && m.header.frame_id != np_.odom_frame)
+      return reject("odometry in frame '" + m.header.frame_id + "', expected '" + np_.odom_frame + "'");
+    const hf_local_planner::RobotState s = stateFromOdometry(m, ros::Time::now().toSec());
     // reported in diagnostics (WARN); the pose is used as it is, tf carries the same jump to the obstacles
     const std::string jump = have_odom_ ? odometryJump(state_, s) : "";
     if (!jump.empty()) reject(jump);
@@ -74,13 +109,13 @@ class LocalPlannerNode {
     have_odom_ = true;
   }
 
-  void cloudCb(const sensor_msgs::PointCloud2::ConstPtr& m) {
-    const double now = ros::Time::now().toSec(), stamp = m->header.stamp.isZero() ? now : m->header.stamp.toSec();
+  void cloudCb(const sensor_msgs::PointCloud2& m) {
+    const double now = ros::Time::now().toSec(), stamp = m.header.stamp.isZero() ? now : m.header.stamp.toSec();
     if (!usableStamp("obstacle cloud", stamp, last_cloud_stamp_, now)) return;
-    if (!usableCloud("obstacle cloud", *m, false)) return;
+    if (!usableCloud("obstacle cloud", m, false)) return;
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    if (m->header.frame_id != np_.odom_frame && !lookup(np_.odom_frame, *m, 0.0, &T)) return;
-    cloudToOdom(*m, T, &map_pts_, &counters_.dropped);
+    if (m.header.frame_id != np_.odom_frame && !lookup(np_.odom_frame, m, 0.0, &T)) return;
+    cloudToOdom(m, T, &map_pts_, &counters_.dropped);
     last_cloud_stamp_ = stamp;
     have_map_ = true;
     counters_.empty_clouds += map_pts_.empty();
@@ -90,23 +125,23 @@ class LocalPlannerNode {
 
   // The raw scan through CloudFilter (floor, ceiling, the robot itself, far points dropped), then in odom with
   // one point per lidar_cell cell. Added to the map's points; it does not make stale map data fresh.
-  void lidarCb(const sensor_msgs::PointCloud2::ConstPtr& m) {
+  void lidarCb(const sensor_msgs::PointCloud2& m) {
     const double now = ros::Time::now().toSec();
-    if (m->header.stamp.isZero() || m->header.frame_id.empty()) return reject("lidar cloud without stamp or frame_id: ignored");
-    if (!usableStamp("lidar cloud", m->header.stamp.toSec(), last_lidar_stamp_, now)) return;
-    if (!usableCloud("lidar cloud", *m, true)) return;
+    if (m.header.stamp.isZero() || m.header.frame_id.empty()) return reject("lidar cloud without stamp or frame_id: ignored");
+    if (!usableStamp("lidar cloud", m.header.stamp.toSec(), last_lidar_stamp_, now)) return;
+    if (!usableCloud("lidar cloud", m, true)) return;
     Eigen::Isometry3d base_T_s, odom_T_base;
-    if (!lookup(np_.base_frame, *m, 0.0, &base_T_s)) return;
+    if (!lookup(np_.base_frame, m, 0.0, &base_T_s)) return;
     try {
-      odom_T_base = hf_obstacle_map::lookupIsometry(tf_, np_.odom_frame, np_.base_frame, m->header.stamp, np_.tf_timeout, kTfSlack);
+      odom_T_base = hf_obstacle_map::lookupIsometry(tf_, np_.odom_frame, np_.base_frame, m.header.stamp, np_.tf_timeout, kTfSlack);
     } catch (const tf2::TransformException& e) {
       return reject(std::string("lidar cloud: no odometry at its stamp: ") + e.what());
     }
     hf_obstacle_map::Cloud raw, kept;
-    pcl::fromROSMsg(*m, raw);
+    pcl::fromROSMsg(m, raw);
     filter_.apply(raw, base_T_s.cast<float>(), kept, nullptr);
     pointsToOdomCells(kept, odom_T_base, np_.lidar_cell, &lidar_pts_);
-    last_lidar_stamp_ = m->header.stamp.toSec();
+    last_lidar_stamp_ = m.header.stamp.toSec();
     ++counters_.lidar_clouds;
     commitObstacles(now);
   }
@@ -131,19 +166,19 @@ class LocalPlannerNode {
     counters_.lidar_points = lidar_fresh ? lidar_pts_.size() : 0;
   }
 
-  void cmdCb(const geometry_msgs::Twist::ConstPtr& m) {  // NaN, huge values: the planner rejects and brakes
-    request_ = Request::velocity(m->linear.x, m->angular.z, ros::Time::now().toSec());
+  void cmdCb(const geometry_msgs::Twist& m) {  // NaN, huge values: the planner rejects and brakes
+    request_ = Request::velocity(m.linear.x, m.angular.z, ros::Time::now().toSec());
   }
 
-  void goalCb(const geometry_msgs::PoseStamped::ConstPtr& m) {
-    const auto& p = m->pose.position;
+  void goalCb(const geometry_msgs::PoseStamped& m) {
+    const auto& p = m.pose.position;
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return reject("local goal with non-finite position: rejected");
-    if (m->header.frame_id.empty()) return reject("local goal without frame_id: rejected");
-    geometry_msgs::PoseStamped g = *m;
+    if (m.header.frame_id.empty()) return reject("local goal without frame_id: rejected");
+    geometry_msgs::PoseStamped g = m;
     try {
-      if (m->header.frame_id != np_.odom_frame) g = tf_.transform(*m, np_.odom_frame, ros::Duration(np_.tf_timeout));
+      if (m.header.frame_id != np_.odom_frame) g = tf_.transform(m, np_.odom_frame, ros::Duration(np_.tf_timeout));
     } catch (const tf2::TransformException& e) {
-      return reject("local goal in frame '" + m->header.frame_id + "' cannot be transformed to '" + np_.odom_frame + "': " + e.what() + ": rejected");
+      return reject("local goal in frame '" + m.header.frame_id + "' cannot be transformed to '" + np_.odom_frame + "': " + e.what() + ": rejected");
     }
     request_ = Request::goal(g.pose.position.x, g.pose.position.y, ros::Time::now().toSec(), yawOf(g.pose.orientation));
   }
@@ -209,7 +244,13 @@ class LocalPlannerNode {
   void diagnostics(const ros::TimerEvent&) {
     diagnostic_msgs::DiagnosticArray a;
     a.header.stamp = ros::Time::now();
-    a.status.push_back(diagnosticsMsg(last_.status, counters_, modeName(planner_.params().mode), planner_.obstacleCount(), planner_.peopleCount()));
+    std::vector<std::string> rates;  // inputs slower than expected
+    for (auto& r : rates_) {
+      const std::string why = r.second->problem(r.first, a.header.stamp.toSec());
+      if (!why.empty()) rates.push_back(why);
+    }
+    a.status.push_back(diagnosticsMsg(last_.status, counters_, modeName(planner_.params().mode), planner_.obstacleCount(),
+                                      planner_.peopleCount(), rates));
     a.status.back().name = "hf_local_planner: " + ros::this_node::getName();
     counters_.reported_rejections = counters_.rejections;
     diag_pub_.publish(a);
@@ -235,6 +276,8 @@ class LocalPlannerNode {
   std::vector<Point2> pts_, map_pts_, lidar_pts_;  // the planner's = the map's + the raw scan's (while fresh)
   double last_cloud_stamp_ = -1e300, last_lidar_stamp_ = -1e300;
   NodeCounters counters_;
+  hf_obstacle_map::RateMonitor cloud_rate_, lidar_rate_, odom_rate_;
+  std::vector<std::pair<std::string, hf_obstacle_map::RateMonitor*>> rates_;  // resolved topic, its monitor
 };
 
 }  // namespace

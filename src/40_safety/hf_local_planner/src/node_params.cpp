@@ -33,6 +33,11 @@ const hf_param_check::Declarations<NodeParams>& nodeDeclarations() {
           "m, robot height for the body crop (robot.yaml `robot/height`)");
     d.add("lidar_cell", &NodeParams::lidar_cell, k.lidar_cell, Range::closed(0.01, 0.5),
           "m: the raw scan is reduced to one point (cell centre, `odom`) per cell of this grid");
+    d.add("expected_cloud_rate", &NodeParams::expected_cloud_rate, k.expected_cloud_rate, Range::nonNegative(),
+          "Hz of `obstacles/points` and `lidar/points` (robot.yaml `sensors/lidar/rate`); below 75 % of it over "
+          "2 s the diagnostics warn with the measured rate (0 = not checked)");
+    d.add("expected_odom_rate", &NodeParams::expected_odom_rate, k.expected_odom_rate, Range::nonNegative(),
+          "Hz of `odom`; below 75 % of it over 2 s the diagnostics warn with the measured rate (0 = not checked)");
     d.check([](const NodeParams& p) -> std::string {
       if (p.odom_frame.empty() || p.base_frame.empty()) return "odom_frame/base_frame must not be empty";
       return p.lidar_min_z < p.lidar_max_z ? "" : "lidar_min_z must be below lidar_max_z";

@@ -31,6 +31,7 @@ void splitParams(const ParamMap& values, const std::string& where, PlannerParams
     else if (key == "robot/footprint_radius") mapped = "footprint_radius";
     else if (key == "robot/base_frame" || key == "robot/odom_frame") mapped = key.substr(6);
     else if (key == "robot/height") mapped = "lidar_body_height";
+    else if (key == "sensors/lidar/rate") mapped = "expected_cloud_rate";
     else if (key.rfind("sensors/", 0) == 0 || key.rfind("robot/", 0) == 0) continue;  // rest of robot.yaml
     ParamMap& to = nd.find(mapped) ? nv : pv;
     if (to.count(mapped)) {  // e.g. max_v and robot/limits/max_v
@@ -205,13 +206,19 @@ visualization_msgs::MarkerArray rolloutMarkers(const std::vector<Rollout>& rs, i
 }
 
 diagnostic_msgs::DiagnosticStatus diagnosticsMsg(const PlanStatus& st, const NodeCounters& c, const std::string& mode,
-                                                 size_t obstacle_points, size_t people) {
+                                                 size_t obstacle_points, size_t people,
+                                                 const std::vector<std::string>& slow_inputs) {
   diagnostic_updater::DiagnosticStatusWrapper d;
   d.hardware_id = "local_planner";
+  const bool new_rejections = c.rejections > c.reported_rejections;
   d.level = st.emergency_stop ? diagnostic_msgs::DiagnosticStatus::ERROR
-            : (st.intervened || c.rejections > c.reported_rejections) ? diagnostic_msgs::DiagnosticStatus::WARN
-                                                                     : diagnostic_msgs::DiagnosticStatus::OK;
+            : (st.intervened || new_rejections || !slow_inputs.empty()) ? diagnostic_msgs::DiagnosticStatus::WARN
+                                                                       : diagnostic_msgs::DiagnosticStatus::OK;
   d.message = st.reason.empty() ? "nominal" : st.reason;
+  if (new_rejections)
+    d.message += "; " + std::to_string(c.rejections - c.reported_rejections) +
+                 " inputs rejected since the last report (last: " + c.last_rejection + ")";
+  for (const auto& s : slow_inputs) d.message += "; input rate low: " + s;
   d.add("mode", mode);
   d.add("cycles", std::to_string(c.cycles));
   d.add("interventions", std::to_string(st.interventions));
@@ -228,6 +235,7 @@ diagnostic_msgs::DiagnosticStatus diagnosticsMsg(const PlanStatus& st, const Nod
   d.add("dropped_non_finite_points", std::to_string(c.dropped));
   d.add("rejected_inputs", std::to_string(c.rejections));
   d.add("last_rejection", c.last_rejection);
+  for (const auto& m : c.malformed) d.add("malformed frames (do not deserialize): " + m.first, std::to_string(m.second));
   return d;
 }
 

@@ -63,3 +63,4 @@ lidar_max_z: 1.80             # m: ceiling points above dropped
 lidar_max_range: 4.0          # m from the robot
 lidar_body_margin: 0.0        # m beyond the footprint: own-body points dropped
 lidar_cell: 0.05              # m: one point per cell
+expected_odom_rate: 50.0      # Hz (hf_sim and the base driver): diagnostics warn below 75 % of it; the cloud rate is robot.yaml sensors/lidar/rate

@@ -24,6 +24,10 @@ struct NodeParams {
   double lidar_body_margin = 0.0;   // m: points within footprint_radius + this (and the robot's height) are the robot
   double lidar_body_height = 1.10;  // m, robot height (robot.yaml robot/height)
   double lidar_cell = 0.05;         // m: the scan is reduced to one point per cell of this grid (odom)
+  // Input rates (diagnostics warn below 75 % over 2 s; 0 = not checked): a lidar at half rate or a starved
+  // odometry driver still looks fresh to the staleness checks.
+  double expected_cloud_rate = 10.0;  // Hz of obstacles/points and lidar/points (robot.yaml sensors/lidar/rate)
+  double expected_odom_rate = 0.0;    // Hz of odom
 };
 
 const hf_param_check::Declarations<NodeParams>& nodeDeclarations();

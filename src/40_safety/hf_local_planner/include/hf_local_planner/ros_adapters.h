@@ -2,6 +2,7 @@
 // loading (robot.yaml's tree included), PointCloud2 -> odom xy, and the node's output messages.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,7 +28,8 @@ constexpr const char* kLiveNamespace = "live";
 
 // Every private parameter, strictly. robot.yaml's tree (robot/..., sensors/...) may be loaded into the
 // private namespace: robot/limits/* and robot/footprint_radius feed the planner, robot/base_frame,
-// robot/odom_frame and robot/height the node, the rest of robot.yaml is ignored. Throws ParamError.
+// robot/odom_frame, robot/height and sensors/lidar/rate (expected_cloud_rate) the node, the rest of robot.yaml
+// is ignored. Throws ParamError.
 void loadParams(const ros::NodeHandle& pnh, PlannerParams* planner, NodeParams* node);
 // The same split of a flat map (tests): robot.yaml's keys as "robot/limits/max_v".
 void splitParams(const ParamMap& values, const std::string& where, PlannerParams* planner, NodeParams* node);
@@ -63,10 +65,14 @@ visualization_msgs::MarkerArray rolloutMarkers(const std::vector<Rollout>& rollo
 // What the node counts for its diagnostics.
 struct NodeCounters {
   size_t cycles = 0, estops = 0, clouds = 0, empty_clouds = 0, lidar_clouds = 0, lidar_points = 0, dropped = 0;
-  size_t rejections = 0, reported_rejections = 0;
+  size_t rejections = 0, reported_rejections = 0;  // every rejected input (malformed frames included)
+  std::map<std::string, size_t> malformed;          // topic -> frames that did not deserialize
   std::string last_rejection;
 };
+// WARN (at least) while there are rejections not reported yet or `slow_inputs` (RateMonitor::problem lines);
+// the message is the planner's reason, then the new rejections' count and the last one, then the slow inputs.
 diagnostic_msgs::DiagnosticStatus diagnosticsMsg(const PlanStatus& last, const NodeCounters& c, const std::string& mode,
-                                                 size_t obstacle_points, size_t people);
+                                                 size_t obstacle_points, size_t people,
+                                                 const std::vector<std::string>& slow_inputs = {});
 
 }  // namespace hf_local_planner
