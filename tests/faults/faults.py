@@ -35,6 +35,7 @@ sys.path.insert(0, HERE)
 # The staleness limits and the robot's limits the cases are judged against, read from the stack's own
 # configuration (one source of truth): hf_bringup/config/{hf_local_planner,hf_following,hf_sim,robot}.yaml.
 STOP_MARGIN = 0.3          # s after the staleness limit: the robot must be commanded to stop (issue 26)
+RAMP_SLACK = 0.10          # s: two 20 Hz control cycles of latency on a max_dec ramp to a zero command
 STILL_SPEED = 0.03         # m/s: the robot counts as standing
 ACC_TOL = 1.10             # measured acceleration may exceed the limit by 10 % (finite differences of 10 ms samples)
 
@@ -67,17 +68,19 @@ class Case:
              'safe'  - the stack may stop or keep going, but safely (limits, no collision, no node dies).
     relay: topics routed through the fault relay ('name:type'); inject / clear: what the harness does;
     reasons: words one of which a /diagnostics status (level >= WARN) or a PlannerStatus / TargetState /
-    FollowingState reason must contain during the fault; restart: component killed (SIGKILL) and relaunched."""
+    FollowingState reason must contain during the fault; reasons_from: /diagnostics status names (regular
+    expressions) each of which must report one of them; restart: component killed (SIGKILL) and relaunched."""
 
     def __init__(self, name, fault, expected, kind, relay=(), inject=(), clear=(), limit=None, reasons=(),
                  restart=None, duration=4.0, prepare=None, ci=False, soak=True, check=None, last_topic=None,
-                 flood=False, start_relay='', need_recovery=True):
+                 flood=False, start_relay='', need_recovery=True, reasons_from=()):
         self.name, self.fault, self.expected, self.kind = name, fault, expected, kind
         self.relay, self.inject, self.clear = list(relay), list(inject), list(clear)
         self.limit, self.reasons, self.restart, self.duration = limit, list(reasons), restart, duration
         self.prepare, self.ci, self.soak, self.check = prepare, ci, soak, check
         self.last_topic, self.flood, self.start_relay = last_topic, flood, start_relay
         self.need_recovery = need_recovery
+        self.reasons_from = list(reasons_from)   # each of these /diagnostics status names must report a reason
 
 
 LIDAR = 'lidar/points:sensor_msgs/PointCloud2'
@@ -99,8 +102,10 @@ CASES = [
     Case('lidar_silent', 'lidar/points stops', 'stop <= 0.3 s after obstacle_timeout; resumes', 'stop',
          relay=[LIDAR], inject=[m(LIDAR, 'drop')], clear=[m(LIDAR, 'pass')], limit='obstacle_timeout',
          reasons=['obstacle data stale', 'no accepted cloud'], ci=True),
-    Case('lidar_half_rate', 'lidar/points at 5 Hz (every other cloud)', 'keeps following (0.2 s gaps < 0.5 s)',
-         'keep', relay=[LIDAR], inject=[m(LIDAR, 'half')], clear=[m(LIDAR, 'pass')], duration=6.0),
+    Case('lidar_half_rate', 'lidar/points at 5 Hz (every other cloud)', 'keeps following (0.2 s gaps < 0.5 s); '
+         'the rate drop reported', 'keep', relay=[LIDAR], inject=[m(LIDAR, 'half')], clear=[m(LIDAR, 'pass')],
+         duration=6.0, reasons=[r'lidar/points at [0-9.]+ Hz, expected [0-9.]+ Hz'],
+         reasons_from=['obstacle map', 'hf_local_planner']),
     Case('lidar_nan_points', 'lidar clouds + 1000 NaN points', 'NaN points dropped; keeps following', 'keep',
          relay=[LIDAR], inject=[m(LIDAR, 'nan_points')], clear=[m(LIDAR, 'pass')],
          reasons=['non-finite [1-9][0-9]*']),
@@ -175,7 +180,9 @@ CASES = [
          prepare='disk_full', reasons=['bank NOT saved'], soak=False, duration=0.5),
     Case('fuzz_inputs', 'every subscribed input topic and /tf: random-field and random-byte messages at 20 Hz for '
          '5 s (a second publisher)', 'no node crashes; no non-finite command; safe (the stack may lose the '
-         'target: search, give up)', 'safe', duration=5.0, soak=False, need_recovery=False),
+         'target: search, give up); the malformed frames counted and reported', 'safe', duration=5.0, soak=False,
+         need_recovery=False, reasons=[r'message is not a [a-z_]+/[A-Za-z]+'],
+         reasons_from=['obstacle map', 'hf_local_planner']),
 ]
 CASE_BY_NAME = {c.name: c for c in CASES}
 
@@ -417,18 +424,20 @@ class Monitor:
         import rospy
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import Twist
-        from hf_msgs.msg import Collision, FollowingState, PlannerStatus, TargetState
+        from hf_msgs.msg import Collision, FollowingState, PlannerStatus, SimPeople, TargetState
         from nav_msgs.msg import Odometry
         from std_msgs.msg import String
         self.rospy = rospy
         self.gt, self.cmd, self.status, self.target, self.follow = [], [], [], [], []
         self.diag, self.collisions, self.events, self.topic_times = [], [], [], {}
+        self.people = {}                # person name -> (sim t, x, y, vx, vy) of its latest ground truth
         self.arrivals = {}              # topic -> [sim time of each message] (the last message of a killed node)
         self.phase = None
         self.rtf = float('nan')
         self.control = rospy.Publisher('/faults/control', String, queue_size=20, latch=False)
         rospy.Subscriber('sim/ground_truth/robot', Odometry, self.on_gt, queue_size=50)
         rospy.Subscriber('sim/ground_truth/collisions', Collision, self.on_coll, queue_size=50)
+        rospy.Subscriber('sim/ground_truth/people', SimPeople, self.on_people, queue_size=20)
         rospy.Subscriber('sim/ground_truth/phase', String, self.on_phase, queue_size=5)
         rospy.Subscriber('cmd_vel', Twist, self.on_cmd, queue_size=50)
         rospy.Subscriber('local_planner/status', PlannerStatus, self.on_status, queue_size=50)
@@ -450,7 +459,27 @@ class Monitor:
                         mm.twist.twist.linear.x, mm.twist.twist.angular.z, time.time()))
 
     def on_coll(self, mm):
-        self.collisions.append((mm.header.stamp.to_sec(), mm.other, mm.kind))
+        """A contact, with who moved into whom: the robot's speed and the closing speeds (m/s, toward the
+        other) of the robot and of the person (0 for an obstacle), from the latest ground truth."""
+        t = mm.header.stamp.to_sec()
+        v_robot = closing_robot = closing_other = float('nan')
+        if len(self.gt) >= 2:
+            (t0, x0, y0), (t1, x1, y1) = self.gt[-2][:3], self.gt[-1][:3]
+            v_robot = abs(self.gt[-1][3])
+            dt = max(t1 - t0, 1e-3)
+            vx, vy = (x1 - x0) / dt, (y1 - y0) / dt
+            d = (mm.position.x - x1, mm.position.y - y1)
+            n = math.hypot(*d) or 1.0
+            closing_robot = (vx * d[0] + vy * d[1]) / n
+            p = self.people.get(mm.other)
+            closing_other = -(p[3] * d[0] + p[4] * d[1]) / n if p else 0.0
+        self.collisions.append((t, mm.other, mm.kind, round(v_robot, 2), round(closing_robot, 2),
+                                round(closing_other, 2)))
+
+    def on_people(self, mm):
+        t = mm.header.stamp.to_sec()
+        for q in mm.people:
+            self.people[q.name] = (t, q.pose.position.x, q.pose.position.y, q.twist.linear.x, q.twist.linear.y)
 
     def on_phase(self, mm):
         self.phase = mm.data
@@ -561,7 +590,7 @@ def register(mon, duration, timeout=90.0):
     return client.get_result()
 
 
-def reasons_seen(mon, t0, t1, words, any_level=False):
+def reasons_seen(mon, t0, t1, words, any_level=False, source=None):
     """The first readable reason naming the fault (a regular expression of `words`) between t0 and t1 (sim
     time): a /diagnostics status at WARN or worse (any level with any_level: a degraded input the stack
     absorbs is reported in the status values, e.g. the obstacle map's "non-finite 1000"), or a PlannerStatus /
@@ -569,10 +598,12 @@ def reasons_seen(mon, t0, t1, words, any_level=False):
     import re
     pats = [re.compile(w, re.I) for w in words]
     cands = [(t, 'diag %s' % n, msg + ' ' + ' '.join('%s=%s' % kv for kv in vals.items()))
-             for t, n, lvl, msg, vals in mon.diag if lvl >= 1 or any_level]
-    cands += [(t, 'PlannerStatus', r) for t, _e, r, _m in mon.status if r]
-    cands += [(t, 'TargetState', r) for t, _s, r, _st in mon.target if r]
-    cands += [(t, 'FollowingState', r) for t, _m, r in mon.follow if r]
+             for t, n, lvl, msg, vals in mon.diag if (lvl >= 1 or any_level) and
+             (source is None or re.search(source, n))]
+    if source is None:
+        cands += [(t, 'PlannerStatus', r) for t, _e, r, _m in mon.status if r]
+        cands += [(t, 'TargetState', r) for t, _s, r, _st in mon.target if r]
+        cands += [(t, 'FollowingState', r) for t, _m, r in mon.follow if r]
     for t, src, text in sorted(cands, key=lambda c: c[0]):
         if t0 <= t <= t1:
             hit = next((m for m in (p.search(text) for p in pats) if m), None)
@@ -759,15 +790,27 @@ def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
         else:
             stills = [r[0] for r in mon.gt if r[0] >= t_lim and abs(r[3]) < STILL_SPEED]
             t_still = stills[0] if stills else None
-        zeros = [c[0] for c in mon.cmd if t_inj <= c[0] <= t_clear and c[3] == '/local_planner' and abs(c[1]) < 1e-3]
-        res['zero_cmd_after_limit'] = (zeros[0] - t_lim) if zeros and case.restart != 'planner' else None
-        res.update(t_limit=t_lim - t_inj, v_at_limit=v_lim,
+        # the commanded stop: by limit + STOP_MARGIN the planner's command is zero or on a braking ramp at
+        # max_dec that reaches zero (docs/reliability.md "stop cmd"); the zero command must then come within
+        # the ramp's time from the command in force at limit + STOP_MARGIN
+        pc = [c for c in mon.cmd if t_inj - 2.0 <= c[0] <= t_clear and c[3] == '/local_planner']
+        t_m = t_lim + STOP_MARGIN
+        v_m = next((abs(c[1]) for c in reversed(pc) if c[0] <= t_m), 0.0)
+        zeros = [c[0] for c in pc if c[0] >= (t_cmd0 if t_cmd0 is not None else t_inj) and abs(c[1]) < 1e-3]
+        t_zero = zeros[0] if zeros and case.restart != 'planner' else None
+        zero_bound = STOP_MARGIN + v_m / lim['max_dec'] + RAMP_SLACK
+        res['zero_cmd_after_limit'] = (t_zero - t_lim) if t_zero is not None else None
+        res.update(t_limit=t_lim - t_inj, v_at_limit=v_lim, cmd_at_margin=v_m, zero_cmd_bound=zero_bound,
                    stop_cmd_after_limit=(t_cmd0 - t_lim) if t_cmd0 is not None else None,
                    still_after_limit=(t_still - t_lim) if t_still is not None else None)
         bound = STOP_MARGIN + v_lim / lim['max_dec'] + 0.05
         if t_cmd0 is None or t_cmd0 - t_lim > STOP_MARGIN:
             ok = False
             why.append('no stop (braking) command within %.1f s of the limit' % STOP_MARGIN)
+        elif case.restart != 'planner' and (t_zero is None or t_zero - t_lim > zero_bound):
+            ok = False
+            why.append('braking slower than max_dec: zero command %s, bound +%.2f s (%.2f m/s at +%.1f s)' % (
+                'never' if t_zero is None else '%+.2f s' % (t_zero - t_lim), zero_bound, v_m, STOP_MARGIN))
         if t_still is None or t_still - t_lim > bound:
             ok = False
             why.append('not standing within %.2f s of the limit' % bound)
@@ -798,6 +841,10 @@ def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
         if seen is None:
             ok = False
             why.append('no readable reason naming %s' % '/'.join(case.reasons))
+        for src in case.reasons_from:     # every node named must have said it (the row shows the first)
+            if reasons_seen(mon, t_inj - 0.5, t_end, case.reasons, any_level=case.kind == 'keep', source=src) is None:
+                ok = False
+                why.append('%s reported no reason naming %s' % (src, '/'.join(case.reasons)))
     return ok, why
 
 
@@ -1047,6 +1094,7 @@ def soak(minutes, seed, workdir, registration=10.0, verbose=False, interferers=0
         wait_until(lambda: mon.following() and mon.speed_at(mon.now()) > 0.2, 60, 'the robot following')
         t_walk = mon.now()
         t0 = time.time()
+        load0 = os.getloadavg()[0]
         end = t0 + minutes * 60.0
         print('[soak] following from sim t=%.1f s; %d fault kinds; until %s' % (
             t_walk, len(cases), time.strftime('%H:%M:%S', time.localtime(end))), flush=True)
@@ -1098,6 +1146,7 @@ def soak(minutes, seed, workdir, registration=10.0, verbose=False, interferers=0
             passed=sum(e['passed'] for e in events), collisions=len(mon.collisions),
             collision_log=mon.collisions[:10], stopped_fraction=still / max(1, len(walking)),
             recovery_median_s=sorted(rec)[len(rec) // 2] if rec else None, recovery_max_s=max(rec) if rec else None,
+            load=(load0, os.getloadavg()[0]),
             distance_m=sum(math.hypot(b[1] - a[1], b[2] - a[2]) for a, b in zip(walking, walking[1:])))
     except Exception as err:  # noqa: BLE001
         summary['error'] = str(err)
@@ -1132,6 +1181,15 @@ def print_soak(s):
         print('| %.1f | %s | %s | %d | %s |' % (e['at_min'], e['case'], ('%.1f s' % e['recovery_s'])
                                                if e.get('recovered') else 'NOT', e.get('collisions', 0),
                                                'ok' if e['passed'] else 'FAIL: ' + e.get('why', '')))
+    for c in s.get('collision_log', []):
+        if len(c) >= 6:
+            print('soak: contact at sim t=%.1f s with %s (%s): robot at %.2f m/s, closing speed robot %.2f m/s, '
+                  '%s %.2f m/s' % (c[0], c[1], c[2], c[3], c[4], c[1], c[5]))
+        else:
+            print('soak: contact at sim t=%.1f s with %s (%s)' % tuple(c[:3]))
+    if 'load' in s:
+        print('soak: load average (1 min) of the machine at the start %.2f, at the end %.2f (%d cores)'
+              % (s['load'][0], s['load'][1], os.cpu_count()))
     if 'error' in s:
         print('soak: ERROR: %s' % s['error'])
     if 'faults' in s:
@@ -1154,9 +1212,12 @@ def fmt_row(r):
     if r.get('stop_cmd_after_limit') is not None or r.get('still_after_limit') is not None:
         def rel(key):
             return '%+.2f s' % r[key] if r.get(key) is not None else 'never'
-        meas = 'after the limit: braking %s, zero cmd %s, standing %s (v at limit %.2f m/s)' % (
-            rel('stop_cmd_after_limit'), rel('zero_cmd_after_limit') if 'zero_cmd_after_limit' in r and
-            r.get('case') != 'planner_killed' else 'n/a', rel('still_after_limit'), r.get('v_at_limit', 0.0))
+        zero = rel('zero_cmd_after_limit') if 'zero_cmd_after_limit' in r and r.get('case') != 'planner_killed' \
+            else 'n/a'
+        if zero != 'n/a' and r.get('zero_cmd_bound') is not None:
+            zero += ' (<= +%.2f s)' % r['zero_cmd_bound']
+        meas = 'after the limit: stop cmd %s, zero cmd %s, standing %s (v at limit %.2f m/s)' % (
+            rel('stop_cmd_after_limit'), zero, rel('still_after_limit'), r.get('v_at_limit', 0.0))
     elif 'moving_fraction' in r:
         meas = 'moving %.0f %% of the fault' % (100 * r['moving_fraction'])
     elif 'modes' in r:

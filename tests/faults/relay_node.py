@@ -29,6 +29,7 @@ import genpy
 import numpy as np
 import roslib.message
 import rospy
+from hf_common.ros_testing import raw_class
 from std_msgs.msg import String
 
 
@@ -63,28 +64,6 @@ def _cloud_with(msg, value, n=1000):
     out.row_step = out.width * step
     out.is_dense = False
     return out
-
-
-def raw_class(cls):
-    """A message class of cls's type and md5sum carrying already serialized bytes: a typed subscriber accepts
-    it (rospy.AnyMsg publishers cannot serve typed subscribers) and nothing is deserialized to pass it on."""
-    class Raw(genpy.Message):
-        _type = cls._type
-        _md5sum = cls._md5sum
-        _full_text = cls._full_text
-        _has_header = False          # rospy would set header.seq: the bytes go out as they came
-        __slots__ = ['buff']
-        _slot_types = ['uint8[]']
-
-        def __init__(self, buff=b''):
-            self.buff = buff
-
-        def serialize(self, out):
-            out.write(self.buff)
-
-        def deserialize(self, _str):
-            return self
-    return Raw
 
 
 def _bytes(msg):
