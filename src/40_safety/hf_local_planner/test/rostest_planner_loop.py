@@ -6,7 +6,8 @@ obstacle clouds and the request (following/cmd_request or following/local_goal),
 planner's output: it stops before a wall, passes a doorway toward a goal, stops on stale obstacle
 data, rejects NaN requests and goals in unknown frames, and (without the map) stops before a wall that
 only the raw lidar scan shows (lidar/points beside an empty obstacles/points: the node's lidar_obstacles)
-and heads for a doorway that a detected person stands in (perception/rgbd/persons: nav_people_radius).
+and heads for a doorway that a detected person stands in (perception/rgbd/persons: nav_people_radius); frames
+that do not deserialize are counted per topic in its diagnostics.
 
 ~with_map:=true runs it through hf_obstacle_map instead: the node then publishes lidar scans in
 livox_frame plus the odom -> base_link -> livox_frame tfs, and the map node produces obstacles/points.
@@ -19,7 +20,9 @@ import dynamic_reconfigure.client
 import rospy
 import rostest
 import tf2_ros
+from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped, TransformStamped, Twist
+from hf_common.ros_testing import raw_class, record, statuses_named
 from hf_msgs.msg import Person, PersonArray, PlannerStatus
 from nav_msgs.msg import Odometry
 from sensor_msgs import point_cloud2
@@ -399,6 +402,39 @@ class TestPlannerNode(unittest.TestCase):
         finally:
             client.update_configuration({'max_v': before['max_v']})
             self.loop.reset()
+
+    def test_i_malformed_frames_counted(self):
+        """Frames of random bytes on odom and following/cmd_request do not deserialize: the node counts them per
+        topic and names them in its diagnostics (WARN), and keeps driving on the good frames."""
+        record(self, 'diags', 'diagnostics', DiagnosticArray, statuses_named('hf_local_planner'))
+        pubs = {t: rospy.Publisher(t, raw_class(c), queue_size=5)
+                for t, c in (('odom', Odometry), ('following/cmd_request', Twist))}
+        end = rospy.Time.now() + rospy.Duration(10.0)
+        while rospy.Time.now() < end and any(p.get_num_connections() == 0 for p in pubs.values()):
+            rospy.sleep(0.1)
+        self.loop.reset(walls=[], request=('velocity', 0.3, 0.0), oy=28.0)
+        junk = bytes(range(7, 250, 3))          # 81 bytes: a frame_id length of 0x16130d0a, far past the end
+        for _ in range(3):
+            for p in pubs.values():
+                p.publish(p.data_class(junk))
+            rospy.sleep(0.1)
+
+        def counted():
+            with self.lock:
+                vals = [{kv.key: kv.value for kv in d.values} for d in self.diags]
+            return any(v.get('malformed frames (do not deserialize): /odom') == '3' and
+                       v.get('malformed frames (do not deserialize): /following/cmd_request') == '3' for v in vals)
+        end = rospy.Time.now() + rospy.Duration(5.0)
+        while rospy.Time.now() < end and not counted():
+            rospy.sleep(0.1)
+        self.assertTrue(counted(), 'the malformed frames were not counted per topic')
+        with self.lock:
+            text = ' '.join(d.message for d in self.diags if d.level >= 1)
+        self.assertIn('81-byte message is not a nav_msgs/Odometry', text)
+        with self.loop.lock:
+            v = self.loop.v
+        self.assertGreater(v, 0.2, 'the robot stopped on the malformed frames')
+        self.loop.reset()
 
 
 if __name__ == '__main__':
