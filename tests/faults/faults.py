@@ -431,6 +431,7 @@ class Monitor:
         self.gt, self.cmd, self.status, self.target, self.follow = [], [], [], [], []
         self.diag, self.collisions, self.events, self.topic_times = [], [], [], {}
         self.people = {}                # person name -> (sim t, x, y, vx, vy) of its latest ground truth
+        self.target_gt = []             # (sim t, speed) of the target (ground truth)
         self.arrivals = {}              # topic -> [sim time of each message] (the last message of a killed node)
         self.phase = None
         self.rtf = float('nan')
@@ -480,6 +481,10 @@ class Monitor:
         t = mm.header.stamp.to_sec()
         for q in mm.people:
             self.people[q.name] = (t, q.pose.position.x, q.pose.position.y, q.twist.linear.x, q.twist.linear.y)
+            if q.role == 'target':
+                self.target_gt.append((t, math.hypot(q.twist.linear.x, q.twist.linear.y)))
+                if len(self.target_gt) > 20000:
+                    del self.target_gt[:10000]
 
     def on_phase(self, mm):
         self.phase = mm.data
@@ -829,20 +834,27 @@ def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
         rows = [r for r in mon.gt if t_inj + 1.0 <= r[0] <= t_clear]
         moved = [r for r in rows if abs(r[3]) > 0.2]
         res['moving_fraction'] = len(moved) / max(1, len(rows))
-        if not moved:
+        # the robot rightly stands while the target stands (a pause at a marker in the soak): then keeping
+        # up means following, not driving
+        target_walked = any(v > 0.3 for t, v in mon.target_gt if t_inj + 1.0 <= t <= t_clear)
+        res['target_walked'] = target_walked
+        if not moved and (target_walked or not mon.target_gt):
             ok = False
-            why.append('stopped during the fault')
+            why.append('stopped during the fault (the target walked)')
     if case.reasons:
+        # a jump back of the clock stamps what the stack says during the jump that much earlier
+        back = max([c.get('back', 0.0) for c in case.inject] + [0.0])
         if case.prepare in ('corrupt', 'truncated'):
             seen = res.get('start_reason')
         else:
-            seen = reasons_seen(mon, t_inj - 0.5, t_end, case.reasons, any_level=case.kind == 'keep')
+            seen = reasons_seen(mon, t_inj - 0.5 - back, t_end, case.reasons, any_level=case.kind == 'keep')
         res['reason'] = seen
         if seen is None:
             ok = False
             why.append('no readable reason naming %s' % '/'.join(case.reasons))
         for src in case.reasons_from:     # every node named must have said it (the row shows the first)
-            if reasons_seen(mon, t_inj - 0.5, t_end, case.reasons, any_level=case.kind == 'keep', source=src) is None:
+            if reasons_seen(mon, t_inj - 0.5 - back, t_end, case.reasons, any_level=case.kind == 'keep',
+                            source=src) is None:
                 ok = False
                 why.append('%s reported no reason naming %s' % (src, '/'.join(case.reasons)))
     return ok, why
@@ -1111,6 +1123,8 @@ def soak(minutes, seed, workdir, registration=10.0, verbose=False, interferers=0
             if time.time() + gap + 50.0 > end:
                 break
             time.sleep(gap)
+            if mon.rospy.is_shutdown():         # Ctrl-C: rospy's handler shuts the node down, no exception
+                raise RuntimeError('interrupted')
             sample()
             case = rng.choice(cases)
             k += 1
@@ -1134,7 +1148,7 @@ def soak(minutes, seed, workdir, registration=10.0, verbose=False, interferers=0
                     if n != 'sim':
                         st.procs.stop(n)
                         st.start_component(n)
-        while time.time() < end:
+        while time.time() < end and not mon.rospy.is_shutdown():
             time.sleep(1.0)
         sample()
         walking = [r for r in mon.gt if r[0] >= t_walk]

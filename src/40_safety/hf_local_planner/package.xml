@@ -29,6 +29,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
   <test_depend>rostest</test_depend>
+  <test_depend>hf_common</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>python3-numpy</test_depend>
 </package>

@@ -67,3 +67,8 @@ TEST(RateMonitor, ZeroExpectedIsNotChecked) {
   EXPECT_NEAR(m.rate(t), 1.0, 0.51);
   EXPECT_EQ(m.problem("odom", t), "");
 }
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

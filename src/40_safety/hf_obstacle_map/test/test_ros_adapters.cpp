@@ -110,12 +110,6 @@ TEST(OutputMessages, FloorCellsAndMarkers) {
   EXPECT_FLOAT_EQ(arr.markers[0].colors[0].b, 1.f);
 }
 
-int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  ros::Time::init();
-  return RUN_ALL_TESTS();
-}
-
 namespace {
 // What roscpp does with a received frame for a subscriber of M: deserialize it from the bytes.
 template <class M>
@@ -181,4 +175,10 @@ TEST(Checked, RandomBytesNeverThrow) {
     bad += !got.error.empty();
   }
   EXPECT_GT(bad, 190);  // a random frame is almost never a cloud
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::Time::init();
+  return RUN_ALL_TESTS();
 }
