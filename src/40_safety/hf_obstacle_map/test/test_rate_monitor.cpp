@@ -33,7 +33,7 @@ TEST(RateMonitor, FullRateIsFineHalfRateIsReported) {
   t = feed(&m, t, 5.0, 2.0);  // every other cloud, a whole window long
   EXPECT_NEAR(m.rate(t), 5.0, 0.51);
   const std::string why = m.problem("/lidar/points", t);
-  EXPECT_NE(why.find("/lidar/points at 5"), std::string::npos) << why;
+  EXPECT_EQ(why.rfind("/lidar/points at 4.5 Hz", 0), 0u) << why;  // 9 clouds in the last 2 s
   EXPECT_NE(why.find("expected 10.0 Hz"), std::string::npos) << why;
   t = feed(&m, t, 10.0, 2.0);  // back to full rate: the report ends with the window
   EXPECT_EQ(m.problem("/lidar/points", t), "");
