@@ -32,7 +32,8 @@ CONTROL_DT = 0.05
 REID_LATENCY = 0.125
 SERVO_NODE_ONLY = ('base_frame', 'tf_timeout', 'max_target_age')                  # servo_node only
 PLANNER_NODE_ONLY = ('tf_timeout', 'max_marker_rollouts', 'diagnostics_period', 'lidar_obstacles', 'lidar_min_z',
-                     'lidar_max_z', 'lidar_max_range', 'lidar_body_margin', 'lidar_cell')   # local_planner_node only
+                     'lidar_max_z', 'lidar_max_range', 'lidar_body_margin', 'lidar_cell',
+                     'expected_cloud_rate', 'expected_odom_rate')   # local_planner_node only
 
 
 # TrialSpec.overrides: the sections and keys an experiment may override (a misspelled key is an error,
