@@ -461,12 +461,14 @@ class Monitor:
 
     def on_coll(self, mm):
         """A contact, with who moved into whom: the robot's speed and the closing speeds (m/s, toward the
-        other) of the robot and of the person (0 for an obstacle), from the latest ground truth."""
+        other) of the robot and of the person (0 for an obstacle), from the ground truth 50 ms before it (the
+        contact itself stops the base dead)."""
         t = mm.header.stamp.to_sec()
         v_robot = closing_robot = closing_other = float('nan')
-        if len(self.gt) >= 2:
-            (t0, x0, y0), (t1, x1, y1) = self.gt[-2][:3], self.gt[-1][:3]
-            v_robot = abs(self.gt[-1][3])
+        before = [r for r in self.gt[-200:] if r[0] <= t - 0.05]
+        if len(before) >= 2:
+            (t0, x0, y0), (t1, x1, y1) = before[-2][:3], before[-1][:3]
+            v_robot = abs(before[-1][3])
             dt = max(t1 - t0, 1e-3)
             vx, vy = (x1 - x0) / dt, (y1 - y0) / dt
             d = (mm.position.x - x1, mm.position.y - y1)
@@ -836,7 +838,8 @@ def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
         res['moving_fraction'] = len(moved) / max(1, len(rows))
         # the robot rightly stands while the target stands (a pause at a marker in the soak): then keeping
         # up means following, not driving
-        target_walked = any(v > 0.3 for t, v in mon.target_gt if t_inj + 1.0 <= t <= t_clear)
+        walk = [(t, v) for t, v in mon.target_gt if t_inj + 1.0 <= t <= t_clear - 1.0]
+        target_walked = sum(v * (b[0] - a[0]) for a, (t, v) in zip(walk, walk[1:])) > 0.5   # m, 1 s to react
         res['target_walked'] = target_walked
         if not moved and (target_walked or not mon.target_gt):
             ok = False
