@@ -839,7 +839,7 @@ def judge(case, st, mon, inj, t_rec, t_end, lim, res, t_from=None):
         # the robot rightly stands while the target stands (a pause at a marker in the soak): then keeping
         # up means following, not driving
         walk = [(t, v) for t, v in mon.target_gt if t_inj + 1.0 <= t <= t_clear - 1.0]
-        target_walked = sum(v * (b[0] - a[0]) for a, (t, v) in zip(walk, walk[1:])) > 0.5   # m, 1 s to react
+        target_walked = sum(b[1] * (b[0] - a[0]) for a, b in zip(walk, walk[1:])) > 0.5   # m, 1 s to react
         res['target_walked'] = target_walked
         if not moved and (target_walked or not mon.target_gt):
             ok = False
