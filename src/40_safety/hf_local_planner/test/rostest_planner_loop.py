@@ -430,7 +430,8 @@ class TestPlannerNode(unittest.TestCase):
         self.assertTrue(counted(), 'the malformed frames were not counted per topic')
         with self.lock:
             text = ' '.join(d.message for d in self.diags if d.level >= 1)
-        self.assertIn('81-byte message is not a nav_msgs/Odometry', text)
+        # the message names the last rejection since the previous report
+        self.assertRegex(text, r'81-byte message is not a (nav_msgs/Odometry|geometry_msgs/Twist)')
         with self.loop.lock:
             v = self.loop.v
         self.assertGreater(v, 0.2, 'the robot stopped on the malformed frames')
