@@ -126,7 +126,7 @@ def main():
               % args.data)
         return 0
     from hf_perception.detector import PoseDetector
-    from hf_perception.geometry import iou
+    from hf_common.geometry import iou
     from hf_perception.pipeline import SCHEMA
     names = [n for n, _, _ in seqs]
     for name, frames, gt in seqs:

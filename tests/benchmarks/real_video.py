@@ -39,7 +39,7 @@ for _p in ('00_interfaces/hf_common', '10_perception/hf_perception', '20_trackin
     sys.path.insert(0, os.path.join(ROOT, 'src', _p, 'src'))
 
 from hf_common import types as T  # noqa: E402
-from hf_perception.geometry import iou  # noqa: E402
+from hf_common.geometry import iou  # noqa: E402
 from hf_following import follow_video as FV  # noqa: E402
 
 SHARED = os.environ.get('HF_SHARED', os.path.join(ROOT, '..', 'shared'))

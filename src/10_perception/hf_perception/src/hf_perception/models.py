@@ -41,6 +41,11 @@ def onnx_session(path: str, threads: int = 2, remedy: str = ''):
     so.inter_op_num_threads = 1
     so.graph_optimization_level = ort.GraphOptimizationLevel.ORT_ENABLE_ALL
     so.log_severity_level = 3
+    if so.intra_op_num_threads > 1:
+        # the worker threads sleep between runs instead of busy-waiting: on a CPU shared with other nodes
+        # the spinning threads steal the cores the run itself needs (YOLO11n-pose at 448x352 on 2 busy cores:
+        # 47 ms instead of 130 ms; same outputs)
+        so.add_session_config_entry('session.intra_op.allow_spinning', '0')
     try:
         return ort.InferenceSession(path, so, providers=['CPUExecutionProvider'])
     except Exception as err:  # onnxruntime raises its own exception types

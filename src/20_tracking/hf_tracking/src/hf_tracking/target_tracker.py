@@ -624,7 +624,14 @@ class TargetTracker:
             if ious.max() >= 0.5:
                 idx = int(np.argmax(ious))
         if idx is not None and persons[idx].track_id != T.NO_TRACK:
-            r.subject = persons[idx].track_id
+            tid = persons[idx].track_id
+            if r.subject != T.NO_TRACK and tid != r.subject and cam.alive(r.subject):
+                # the given box overlaps another person's detection while the subject's track still lives
+                # (the subject is hidden behind them in this frame): that crop is not the subject's
+                r.skipped_overlap += 1
+                r.message = 'registering track %d: the given box matches track %d, no sample' % (r.subject, tid)
+                return None
+            r.subject = tid
             r.message = 'registering track %d (given box)' % r.subject
         return self._registration_sample(cam, persons, emb, idx, stamp)
 
