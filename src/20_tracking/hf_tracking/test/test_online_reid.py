@@ -156,3 +156,49 @@ def test_occlusion_counts_only_nearer_people():
     assert occlusion([far, near], 0) == pytest.approx(20 / 30.0, abs=0.05)
     assert occlusion([far, near], 1) == 0.0              # the far one cannot cover the near one
     assert occlusion([far], 0) == 0.0
+
+
+def test_registration_box_over_another_track_gives_no_sample_while_the_subject_lives():
+    """Recorded video: a REG box of the subject hidden behind someone overlaps that person's detection; its crop
+    is the other person's, so it must not enter the bank (the subject's track still lives)."""
+    rng = np.random.default_rng(5)
+    subj, front = S.Identity(rng), S.Identity(rng)
+    tt = TargetTracker({'registration_min_samples': 1, 'use_face': False})
+    tt.start_registration(1e9, camera='fisheye')
+    t = 0.0
+    for k in range(16):
+        ps = [S.person(subj, 200, 300, 0.0, rng=rng), S.person(front, 450, 330, 0.0, rng=rng)]
+        if 10 <= k < 13:                                 # the subject is hidden: only the person in front shows
+            ps = ps[1:]
+        tt.set_registration_box(ps[-1].bbox if 10 <= k < 13 else ps[0].bbox)
+        tt.update(S.frame(t, ps), S.camera_to_base())
+        t += 1 / 15.0
+    res = tt.finish_registration()
+    assert res.success and res.torso_samples == 13       # 16 frames, the 3 over the other track left out
+    s_subj = float(tt.bank.torso_mean @ S.person(subj, 200, 300, 0.0, rng=rng).torso_embedding)
+    s_front = float(tt.bank.torso_mean @ S.person(front, 450, 330, 0.0, rng=rng).torso_embedding)
+    assert s_subj > 0.9 > s_front
+
+
+def test_low_score_detections_extend_the_target_track_but_start_none():
+    """ByteTrack through TargetTracker (sort min_score / high_score, hf_tracking.yaml): a target the detector
+    scores low for a while keeps its track; a low-scored stranger gets no track."""
+    rng = np.random.default_rng(6)
+    tgt = S.Identity(rng)
+    stranger = S.Identity(rng)
+    for sort, kept in (({'min_score': 0.03, 'high_score': 0.11}, True), ({'min_score': 0.11}, False)):
+        tt = TargetTracker({'use_face': False, 'sort': sort})
+        res, t = S.register(tt, tgt, rng)
+        assert res.success
+        tid = tt.cameras['fisheye'].target_id
+        states = []
+        for k in range(20):
+            p = S.person(tgt, 300, 300, 0.0, rng=rng)
+            p.score = 0.05                                # scored below person_score_threshold
+            q = S.person(stranger, 520, 300, 0.0, rng=rng)
+            q.score = 0.05
+            info = tt.update(S.frame(t, [p, q]), S.camera_to_base())
+            states.append(info.state == T.TRACKING and info.target_track_id == tid)
+            t += 1 / 15.0
+            assert tt.tracks('fisheye').persons[1].track_id == T.NO_TRACK
+        assert all(states) == kept

@@ -14,6 +14,7 @@ perception_fisheye:
   pose_input_size: 448            # letterbox long side (multiple of 32): speed vs small-person recall
   pose_border: 32                 # grey border around the letterboxed image (YOLO11n-pose misses people at the input edges)
   person_score_threshold: 0.11    # chosen with input size and border on 3 sequences (docs/hf_perception.md)
+  low_score_threshold: 0.03       # ByteTrack: 0.03-0.11 published to extend tracks only (= hf_tracking sort min_score/high_score)
   keypoint_threshold: 0.5
   face_detector: crop
   face_match_iou: 0.3             # paper: 0.75; RetinaFace boxes vs the ear-to-ear square overlap 0.4-0.8
@@ -38,6 +39,7 @@ perception_rgbd:
   pose_input_size: 448
   pose_border: 32                 # grey border around the letterboxed image (YOLO11n-pose misses people at the input edges)
   person_score_threshold: 0.11    # chosen with input size and border on 3 sequences (docs/hf_perception.md)
+  low_score_threshold: 0.03       # ByteTrack: 0.03-0.11 published to extend tracks only (= hf_tracking sort min_score/high_score)
   keypoint_threshold: 0.5
   face_detector: crop
   face_match_iou: 0.3

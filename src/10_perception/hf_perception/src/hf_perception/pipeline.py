@@ -49,6 +49,10 @@ SCHEMA = {
     'person_score_threshold': Param(0.11, float, 'minimum person detection score (with input size and border '
                                     'chosen leave-one-sequence-out on PETS09-S2L1, PETS09-S3MF1, TUD-Campus; '
                                     'see docs)', unit_interval),
+    'low_score_threshold': Param(1.0, float, 'ByteTrack: detections scored from this up to person_score_threshold '
+                                 'are published too (their score tells them apart); the tracker only extends '
+                                 'existing tracks with them (hf_tracking sort/high_score = person_score_threshold); '
+                                 '>= person_score_threshold = off', unit_interval),
     'confident_score': Param(0.25, float, 'detections scored below this need low_score_min_keypoints keypoints '
                              '(confidence >= 0.3)', unit_interval),
     'low_score_min_keypoints': Param(8, int, 'keypoint support needed below confident_score',
@@ -103,7 +107,8 @@ class PerceptionPipeline:
         self.cfg = c = validate(SCHEMA, dict(config or {}), where)
         if c['pose_border'] * 4 >= c['pose_input_size']:
             raise ParamError('%s: pose_border=%d must be < pose_input_size/4' % (where, c['pose_border']))
-        self.detector = PoseDetector(c['model_dir'], c['pose_input_size'], c['person_score_threshold'],
+        self.detector = PoseDetector(c['model_dir'], c['pose_input_size'],
+                                     min(c['person_score_threshold'], c['low_score_threshold']),
                                      c['nms_iou'], c['max_persons'], c['threads'], c['pose_border'],
                                      c['confident_score'], c['low_score_min_keypoints'])
         self.face_detector = FaceDetector(c['model_dir'], c['face_score_threshold'], 0.4,

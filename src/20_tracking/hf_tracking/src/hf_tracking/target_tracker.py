@@ -104,7 +104,8 @@ SCHEMA = {
                       unit_interval),
     'naive_grace': Param(0.5, float, 'w/o re-id: s before the nearest track is adopted', non_negative),
     'track_max_age': Param(1.0, float, 's a SORT track survives without detections', positive),
-    'sort': Param({}, dict, 'SortTracker parameters (max_age and dt_nominal are derived; see sort_tracker)'),
+    'sort': Param({}, dict, 'SortTracker parameters (max_age and dt_nominal are derived; min_score and high_score '
+                  'default to 0: every detection may start a track; see sort_tracker)'),
     'cameras': Param(copy.deepcopy(DEFAULT_CAMERAS), dict, 'per camera: model, focal_px, rate_hz'),
     'handover_window': Param(1.5, float, 's after the last sighting in which a hand-over by bearing is tried',
                              non_negative),
@@ -229,6 +230,10 @@ class TargetTracker:
         for name, c in cams.items():
             cc = validate(CAMERA_SCHEMA, c, where='TargetTracker cameras/%s' % name)
             sort_cfg = dict(cfg['sort'])
+            # every detection is a high-score one unless sort/high_score is set (ByteTrack: perception's
+            # low_score_threshold publishes detections below person_score_threshold to extend tracks only)
+            sort_cfg.setdefault('min_score', 0.0)
+            sort_cfg.setdefault('high_score', 0.0)
             for k in ('max_age', 'dt_nominal'):
                 if k in sort_cfg:
                     raise ParamError('TargetTracker: sort/%s is derived (track_max_age, cameras/*/rate_hz)' % k)
@@ -419,7 +424,7 @@ class TargetTracker:
         n_bad = int(np.count_nonzero(~np.all(np.isfinite(boxes), axis=1)))
         if n_bad:
             self._warn('%d person(s) with an invalid box ignored (%s)' % (n_bad, cam.name), 'bad_box')
-        outs = cam.sort.update(boxes, dt=dt, all_tracks=True)
+        outs = cam.sort.update(boxes, np.array([p.score for p in persons], float), dt=dt, all_tracks=True)
         by_det = {o.det_index: o for o in outs}
         for i, p in enumerate(persons):
             o = by_det.get(i)
