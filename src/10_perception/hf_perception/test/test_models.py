@@ -114,3 +114,12 @@ def test_torso_embedder_shapes_and_similarity(model_dir, astronaut, grace_hopper
     assert float(e[0] @ e[3]) > float(e[0] @ other)          # overlapping crops closer than another person
     b = HsvHistogram().embed(astronaut, [box])[0]
     assert b.shape == (256,) and np.linalg.norm(b) == pytest.approx(1.0, abs=1e-5)
+
+
+def test_multithreaded_sessions_do_not_spin(model_dir):
+    """Worker threads that busy-wait between runs take the cores of a shared CPU from the run itself."""
+    from hf_perception.models import onnx_session
+    path = os.path.join(model_dir, 'yolo11n-pose.onnx')
+    so = onnx_session(path, 2).get_session_options()
+    assert so.get_session_config_entry('session.intra_op.allow_spinning') == '0'
+    assert so.intra_op_num_threads == 2

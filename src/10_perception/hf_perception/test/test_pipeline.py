@@ -95,3 +95,14 @@ def test_cli_schema(tmp_path, astronaut, model_dir, monkeypatch):
     assert abs(np.linalg.norm(p['torso_embedding']) - 1) < 1e-4
     assert cli.main(['--out', str(out), str(tmp_path / 'missing.jpg')]) == 1
     assert json.loads(out.read_text())['images'][0]['error']
+
+
+def test_low_score_detections_are_published_only_with_low_score_threshold(model_dir, astronaut):
+    """ByteTrack's low-score detections: below person_score_threshold, kept down to low_score_threshold."""
+    strict = PerceptionPipeline({'model_dir': model_dir, 'person_score_threshold': 0.995, 'use_face': False,
+                                 'use_torso': False})
+    assert strict.process(astronaut).persons == []
+    low = PerceptionPipeline({'model_dir': model_dir, 'person_score_threshold': 0.995, 'low_score_threshold': 0.03,
+                              'use_face': False, 'use_torso': False})
+    ps = low.process(astronaut).persons
+    assert len(ps) == 1 and 0.03 <= ps[0].score < 0.995
