@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Market-1501 re-ID benchmark on the identities hf_torso_market_v1 never trained on.
+"""Market-1501 re-ID benchmark on the identities the hf_torso_market networks never trained on.
 
     python3 tests/benchmarks/reid_market.py [--data DIR] [--speed-n 300] [--onnx EXTRA.onnx ...] [--keep DIR]
 
@@ -71,7 +71,8 @@ def main():
     from hf_perception.models import ModelError
     from hf_perception.pipeline import PerceptionPipeline
     from hf_perception.reid_eval import cross_camera_scores, list_crops, market_split, pose_torso_box_of_crop
-    from hf_perception.torso import DEFAULT_TORSO_MODEL, TORSO_MODEL_ID, HsvHistogram, ReidNetEmbedder, TorsoEmbedder
+    from hf_perception.torso import (DEFAULT_TORSO_MODEL, REID_NETS, TORSO_MODEL_ID, HsvHistogram, ReidNetEmbedder,
+                                      TorsoEmbedder)
     _, held = market_split(args.data)
     held = held[:args.max_ids] if args.max_ids else held
     paths = list_crops(args.data, held)
@@ -91,7 +92,9 @@ def main():
     print('reid_market: pose torso boxes for %d of %d crops (%.0f s; the rest use the fixed box)'
           % (sum(b is not None for b in pose_boxes), len(images), time.time() - t0))
 
-    methods = [(DEFAULT_TORSO_MODEL, lambda: ReidNetEmbedder(DEFAULT_TORSO_MODEL, threads=1))]
+    # the default first, then every other shipped re-ID network (older versions stay selectable)
+    methods = [(m, lambda m=m: ReidNetEmbedder(m, threads=1))
+               for m in [DEFAULT_TORSO_MODEL] + sorted(set(REID_NETS) - {DEFAULT_TORSO_MODEL})]
     for extra in args.onnx:
         methods.append((os.path.basename(extra), lambda e=extra: ReidNetEmbedder(DEFAULT_TORSO_MODEL, e, threads=1)))
     if not args.skip_v1:
