@@ -2,7 +2,7 @@
 """Follow single targets through the shared real sequences with follow_video's cores; one row per target.
 
     python3 tests/benchmarks/real_video.py [--variants ours,wo_reid,...] [--modes online,paper] [--sequences ...]
-        [--param key=value ...] [--cli] [--loso] [--cache DIR]
+        [--param key=value ...] [--cli] [--loso] [--cache DIR] [--doc [MD]]
 
 Sequences (../shared, i.e. /work/shared beside the clone; the benchmark says so and exits 0 when absent):
 TUD-Campus (the mp4 + mot15 gt; targets 4, 5), PETS09-S2L1 frames 1-100 (img1_first100; targets 9, 11, 12,
@@ -54,6 +54,8 @@ SEQUENCES = {
                          fps=7.0, last=107, targets=(1, 2, 3, 4, 5, 6, 7)),
 }
 REG_FRAMES = 25
+DOC = os.path.join(ROOT, 'docs', 'hf_tracking.md')
+DOC_BEGIN, DOC_END = '<!-- REAL-VIDEO-BEGIN -->', '<!-- REAL-VIDEO-END -->'
 MIN_FOLLOW = 30
 VARIANTS = ('ours', 'wo_reid', 'wo_motion', 'wo_face', 'wo_torso')
 MODES = ('online', 'paper')
@@ -156,7 +158,12 @@ def perception_cache(name, seq, cache_dir, pcfg):
         h.update(f.encode())
         with open(os.path.join(mdir, f), 'rb') as fh:
             h.update(hashlib.sha256(fh.read()).digest())
-    for src in ('pipeline.py', 'torso.py', 'face.py', 'detector.py', 'geometry.py'):
+    wdir = os.path.join(ROOT, 'src/10_perception/hf_perception/src/hf_perception/weights')
+    for f in sorted(os.listdir(wdir)):          # the re-ID networks that ship in the package
+        if f.endswith('.onnx'):
+            with open(os.path.join(wdir, f), 'rb') as fh:
+                h.update(hashlib.sha256(fh.read()).digest())
+    for src in ('pipeline.py', 'torso.py', 'face.py', 'detector.py', 'geometry.py', 'models.py'):
         h.update(open(os.path.join(ROOT, 'src/10_perception/hf_perception/src/hf_perception', src), 'rb').read())
     path = os.path.join(cache_dir, '%s-%s.pkl' % (name, h.hexdigest()[:16]))
     if os.path.isfile(path):
@@ -279,6 +286,8 @@ def main():
                     'and check its OUT.txt equals the cached run')
     ap.add_argument('--loso', action='store_true', help='leave-one-sequence-out check of the online settings')
     ap.add_argument('--json', help='write every result here')
+    ap.add_argument('--doc', nargs='?', const=DOC, default='', metavar='MD',
+                    help='write the tables between the REAL-VIDEO markers of this file (default docs/hf_tracking.md)')
     args = ap.parse_args()
     if not os.path.isdir(os.path.join(SHARED, 'data')):
         print('real_video: the shared data (%s) is absent: nothing measured' % SHARED)
@@ -323,24 +332,30 @@ def main():
                         disagree.append((name, t, variant, mode, {k: (res[k], ref[k]) for k in bad}))
                     else:
                         agree += 1
-    print('\nPooled over the %d targets (recall and precision of the pooled frames; measures: precision >= 0.97, '
-          'no wrong run >= 5, recall >= 0.75):\n' % len(jobs))
-    print('| variant | reid_mode | recall | precision | wrong frames | longest wrong | wrong runs >= 5 | lowest '
-          'recall | lowest precision | frames/s | measures met |\n|---|---|---|---|---|---|---|---|---|---|---|')
+    md = ['Pooled over the %d targets (recall and precision of the pooled frames; measures: precision >= 0.97, '
+          'no wrong run >= 5, recall >= 0.75):' % len(jobs), '',
+          '| variant | reid_mode | recall | precision | wrong frames | longest wrong | wrong runs >= 5 | lowest '
+          'recall | lowest precision | frames/s | measures met |', '|---|---|---|---|---|---|---|---|---|---|---|']
     for variant in variants:
         for mode in (modes if variant != 'wo_reid' else modes[:1]):
             s = summarise([r for (n, t, v, m), r in results.items() if v == variant and m == mode])
-            print('| %s | %s | %.3f | %.3f | %d | %d | %d | %.3f | %.3f | %.1f | %s |' % (
+            md.append('| %s | %s | %.3f | %.3f | %d | %d | %d | %.3f | %.3f | %.1f | %s |' % (
                 variant, mode if variant != 'wo_reid' else '-', s['recall'], s['precision'], s['wrong'],
                 s['longest'], s['episodes'], s['min_recall'], s['min_precision'], s['fps'],
                 'yes' if meets(s) else 'no'))
     if os.path.isfile(os.path.join(SHARED, 'tools', 'realvideo_score.py')):
-        print('\nreference scorer (../shared/tools/realvideo_score.py) agrees on %d of %d runs%s'
-              % (agree, agree + len(disagree), '' if not disagree else ': DISAGREES on %s' % disagree))
+        md += ['', 'reference scorer (../shared/tools/realvideo_score.py) agrees on %d of %d runs%s'
+               % (agree, agree + len(disagree), '' if not disagree else ': DISAGREES on %s' % disagree)]
+    print('\n' + '\n'.join(md))
     if args.cli:
         cli_check(jobs, caches, gts, args.param, tmp)
     if args.loso:
-        loso(jobs, caches, gts, args.param)
+        lines = loso(jobs, caches, gts, args.param)
+        print('\n' + '\n'.join(lines))
+        md += [''] + lines
+    md += ['', 'Per target:', '', HEADER] + [fmt_row(n, t, v, m, r) for (n, t, v, m), r in results.items()]
+    if args.doc:
+        write_doc(args.doc, md)
     if args.json:
         with open(args.json, 'w') as f:
             json.dump({'|'.join(map(str, k)): v for k, v in results.items()}, f, indent=1)
@@ -384,16 +399,15 @@ def FV_default_mode():
 def loso(jobs, caches, gts, params):
     """For each sequence: pick the grid setting that is best on the other sequences (most precise among those
     without wrong runs, then recall), report it on the held-out one."""
-    print('\nLeave-one-sequence-out (ours, online; grid %s):' % LOSO_GRID)
+    out = ['Leave-one-sequence-out (ours, online; grid %s):' % LOSO_GRID, '']
     grid_res = {}
     for i, g in enumerate(LOSO_GRID):
         extra = ['tracker.%s=%r' % kv for kv in g.items()]
         for name, t in jobs:
             grid_res[(i, name, t)], _ = run_one(name, SEQUENCES[name], caches[name], gts[name], t, 'ours', 'online',
                                                 list(params) + extra)
-    print()
-    print('| held out | chosen on the others | held-out recall | precision | longest wrong | wrong runs >= 5 '
-          '| default on held-out: recall | precision |\n|---|---|---|---|---|---|---|---|')
+    out += ['| held out | chosen on the others | held-out recall | precision | longest wrong | wrong runs >= 5 '
+            '| default on held-out: recall | precision |', '|---|---|---|---|---|---|---|---|']
     for held in sorted({n for n, _ in jobs}):
         def key(i, names):
             s = summarise([grid_res[(i, n, t)] for n, t in jobs if n in names])
@@ -403,9 +417,23 @@ def loso(jobs, caches, gts, params):
         s = summarise([grid_res[(best, n, t)] for n, t in jobs if n == held])
         d = summarise([run_one(n, SEQUENCES[n], caches[n], gts[n], t, 'ours', 'online', params)[0]
                        for n, t in jobs if n == held])
-        print('| %s | %s | %.3f | %.3f | %d | %d | %.3f | %.3f |' % (held, LOSO_GRID[best], s['recall'],
-                                                                     s['precision'], s['longest'], s['episodes'],
-                                                                     d['recall'], d['precision']))
+        out.append('| %s | %s | %.3f | %.3f | %d | %d | %.3f | %.3f |' % (
+            held, LOSO_GRID[best], s['recall'], s['precision'], s['longest'], s['episodes'], d['recall'],
+            d['precision']))
+    return out
+
+
+def write_doc(path, md):
+    """Replace the text between the REAL-VIDEO markers of `path` by `md` (lines)."""
+    text = open(path).read()
+    if DOC_BEGIN not in text or DOC_END not in text:
+        print('real_video: %s has no %s / %s markers: not written' % (path, DOC_BEGIN, DOC_END))
+        return
+    head, rest = text.split(DOC_BEGIN, 1)
+    tail = rest.split(DOC_END, 1)[1]
+    with open(path, 'w') as f:
+        f.write(head + DOC_BEGIN + '\n' + '\n'.join(md) + '\n' + DOC_END + tail)
+    print('real_video: tables written into %s' % path)
 
 
 if __name__ == '__main__':
