@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Train hf_perception's Market-1501 re-ID network (hf_torso_market_v1) on a CPU, seeded, and export it to ONNX.
+"""Train hf_perception's Market-1501 re-ID networks (hf_torso_market_v1, _v2) on a CPU, seeded; export to ONNX.
 
     python3 train_torso_reid.py train --data DIR --out RUN_DIR [--epochs N] [--crop body|torso --torso-boxes J]
     python3 train_torso_reid.py export --ckpt RUN_DIR/last.pt --onnx OUT.onnx [--fp16]
@@ -21,8 +21,10 @@ the ImageNet weights, global average pooling, BNNeck (a BatchNorm without shift 
 the bias-free ID classifier); loss = ID cross-entropy with label smoothing 0.1 on the BN feature + batch-hard
 triplet (margin 0.3) on the pooled feature; PK sampling (P = 16 identities x K = 4 images; an epoch = every
 training identity once); Adam (lr 3.5e-4, classifier 2x, weight decay 5e-4), linear warm-up (3 epochs) then a
-cosine over `--cycle-epochs` that goes on past its minimum (smooth warm restarts); the shipped model is epoch 39
-of `--epochs 39 --cycle-epochs 15`, the cosine's second minimum (chosen by the schedule, not by its scores).
+cosine over `--cycle-epochs` that goes on past its minimum (smooth warm restarts). hf_torso_market_v1 is epoch 39
+of `--epochs 39 --cycle-epochs 15` (the defaults), the cosine's second minimum; hf_torso_market_v2 (the default
+torso model) is the last epoch of one long cosine, `--epochs 80 --cycle-epochs 80 --aug-variants 5 --threads 1`
+(chosen by the schedule, not by their scores).
 For speed on a CPU the stem (features[:7], to stride 8, 32 channels) is frozen with its ImageNet BN statistics,
 and its output is computed once per crop for the plain crop and `--aug-variants` augmented copies (random
 flip, 8 px pad-and-crop, random erasing filled with the ImageNet mean); each training sample picks one of them
