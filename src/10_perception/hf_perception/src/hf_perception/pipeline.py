@@ -29,7 +29,7 @@ from hf_perception.torso import DEFAULT_TORSO_MODEL, TORSO_MODEL_ID, TORSO_MODEL
 # hf_torso_v1 calibrated on MOT15 TUD-Campus tuning identities (perception_torso.py), hf_torso_market_v1 at
 # 1 % false accepts on cross-camera pairs of the held-out Market-1501 identities (calibrate_torso.py).
 FACE_THRESHOLD = 0.90
-TORSO_THRESHOLDS = {TORSO_MODEL_ID: 0.82, DEFAULT_TORSO_MODEL: 0.31}
+TORSO_THRESHOLDS = {TORSO_MODEL_ID: 0.82, 'hf_torso_market_v1': 0.31, 'hf_torso_market_v2': 0.27}
 TORSO_THRESHOLD = TORSO_THRESHOLDS[TORSO_MODEL_ID]
 THRESHOLDS = {'face': FACE_THRESHOLD, 'torso': TORSO_THRESHOLDS[DEFAULT_TORSO_MODEL]}
 
@@ -77,7 +77,7 @@ SCHEMA = {
     'use_torso': Param(True, bool, 'compute torso embeddings'),
     'face_backend': Param('onnx', str, "face ResNet runtime: 'onnx' (converted, fast) or 'dlib'",
                           one_of('onnx', 'dlib')),
-    'torso_model': Param(DEFAULT_TORSO_MODEL, str, "torso re-ID embedding: 'hf_torso_market_v1' (MobileNetV2 "
+    'torso_model': Param(DEFAULT_TORSO_MODEL, str, "torso re-ID embedding: 'hf_torso_market_v2' or _v1 (MobileNetV2 "
                          "trained on Market-1501, on the body box) or 'hf_torso_v1' (ImageNet features + colour, on "
                          "the torso box)", one_of(*TORSO_MODELS)),
     'torso_cnn_weight': Param(0.5, float, 'weight of the CNN part of hf_torso_v1 (colour: sqrt(1-w^2))',
