@@ -285,6 +285,8 @@ def main():
     ap.add_argument('--cli', action='store_true', help='also run follow_video.sh (ours, default mode) per target '
                     'and check its OUT.txt equals the cached run')
     ap.add_argument('--loso', action='store_true', help='leave-one-sequence-out check of the online settings')
+    ap.add_argument('--loso-grid', default='', metavar='JSON',
+                    help='another grid for --loso: a JSON list of dicts of TargetTracker keys')
     ap.add_argument('--json', help='write every result here')
     ap.add_argument('--doc', nargs='?', const=DOC, default='', metavar='MD',
                     help='write the tables between the REAL-VIDEO markers of this file (default docs/hf_tracking.md)')
@@ -350,7 +352,7 @@ def main():
     if args.cli:
         cli_check(jobs, caches, gts, args.param, tmp)
     if args.loso:
-        lines = loso(jobs, caches, gts, args.param)
+        lines = loso(jobs, caches, gts, args.param, json.loads(args.loso_grid) if args.loso_grid else LOSO_GRID)
         print('\n' + '\n'.join(lines))
         md += [''] + lines
     md += ['', 'Per target:', '', HEADER] + [fmt_row(n, t, v, m, r) for (n, t, v, m), r in results.items()]
@@ -396,12 +398,12 @@ def FV_default_mode():
     return tcfg.get('reid_mode', SCHEMA['reid_mode'].default)
 
 
-def loso(jobs, caches, gts, params):
+def loso(jobs, caches, gts, params, grid=LOSO_GRID):
     """For each sequence: pick the grid setting that is best on the other sequences (most precise among those
     without wrong runs, then recall), report it on the held-out one."""
-    out = ['Leave-one-sequence-out (ours, online; grid %s):' % LOSO_GRID, '']
+    out = ['Leave-one-sequence-out (ours, online; grid %s):' % grid, '']
     grid_res = {}
-    for i, g in enumerate(LOSO_GRID):
+    for i, g in enumerate(grid):
         extra = ['tracker.%s=%r' % kv for kv in g.items()]
         for name, t in jobs:
             grid_res[(i, name, t)], _ = run_one(name, SEQUENCES[name], caches[name], gts[name], t, 'ours', 'online',
@@ -413,12 +415,12 @@ def loso(jobs, caches, gts, params):
             s = summarise([grid_res[(i, n, t)] for n, t in jobs if n in names])
             return (s['episodes'] == 0, round(s['precision'], 3), round(s['recall'], 3))
         others = {n for n, _ in jobs if n != held}
-        best = max(range(len(LOSO_GRID)), key=lambda i: key(i, others))
+        best = max(range(len(grid)), key=lambda i: key(i, others))
         s = summarise([grid_res[(best, n, t)] for n, t in jobs if n == held])
         d = summarise([run_one(n, SEQUENCES[n], caches[n], gts[n], t, 'ours', 'online', params)[0]
                        for n, t in jobs if n == held])
         out.append('| %s | %s | %.3f | %.3f | %d | %d | %.3f | %.3f |' % (
-            held, LOSO_GRID[best], s['recall'], s['precision'], s['longest'], s['episodes'], d['recall'],
+            held, grid[best], s['recall'], s['precision'], s['longest'], s['episodes'], d['recall'],
             d['precision']))
     return out
 

@@ -115,7 +115,7 @@ class PerceptionNodesTest(unittest.TestCase):
         self.assertTrue(p.has_face)
         self.assertEqual(len(p.face_embedding), 128)
         self.assertEqual(p.face_model, 'dlib_resnet_v1')
-        self.assertEqual(p.torso_model, 'hf_torso_market_v2')
+        self.assertEqual(p.torso_model, 'hf_torso_market_v1')
         self.assertAlmostEqual(float(np.linalg.norm(p.torso_embedding)), 1.0, places=4)
         self.assertAlmostEqual(p.position.z, 2.0, places=3)
         self.assertEqual(p.track_id, -1)

@@ -16,7 +16,7 @@ def test_astronaut_full_path(pipeline, astronaut):
     assert f.embeddings_computed and f.image_width == 512 and f.stamp == 3.5
     assert len(f.persons) == 1
     p = f.persons[0]
-    assert p.has_face and p.face_model == 'dlib_resnet_v1' and p.torso_model == 'hf_torso_market_v2'
+    assert p.has_face and p.face_model == 'dlib_resnet_v1' and p.torso_model == 'hf_torso_market_v1'
     fx, fy, fw, fh = p.face_bbox
     nose = p.keypoints[0]
     assert fx < nose[0] < fx + fw and fy < nose[1] < fy + fh

@@ -1,4 +1,4 @@
-"""hf_torso_market_v2 and _v1 (the Market-1501-trained re-ID networks that ship with the package): loading, output,
+"""hf_torso_market_v1 and _v2 (the Market-1501-trained re-ID networks that ship with the package): loading, output,
 perceive_images --crops, and clear errors for a missing or corrupt model file."""
 import json
 import os
@@ -27,7 +27,7 @@ def person_crop(seed, shirt, trousers, h=128, w=64):
 
 
 def test_default_model_ships_and_loads(net):
-    assert T.DEFAULT_TORSO_MODEL == 'hf_torso_market_v2' and net.model_id == T.DEFAULT_TORSO_MODEL
+    assert T.DEFAULT_TORSO_MODEL == 'hf_torso_market_v1' and net.model_id == T.DEFAULT_TORSO_MODEL
     assert os.path.isfile(net.path) and os.path.getsize(net.path) < 6e6   # fp16 weights, ~4.5 MB
     assert (net.input_h, net.input_w) == (128, 64) and net.dim == 1280 and net.crop_kind == 'body'
 
@@ -76,8 +76,8 @@ def test_cli_crops_mode(tmp_path, model_dir):
     out = tmp_path / 'o.json'
     assert cli.main(['--crops', '--out', str(out), '--param', 'model_dir=%s' % model_dir] + paths) == 0
     d = json.loads(out.read_text())
-    assert d['torso_model'] == 'hf_torso_market_v2'
-    assert d['thresholds']['torso'] == TORSO_THRESHOLDS['hf_torso_market_v2']
+    assert d['torso_model'] == 'hf_torso_market_v1'
+    assert d['thresholds']['torso'] == TORSO_THRESHOLDS['hf_torso_market_v1']
     assert [im['path'] for im in d['images']] == paths
     for im in d['images']:
         assert (im['width'], im['height']) == (64, 128) and len(im['persons']) == 1
@@ -90,11 +90,11 @@ def test_cli_crops_mode(tmp_path, model_dir):
                      '--param', 'torso_model=hf_torso_v1'] + paths[:1]) == 0
     d = json.loads(out.read_text())
     assert d['torso_model'] == 'hf_torso_v1' and d['thresholds']['torso'] == TORSO_THRESHOLDS['hf_torso_v1']
-    assert cli.main(['--crops', '--out', str(out), '--param', 'model_dir=%s' % model_dir,
-                     '--param', 'torso_model=hf_torso_market_v1'] + paths[:1]) == 0
-    d = json.loads(out.read_text())
-    assert d['torso_model'] == 'hf_torso_market_v1' and len(d['images'][0]['persons'][0]['torso_embedding']) == 1280
     assert len(d['images'][0]['persons'][0]['torso_embedding']) == T.TorsoEmbedder(model_dir).dim
+    assert cli.main(['--crops', '--out', str(out), '--param', 'model_dir=%s' % model_dir,
+                     '--param', 'torso_model=hf_torso_market_v2'] + paths[:1]) == 0
+    d = json.loads(out.read_text())
+    assert d['torso_model'] == 'hf_torso_market_v2' and len(d['images'][0]['persons'][0]['torso_embedding']) == 1280
 
 
 def test_cli_crops_finds_a_face(tmp_path, model_dir, astronaut):
@@ -109,10 +109,10 @@ def test_cli_crops_finds_a_face(tmp_path, model_dir, astronaut):
 
 def test_cli_corrupt_model_exits_2(tmp_path, model_dir, monkeypatch, capsys):
     from hf_perception import cli
-    (tmp_path / 'hf_torso_market_v2.onnx').write_bytes(b'\x00garbage')
+    (tmp_path / 'hf_torso_market_v1.onnx').write_bytes(b'\x00garbage')
     monkeypatch.setattr(T, 'WEIGHTS_DIR', str(tmp_path))
     paths = _crop_files(tmp_path)
     assert cli.main(['--crops', '--out', str(tmp_path / 'o.json'), '--param', 'model_dir=%s' % model_dir]
                     + paths) == 2
     err = capsys.readouterr().err
-    assert 'ERROR' in err and str(tmp_path / 'hf_torso_market_v2.onnx') in err and 'Traceback' not in err
+    assert 'ERROR' in err and str(tmp_path / 'hf_torso_market_v1.onnx') in err and 'Traceback' not in err

@@ -18,7 +18,7 @@ core:
     dlib_resnet_v1: 0.90         # = hf_perception pairwise threshold; calibrate_face.py: bank-mean genuine >= 0.94, impostor <= 0.88
     hf_torso_v1: 0.70            # tests/benchmarks/calibrate_torso.py (PETS09): false accept 0.6 %, reject 48 %
     hf_torso_market_v1: 0.68     # calibrate_torso.py (PETS09, bank mean): false accept 0.6 %, reject 40 % (at 0.675)
-    hf_torso_market_v2: 0.55     # the default torso model; calibrate_torso.py (PETS09, bank mean): false accept 0.6 %, reject 34 % (at 0.55)
+    hf_torso_market_v2: 0.55     # torso_model hf_torso_market_v2; calibrate_torso.py (PETS09, bank mean): false accept 0.6 %, reject 34 % (at 0.55)
   bank_topk:                     # beyond the paper: score = mean cosine to the k nearest bank embeddings, not to the bank mean
     sim_face_v1: 10              # (a back view is compared with the registration's backs; 30+15 trials: lost 8->3/30, wrong 4->0/30)
     sim_torso_v1: 10             # models not listed (dlib_resnet_v1, hf_torso_v1: thresholds calibrated on the mean) keep the mean

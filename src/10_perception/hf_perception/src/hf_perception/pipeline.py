@@ -77,7 +77,7 @@ SCHEMA = {
     'use_torso': Param(True, bool, 'compute torso embeddings'),
     'face_backend': Param('onnx', str, "face ResNet runtime: 'onnx' (converted, fast) or 'dlib'",
                           one_of('onnx', 'dlib')),
-    'torso_model': Param(DEFAULT_TORSO_MODEL, str, "torso re-ID embedding: 'hf_torso_market_v2' or _v1 (MobileNetV2 "
+    'torso_model': Param(DEFAULT_TORSO_MODEL, str, "torso re-ID embedding: 'hf_torso_market_v1' or _v2 (MobileNetV2 "
                          "trained on Market-1501, on the body box) or 'hf_torso_v1' (ImageNet features + colour, on "
                          "the torso box)", one_of(*TORSO_MODELS)),
     'torso_cnn_weight': Param(0.5, float, 'weight of the CNN part of hf_torso_v1 (colour: sqrt(1-w^2))',

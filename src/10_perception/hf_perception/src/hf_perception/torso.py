@@ -8,7 +8,7 @@
     square-rooted (Hellinger) and L2-normalised;
   the parts are concatenated with weights (cnn_weight, colour_weight; squares sum to 1) and the whole vector
   is L2-normalised, so its cosine similarity is the weighted mean of the parts' cosines.
-`hf_torso_market_v2` (ReidNetEmbedder, the default; `hf_torso_market_v1` the shorter run of the same recipe): a
+`hf_torso_market_v1` (ReidNetEmbedder, the default; `hf_torso_market_v2` the longer run of the same recipe): a
   MobileNetV2 re-ID network trained on Market-1501
   (scripts/train_torso_reid.py; research-use data, see weights/README.md), shipped in the package as ONNX
   (weights/). It embeds the crop it was trained on (`crop`: the whole body box), resized to the network's
@@ -31,8 +31,10 @@ WEIGHTS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'weights'
 # model id -> (file in WEIGHTS_DIR, which box it embeds: 'body' = the person box, 'torso' = the torso box)
 REID_NETS = {'hf_torso_market_v2': ('hf_torso_market_v2.onnx', 'body'),
              'hf_torso_market_v1': ('hf_torso_market_v1.onnx', 'body')}
-DEFAULT_TORSO_MODEL = 'hf_torso_market_v2'
-TORSO_MODELS = (DEFAULT_TORSO_MODEL, 'hf_torso_market_v1', TORSO_MODEL_ID)
+# hf_torso_market_v2 scores higher on held-out Market identities but lower on the real videos through the tracker
+# (docs/hf_perception.md), so v1 stays the default
+DEFAULT_TORSO_MODEL = 'hf_torso_market_v1'
+TORSO_MODELS = (DEFAULT_TORSO_MODEL, 'hf_torso_market_v2', TORSO_MODEL_ID)
 _IMNET_MEAN = np.array([0.485, 0.456, 0.406], np.float32) * 255.0
 _IMNET_STD = np.array([0.229, 0.224, 0.225], np.float32) * 255.0
 

@@ -42,8 +42,8 @@ DEFAULT_THRESHOLDS = {
     'sim_torso_v1': 0.8,
     'dlib_resnet_v1': 0.90,  # dlib ResNet face (= hf_perception's pairwise threshold; calibrate_face.py: 0.88..0.94 separates)
     'hf_torso_v1': 0.70,     # hf_perception torso: tests/benchmarks/calibrate_torso.py (FA 0.6 %, FR 48 %)
-    'hf_torso_market_v1': 0.68,  # calibrate_torso.py (FA 0.6 %, FR 40 %)
-    'hf_torso_market_v2': 0.55,  # hf_perception's default torso model: calibrate_torso.py (FA 0.6 %, FR 34 %)
+    'hf_torso_market_v1': 0.68,  # hf_perception's default torso model: calibrate_torso.py (FA 0.6 %, FR 40 %)
+    'hf_torso_market_v2': 0.55,  # calibrate_torso.py (FA 0.6 %, FR 34 %)
 }
 
 DEFAULT_CAMERAS = {
