@@ -1,4 +1,4 @@
-"""hf_torso_market_v1 (the Market-1501-trained re-ID network that ships with the package): loading, output,
+"""hf_torso_market_v1 and _v2 (the Market-1501-trained re-ID networks that ship with the package): loading, output,
 perceive_images --crops, and clear errors for a missing or corrupt model file."""
 import json
 import os
@@ -91,6 +91,10 @@ def test_cli_crops_mode(tmp_path, model_dir):
     d = json.loads(out.read_text())
     assert d['torso_model'] == 'hf_torso_v1' and d['thresholds']['torso'] == TORSO_THRESHOLDS['hf_torso_v1']
     assert len(d['images'][0]['persons'][0]['torso_embedding']) == T.TorsoEmbedder(model_dir).dim
+    assert cli.main(['--crops', '--out', str(out), '--param', 'model_dir=%s' % model_dir,
+                     '--param', 'torso_model=hf_torso_market_v2'] + paths[:1]) == 0
+    d = json.loads(out.read_text())
+    assert d['torso_model'] == 'hf_torso_market_v2' and len(d['images'][0]['persons'][0]['torso_embedding']) == 1280
 
 
 def test_cli_crops_finds_a_face(tmp_path, model_dir, astronaut):

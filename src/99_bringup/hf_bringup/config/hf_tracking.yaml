@@ -18,6 +18,7 @@ core:
     dlib_resnet_v1: 0.90         # = hf_perception pairwise threshold; calibrate_face.py: bank-mean genuine >= 0.94, impostor <= 0.88
     hf_torso_v1: 0.70            # tests/benchmarks/calibrate_torso.py (PETS09): false accept 0.6 %, reject 48 %
     hf_torso_market_v1: 0.68     # calibrate_torso.py (PETS09, bank mean): false accept 0.6 %, reject 40 % (at 0.675)
+    hf_torso_market_v2: 0.55     # torso_model hf_torso_market_v2; calibrate_torso.py (PETS09, bank mean): false accept 0.6 %, reject 34 % (at 0.55)
   bank_topk:                     # beyond the paper: score = mean cosine to the k nearest bank embeddings, not to the bank mean
     sim_face_v1: 10              # (a back view is compared with the registration's backs; 30+15 trials: lost 8->3/30, wrong 4->0/30)
     sim_torso_v1: 10             # models not listed (dlib_resnet_v1, hf_torso_v1: thresholds calibrated on the mean) keep the mean
@@ -36,7 +37,9 @@ core:
   jump_iou: 0.3                  # target box vs its previous box below this: appearance check
   naive_grace: 0.5               # w/o re-id: s before the nearest track is adopted
   track_max_age: 1.0             # s a SORT track survives without detections
-  sort: {}                       # SortTracker overrides (iou_threshold, min_hits, ...); see docs
+  # SortTracker overrides (iou_threshold, min_hits, ...); see docs. ByteTrack: detections below high_score
+  # (= hf_perception's person_score_threshold) only extend tracks; min_score = its low_score_threshold
+  sort: {min_score: 0.03, high_score: 0.11}
   cameras:
     fisheye: {model: equidistant, focal_px: 262.0, rate_hz: 15.0}   # robot.yaml
     rgbd: {model: pinhole, focal_px: 457.0, rate_hz: 15.0}          # 640 px, 70 deg HFOV

@@ -29,7 +29,7 @@ from hf_perception.torso import DEFAULT_TORSO_MODEL, TORSO_MODEL_ID, TORSO_MODEL
 # hf_torso_v1 calibrated on MOT15 TUD-Campus tuning identities (perception_torso.py), hf_torso_market_v1 at
 # 1 % false accepts on cross-camera pairs of the held-out Market-1501 identities (calibrate_torso.py).
 FACE_THRESHOLD = 0.90
-TORSO_THRESHOLDS = {TORSO_MODEL_ID: 0.82, DEFAULT_TORSO_MODEL: 0.31}
+TORSO_THRESHOLDS = {TORSO_MODEL_ID: 0.82, 'hf_torso_market_v1': 0.31, 'hf_torso_market_v2': 0.27}
 TORSO_THRESHOLD = TORSO_THRESHOLDS[TORSO_MODEL_ID]
 THRESHOLDS = {'face': FACE_THRESHOLD, 'torso': TORSO_THRESHOLDS[DEFAULT_TORSO_MODEL]}
 
@@ -49,6 +49,10 @@ SCHEMA = {
     'person_score_threshold': Param(0.11, float, 'minimum person detection score (with input size and border '
                                     'chosen leave-one-sequence-out on PETS09-S2L1, PETS09-S3MF1, TUD-Campus; '
                                     'see docs)', unit_interval),
+    'low_score_threshold': Param(1.0, float, 'ByteTrack: detections scored from this up to person_score_threshold '
+                                 'are published too (their score tells them apart); the tracker only extends '
+                                 'existing tracks with them (hf_tracking sort/high_score = person_score_threshold); '
+                                 '>= person_score_threshold = off', unit_interval),
     'confident_score': Param(0.25, float, 'detections scored below this need low_score_min_keypoints keypoints '
                              '(confidence >= 0.3)', unit_interval),
     'low_score_min_keypoints': Param(8, int, 'keypoint support needed below confident_score',
@@ -73,7 +77,7 @@ SCHEMA = {
     'use_torso': Param(True, bool, 'compute torso embeddings'),
     'face_backend': Param('onnx', str, "face ResNet runtime: 'onnx' (converted, fast) or 'dlib'",
                           one_of('onnx', 'dlib')),
-    'torso_model': Param(DEFAULT_TORSO_MODEL, str, "torso re-ID embedding: 'hf_torso_market_v1' (MobileNetV2 "
+    'torso_model': Param(DEFAULT_TORSO_MODEL, str, "torso re-ID embedding: 'hf_torso_market_v1' or _v2 (MobileNetV2 "
                          "trained on Market-1501, on the body box) or 'hf_torso_v1' (ImageNet features + colour, on "
                          "the torso box)", one_of(*TORSO_MODELS)),
     'torso_cnn_weight': Param(0.5, float, 'weight of the CNN part of hf_torso_v1 (colour: sqrt(1-w^2))',
@@ -103,7 +107,8 @@ class PerceptionPipeline:
         self.cfg = c = validate(SCHEMA, dict(config or {}), where)
         if c['pose_border'] * 4 >= c['pose_input_size']:
             raise ParamError('%s: pose_border=%d must be < pose_input_size/4' % (where, c['pose_border']))
-        self.detector = PoseDetector(c['model_dir'], c['pose_input_size'], c['person_score_threshold'],
+        self.detector = PoseDetector(c['model_dir'], c['pose_input_size'],
+                                     min(c['person_score_threshold'], c['low_score_threshold']),
                                      c['nms_iou'], c['max_persons'], c['threads'], c['pose_border'],
                                      c['confident_score'], c['low_score_min_keypoints'])
         self.face_detector = FaceDetector(c['model_dir'], c['face_score_threshold'], 0.4,

@@ -43,6 +43,7 @@ DEFAULT_THRESHOLDS = {
     'dlib_resnet_v1': 0.90,  # dlib ResNet face (= hf_perception's pairwise threshold; calibrate_face.py: 0.88..0.94 separates)
     'hf_torso_v1': 0.70,     # hf_perception torso: tests/benchmarks/calibrate_torso.py (FA 0.6 %, FR 48 %)
     'hf_torso_market_v1': 0.68,  # hf_perception's default torso model: calibrate_torso.py (FA 0.6 %, FR 40 %)
+    'hf_torso_market_v2': 0.55,  # calibrate_torso.py (FA 0.6 %, FR 34 %)
 }
 
 DEFAULT_CAMERAS = {
@@ -104,7 +105,8 @@ SCHEMA = {
                       unit_interval),
     'naive_grace': Param(0.5, float, 'w/o re-id: s before the nearest track is adopted', non_negative),
     'track_max_age': Param(1.0, float, 's a SORT track survives without detections', positive),
-    'sort': Param({}, dict, 'SortTracker parameters (max_age and dt_nominal are derived; see sort_tracker)'),
+    'sort': Param({}, dict, 'SortTracker parameters (max_age and dt_nominal are derived; min_score and high_score '
+                  'default to 0: every detection may start a track; see sort_tracker)'),
     'cameras': Param(copy.deepcopy(DEFAULT_CAMERAS), dict, 'per camera: model, focal_px, rate_hz'),
     'handover_window': Param(1.5, float, 's after the last sighting in which a hand-over by bearing is tried',
                              non_negative),
@@ -230,6 +232,10 @@ class TargetTracker:
         for name, c in cams.items():
             cc = validate(CAMERA_SCHEMA, c, where='TargetTracker cameras/%s' % name)
             sort_cfg = dict(cfg['sort'])
+            # every detection is a high-score one unless sort/high_score is set (ByteTrack: perception's
+            # low_score_threshold publishes detections below person_score_threshold to extend tracks only)
+            sort_cfg.setdefault('min_score', 0.0)
+            sort_cfg.setdefault('high_score', 0.0)
             for k in ('max_age', 'dt_nominal'):
                 if k in sort_cfg:
                     raise ParamError('TargetTracker: sort/%s is derived (track_max_age, cameras/*/rate_hz)' % k)
@@ -420,7 +426,7 @@ class TargetTracker:
         n_bad = int(np.count_nonzero(~np.all(np.isfinite(boxes), axis=1)))
         if n_bad:
             self._warn('%d person(s) with an invalid box ignored (%s)' % (n_bad, cam.name), 'bad_box')
-        outs = cam.sort.update(boxes, dt=dt, all_tracks=True)
+        outs = cam.sort.update(boxes, np.array([p.score for p in persons], float), dt=dt, all_tracks=True)
         by_det = {o.det_index: o for o in outs}
         for i, p in enumerate(persons):
             o = by_det.get(i)
@@ -625,7 +631,14 @@ class TargetTracker:
             if ious.max() >= 0.5:
                 idx = int(np.argmax(ious))
         if idx is not None and persons[idx].track_id != T.NO_TRACK:
-            r.subject = persons[idx].track_id
+            tid = persons[idx].track_id
+            if r.subject != T.NO_TRACK and tid != r.subject and cam.alive(r.subject):
+                # the given box overlaps another person's detection while the subject's track still lives
+                # (the subject is hidden behind them in this frame): that crop is not the subject's
+                r.skipped_overlap += 1
+                r.message = 'registering track %d: the given box matches track %d, no sample' % (r.subject, tid)
+                return None
+            r.subject = tid
             r.message = 'registering track %d (given box)' % r.subject
         return self._registration_sample(cam, persons, emb, idx, stamp)
 
