@@ -39,7 +39,7 @@ else
   echo "[demo] 1/3 set-up: launch_scripts/setup.sh (first run: several minutes; then seconds)"
   "$HF_ROOT/launch_scripts/setup.sh" || die "launch_scripts/setup.sh failed (see above)"
 fi
-PKGS="hf_sim hf_perception hf_tracking hf_following hf_visual_servo hf_obstacle_map hf_local_planner hf_bringup"
+PKGS="hf_sim hf_perception hf_tracking hf_following hf_visual_servo hf_obstacle_map hf_local_planner hf_evaluation hf_bringup"
 export PATH=/usr/bin:$PATH
 set +u; source "$HF_ROOT/launch_scripts/env.bash"; set -u
 # the demo's master and nodes on the loopback interface only (a ROS 1 master has no authentication)

@@ -18,4 +18,4 @@ export PATH=/usr/bin:$PATH
 # shellcheck disable=SC1091
 set +u; source "$HF_ROOT/launch_scripts/env.bash"; set -u
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
-exec nice -n 5 python3 -m hf_following.evaluation.cli "$@"
+exec nice -n 5 python3 -m hf_evaluation.cli "$@"

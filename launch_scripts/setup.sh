@@ -138,14 +138,14 @@ if [ "$BUILD" = 1 ]; then
     extend=(--no-extend); [ "$PLATFORM" = noetic ] && extend=(--extend /opt/ros/noetic)
     catkin config --init "${extend[@]}" > /dev/null
   fi
-  # The robot skips the simulator package (hf_bringup's sim.launch and hf_following's harness need it, nothing
+  # The robot skips the simulator and its evaluation (hf_bringup's sim.launch and demo.launch need them, nothing
   # the robot starts does) and the pybind11 modules and benchmark executables of the C++ packages (only the
   # harness, the benchmarks and the Python tests load them: HF_WITH_HARNESS). The full set-up builds everything.
   # The profile keeps the choice for a plain `catkin build`; the same arguments again change nothing.
   # shellcheck disable=SC2046
   catkin config $(sed 's/#.*//' "$CFG/catkin_args.txt") -DHF_WITH_HARNESS=$([ "$ROBOT" = 1 ] && echo OFF || echo ON) > /dev/null
-  if [ "$ROBOT" = 1 ]; then catkin config --skiplist hf_sim > /dev/null; else catkin config --no-skiplist > /dev/null; fi
-  say "building the workspace (catkin build, Release$([ "$ROBOT" = 1 ] && echo ', without hf_sim and the harness modules'))"
+  if [ "$ROBOT" = 1 ]; then catkin config --skiplist hf_sim hf_evaluation > /dev/null; else catkin config --no-skiplist > /dev/null; fi
+  say "building the workspace (catkin build, Release$([ "$ROBOT" = 1 ] && echo ', without hf_sim, hf_evaluation and the harness modules'))"
   mkdir -p "$HF_ROOT/logs"
   if ! catkin build --no-status --no-notify --summarize -j2 -p2 > "$HF_ROOT/logs/setup_build.log" 2>&1; then
     grep -E "^(Errors|CMake Error|.*error:)" -A3 "$HF_ROOT/logs/setup_build.log" | head -n 40 >&2 || true

@@ -112,10 +112,10 @@ if want py38; then
   echo "===== py38 (robot-side Python on Python 3.8) ====="
   mapfile -t PY38_PKGS < <(ls -d src/*/hf_common src/*/hf_perception src/*/hf_tracking src/*/hf_following)
   p8=0; f8=0; note=""
-  # 1. no 3.9+ syntax or library call (static; the evaluation harness runs on Debian 12 only)
+  # 1. no 3.9+ syntax or library call (static; the evaluation harness, hf_evaluation, runs on Debian 12 only)
   if command -v vermin >/dev/null; then
     vermin --no-tips --violations -t=3.8- --eval-annotations --feature union-types --no-make-paths-absolute \
-      --exclude-regex '/evaluation(/|$)' "${PY38_PKGS[@]}" > "$RESULTS/py38/vermin.log" 2>&1
+      "${PY38_PKGS[@]}" > "$RESULTS/py38/vermin.log" 2>&1
     rc=$?
     if [ $rc -eq 0 ]; then
       p8=$((p8 + 1)); echo "  vermin --target=3.8: $(sed -n 's/^Analyzing \([0-9]*\) files.*/\1 files/p' "$RESULTS/py38/vermin.log"), no 3.9+ feature"
@@ -163,7 +163,7 @@ if want py38; then
         xml="$RESULTS/py38/$name.xml"
         env -u PYTHONPATH PYTHONPATH="${srcpath%:}" PYTHONNOUSERSITE=1 "$V38/bin/python" -m pytest -q -rs \
           -p no:cacheprovider -o python_files="test_*.py" --rootdir="$d" --junitxml="$xml" \
-          --ignore="$d/test_evaluation.py" "${PYTEST_K[@]}" "$d" > "$RESULTS/py38/$name.log" 2>&1
+          "${PYTEST_K[@]}" "$d" > "$RESULTS/py38/$name.log" 2>&1
         rc=$?
         if [ $rc -eq 5 ]; then p=0; f=0
         else

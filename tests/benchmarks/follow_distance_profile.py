@@ -20,7 +20,7 @@ import math
 import numpy as np
 from tqdm import tqdm
 
-from hf_following.evaluation.runner import TrialSpec, check_overrides, run_trial
+from hf_evaluation.runner import TrialSpec, check_overrides, run_trial
 
 WORLDS = ('office_a', 'office_b', 'office_c')
 BIN = 0.5

@@ -17,8 +17,8 @@ import json
 import numpy as np
 from tqdm import tqdm
 
-from hf_following.evaluation.metrics import TARGET_WALKING_SPEED
-from hf_following.evaluation.paper import PAPER
+from hf_evaluation.metrics import TARGET_WALKING_SPEED
+from hf_evaluation.paper import PAPER
 from hf_sim.simulation import Simulation
 from hf_sim.world import list_worlds, load_world
 

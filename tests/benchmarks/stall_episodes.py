@@ -26,7 +26,7 @@ from multiprocessing import Pool
 import numpy as np
 from tqdm import tqdm
 
-from hf_following.evaluation.runner import TrialSpec, check_overrides, run_trial
+from hf_evaluation.runner import TrialSpec, check_overrides, run_trial
 from hf_sim.world import list_worlds
 
 STILL_SPEED = 0.1       # m/s

@@ -6,7 +6,7 @@ catkin_python_setup()
 generate_dynamic_reconfigure_options(cfg/CameraSwitch.cfg)
 catkin_package(CATKIN_DEPENDS dynamic_reconfigure)
 # Listed, not globbed: catkin_lint checks that every executable in nodes/ is installed.
-catkin_install_python(PROGRAMS nodes/check_bag nodes/demo_run nodes/following_node nodes/following_viz nodes/play_bag
+catkin_install_python(PROGRAMS nodes/check_bag nodes/following_node nodes/following_viz nodes/play_bag
   nodes/sensor_static_tfs
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 if(CATKIN_ENABLE_TESTING)

@@ -14,7 +14,6 @@
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
   <exec_depend>hf_common</exec_depend>
-  <exec_depend>actionlib</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
@@ -23,15 +22,9 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-opencv</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
-  <!-- The evaluation harness (src/hf_following/evaluation, launch_scripts/evaluate.sh, demo_run) runs the whole
-       stack in the simulator; the robot never imports it. The robot set-up (setup.sh, robot mode) skiplists hf_sim: catkin and
-       rosdep treat it as an external exec dependency then, and nothing on the robot needs it. -->
-  <exec_depend>hf_sim</exec_depend>
+  <!-- follow_video (perception and tracking on a video file, no ROS); the simulator evaluation is hf_evaluation -->
   <exec_depend>hf_perception</exec_depend>
   <exec_depend>hf_tracking</exec_depend>
-  <exec_depend>hf_visual_servo</exec_depend>
-  <exec_depend>hf_local_planner</exec_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>sensor_msgs</test_depend>
 </package>

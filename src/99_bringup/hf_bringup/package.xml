@@ -13,8 +13,10 @@
   <exec_depend>hf_visual_servo</exec_depend>
   <exec_depend>hf_obstacle_map</exec_depend>
   <exec_depend>hf_local_planner</exec_depend>
-  <!-- sim.launch only; the robot set-up (setup.sh, robot mode) skiplists hf_sim (follow.launch and replay.launch do not use it) -->
+  <!-- sim.launch and demo.launch only; the robot set-up (setup.sh, robot mode) skiplists hf_sim and hf_evaluation
+       (follow.launch and replay.launch do not use them) -->
   <exec_depend>hf_sim</exec_depend>
+  <exec_depend>hf_evaluation</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rviz</exec_depend>
   <test_depend>rospy</test_depend>

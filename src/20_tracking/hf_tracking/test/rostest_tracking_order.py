@@ -3,7 +3,7 @@
 
 rospy runs each subscription's callbacks in its own thread, so perception/fisheye/persons and
 perception/rgbd/persons of one simulator step arrive in either order. The node gives the inactive camera's
-frame to the core first and the active camera's last (as hf_following.evaluation.runner does), so the
+frame to the core first and the active camera's last (as hf_evaluation.runner does), so the
 published tracking/target includes both: an active-camera frame waits (at most sync_wait) for the other
 camera's frame of its stamp while the two cameras' stamps coincide."""
 import threading

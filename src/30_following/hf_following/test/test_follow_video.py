@@ -180,7 +180,7 @@ def test_registration_errors_name_the_lines():
 
 
 def test_variants_are_the_evaluation_switches():
-    from hf_following.evaluation.paper import VARIANT_SWITCHES
+    from hf_following.variants import VARIANT_SWITCHES
     for v in FV.VIDEO_VARIANTS:
         tcfg, pcfg, gcfg = FV.make_config(v, [], 7.0)
         for k in ('use_reid', 'use_motion', 'use_face', 'use_torso'):

@@ -39,7 +39,7 @@
   <param name="hf_sim/registration_duration" value="$(arg registration_time)"/>
   <param name="perception_fisheye/debug_image_scale" value="$(arg debug_image_scale)"/>
   <param name="perception_rgbd/debug_image_scale" value="$(arg debug_image_scale)"/>
-  <node pkg="hf_following" type="demo_run" name="demo_run" output="screen" required="true">
+  <node pkg="hf_evaluation" type="demo_run" name="demo_run" output="screen" required="true">
     <param name="registration_time" value="$(arg registration_time)"/>
     <param name="out" value="$(arg out)"/>
     <param name="world" value="$(arg world)"/>

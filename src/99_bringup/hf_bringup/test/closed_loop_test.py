@@ -8,8 +8,8 @@ import unittest
 import rospy
 import rostest
 
-from hf_following.evaluation import report
-from hf_following.run_monitor import RunMonitor
+from hf_evaluation import report
+from hf_evaluation.run_monitor import RunMonitor
 
 
 class ClosedLoop(unittest.TestCase):
@@ -44,7 +44,7 @@ class ClosedLoop(unittest.TestCase):
         # sensor-mode lidar stand-in fix (hf_sim: hits in the lidar's ray plane, so the obstacle map clears what
         # a walking person leaves): followed 0.74-1.00, avg speed 0.55-0.85 m/s, avg distance 2.3-2.6 m in 5
         # runs; before it (phantom obstacles along the target's path): followed 0.41, 0.13-0.27 m/s, the robot
-        # drove ~1-2 m. In process (hf_following.evaluation.runner, same seed, target_adapt off): 0.50-0.74.
+        # drove ~1-2 m. In process (hf_evaluation.runner, same seed, target_adapt off): 0.50-0.74.
         # The floors sit well below the measured range (a ROS run is not deterministic) and well above the
         # phantom-obstacle failure.
         self.assertGreater(path, 5.0, 'the robot drove only %.1f m' % path)

@@ -8,7 +8,7 @@ import pytest
 
 ray = pytest.importorskip('ray', reason='ray is installed by the full set-up (requirements-full.txt)')
 
-from hf_following.evaluation import cli  # noqa: E402  (after the skip: the harness needs the full set-up)
+from hf_evaluation import cli  # noqa: E402  (after the skip: the harness needs the full set-up)
 
 # 4 seeded trials: 2 marker walks x (Ours, w/o re-id)
 ARGS = ['--condition', 'markers', '--variants', 'ours,wo_reid', '--trials', '2', '--seed', '7', '--jobs', '2',

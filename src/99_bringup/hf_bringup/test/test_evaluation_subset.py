@@ -5,8 +5,8 @@ import math
 
 import pytest
 
-from hf_following.evaluation.metrics import aggregate
-from hf_following.evaluation.runner import TrialSpec, run_trial
+from hf_evaluation.metrics import aggregate
+from hf_evaluation.runner import TrialSpec, run_trial
 
 SEEDS = (11, 12)
 
@@ -50,7 +50,7 @@ def test_ablation_runs_and_differs(ours):
 
 
 def test_robot_limits_override_reaches_the_simulated_base_and_the_servo():
-    from hf_following.evaluation.runner import make_components
+    from hf_evaluation.runner import make_components
     base = make_components(TrialSpec('ours', 'markers', 0, 1, 'office_a'))
     fast = make_components(TrialSpec('ours', 'markers', 0, 1, 'office_a',
                                      overrides={'robot_limits': {'max_acc': 2.0, 'max_v': 2.0}}))
@@ -67,7 +67,7 @@ def test_robot_limits_override_reaches_the_simulated_base_and_the_servo():
 def test_sim_override_reaches_the_simulator():
     """--override '{"sim": {...}}' sets hf_sim's Simulation params (e.g. a look-alike interferer); a misspelled
     one is an error from hf_sim's schema, not a silent default."""
-    from hf_following.evaluation.runner import check_overrides, make_components
+    from hf_evaluation.runner import check_overrides, make_components
     ov = check_overrides({'sim': {'torso_similarity': 0.95}})
     comp = make_components(TrialSpec('ours', 'markers', 0, 0, 'office_a', overrides=ov))
     assert comp.sim.embedder.torso_similarity == pytest.approx(0.95)

@@ -260,7 +260,7 @@ class FollowingController:
     def _dwell_ok(self, now):
         return now - self._last_switch >= self.cfg['min_dwell_time']
 
-    def _target_xy(self, target: T.TargetInfo):
+    def target_xy(self, target: T.TargetInfo):
         """(x, y) of the target in base_link, or None."""
         if target.position_valid:
             return float(target.position[0]), float(target.position[1])
@@ -495,7 +495,7 @@ class FollowingController:
         velocity. A provisional association (the tracker still checks its appearance) is followed but not
         remembered: if it was the interferer, the search must go to where the *target* was last seen."""
         c, now, target, odom_pose = self.cfg, cyc.now, cyc.target, cyc.odom_pose
-        xy = self._target_xy(target)
+        xy = self.target_xy(target)
         cyc.age = min(max(0.0, now - target.stamp), c['target_timeout'])
         tpose = cyc.target_odom_pose
         if xy is not None and tpose is not None and odom_pose is not None and _finite(*tpose) \

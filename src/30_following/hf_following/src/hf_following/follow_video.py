@@ -9,7 +9,7 @@ The cores are the nodes' own: hf_perception.PerceptionPipeline (perception_rgbd'
 hf_bringup/config/hf_perception.yaml) and hf_tracking.TargetTracker (`core` of hf_tracking.yaml), in-process,
 with the nodes' re-id timing (hf_perception.embedding_gate: embeddings only while the tracker asks for them,
 at most max_embedding_rate Hz of frame time). The variants are the simulator evaluation's switches
-(hf_following.evaluation.paper.VARIANT_SWITCHES). See docs/hf_tracking.md.
+(hf_following.variants.VARIANT_SWITCHES). See docs/hf_tracking.md.
 
 REG.txt (MOTChallenge rows frame,id,x,y,w,h,...; one id): the registration frames. In each, the detection
 overlapping the given box best (IoU >= 0.5) feeds the bank, as the 360-degree registration does; frames of
@@ -164,7 +164,7 @@ def make_config(variant='ours', params=(), fps=25.0):
     """(tracker config, perception config, gate config) as the nodes use them, with the variant's switches and
     `params` (key=value strings or (key, value) pairs; 'tracker.K' / 'perception.K' where a key is in both)."""
     import yaml
-    from hf_following.evaluation.paper import VARIANT_SWITCHES
+    from hf_following.variants import VARIANT_SWITCHES
     from hf_tracking.target_tracker import SCHEMA as TRACKER_SCHEMA
     from hf_perception.pipeline import SCHEMA as PIPE_SCHEMA
     from hf_common.params import ParamError

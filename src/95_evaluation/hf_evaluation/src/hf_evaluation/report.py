@@ -3,7 +3,7 @@ import json
 import math
 import os
 
-from hf_following.evaluation import metrics as M
+from hf_evaluation import metrics as M
 
 
 def write_metrics(path, trial, variant='ours', condition='courses'):

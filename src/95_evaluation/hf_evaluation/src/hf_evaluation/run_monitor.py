@@ -3,7 +3,7 @@
 RunMonitor registers the target with the tracking/register action when the simulator enters the
 registration phase, records the ground truth (sim/ground_truth/*) and the stack's claims
 (tracking/target, following/state) during the walking phase, and computes the same metrics as the
-in-process evaluation (hf_following.evaluation.metrics). Every wait has a timeout with a clear message.
+in-process evaluation (hf_evaluation.metrics). Every wait has a timeout with a clear message.
 """
 import math
 import sys
@@ -18,7 +18,7 @@ from std_msgs.msg import String
 
 from hf_common import types as T
 from hf_common.geometry import yaw_from_quaternion
-from hf_following.evaluation import metrics as M
+from hf_evaluation import metrics as M
 
 
 class RunError(RuntimeError):
@@ -38,8 +38,8 @@ class RunMonitor:
         self.cmd = (0.0, 0.0)
         self.new_collisions = 0
         self.collisions = []
-        from hf_following.evaluation.runner import _robot_yaml
-        robot_yaml = _robot_yaml()
+        from hf_evaluation.runner import robot_config
+        robot_yaml = robot_config()
         robot_cfg = dict(robot_yaml['robot'], sensors=robot_yaml.get('sensors', {}))
         self.footprint_radius = float(robot_cfg['footprint_radius'])
         self.rec = M.TrialRecorder(lidar_range_offset=M.lidar_range_offset(robot_cfg))

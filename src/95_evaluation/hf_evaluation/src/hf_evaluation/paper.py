@@ -1,5 +1,6 @@
 """The paper's Table (tbl:results), for side-by-side reporting. Copied from
 ../shared/paper/human_following_reid.tex (tbl_tex/results)."""
+from hf_following.variants import VARIANT_SWITCHES  # noqa: F401  (re-exported: the variants evaluated)
 
 VARIANTS = ('wo_reid', 'wo_motion', 'wo_torso', 'wo_face', 'wo_visualservo', 'wo_pathplanning', 'ours')
 LABELS = {'wo_reid': 'Ours_w/o_reid', 'wo_motion': 'Ours_w/o_motion', 'wo_torso': 'Ours_w/o_torso',
@@ -28,17 +29,4 @@ PAPER = {
         'wo_pathplanning': (0.81, 1.9, 0.39, 4, 1),
         'ours': (1.24, 1.5, 0.74, 2, 0),
     },
-}
-
-# Variant -> switches (paper Table tbl:baselines)
-VARIANT_SWITCHES = {
-    'ours': dict(use_reid=True, use_motion=True, use_torso=True, use_face=True, action_mode='both'),
-    'wo_reid': dict(use_reid=False, use_motion=True, use_torso=False, use_face=False, action_mode='both'),
-    'wo_motion': dict(use_reid=True, use_motion=False, use_torso=True, use_face=True, action_mode='both'),
-    'wo_torso': dict(use_reid=True, use_motion=True, use_torso=False, use_face=True, action_mode='both'),
-    'wo_face': dict(use_reid=True, use_motion=True, use_torso=True, use_face=False, action_mode='both'),
-    'wo_visualservo': dict(use_reid=True, use_motion=True, use_torso=True, use_face=True,
-                           action_mode='planner_only'),
-    'wo_pathplanning': dict(use_reid=True, use_motion=True, use_torso=True, use_face=True,
-                            action_mode='servo_only'),
 }

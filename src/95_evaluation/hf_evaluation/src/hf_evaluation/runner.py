@@ -3,10 +3,12 @@ visual servo -> local planner -> simulator. No ROS; the cores are the same code 
 
 `run_trial(spec)` builds the real cores (`make_components`) unless components are injected (unit tests
 use small fakes), runs the registration phase and the walking phase and returns the trial's metrics
-(`hf_following.evaluation.metrics`) plus a trace for plots.
+(`hf_evaluation.metrics`) plus a trace for plots. It reads hf_sim's typed observations
+(`hf_sim.simulation.Observation`, `GroundTruth`) and the cores' public interfaces only.
 """
 import collections
 import difflib
+import functools
 import math
 import os
 import time
@@ -18,8 +20,9 @@ import numpy as np
 
 from hf_common import types as T
 from hf_following.controller import FollowingController
-from hf_following.evaluation import metrics as M
-from hf_following.evaluation.paper import VARIANT_SWITCHES
+from hf_evaluation import metrics as M
+from hf_evaluation.paper import VARIANT_SWITCHES
+from hf_sim.simulation import Observation
 
 CONTROL_DT = 0.05
 # s a frame with embeddings takes through the re-id models before the tracker sees it (the paper runs
@@ -78,24 +81,31 @@ class TrialSpec:
     overrides: dict = field(default_factory=dict)   # {'tracker': {...}, 'controller': {...}, ...}
 
 
-def _robot_yaml():
-    import yaml
-    here = os.path.dirname(os.path.abspath(__file__))
-    candidates = [os.path.join(os.environ.get('HF_ROOT', ''), 'src/99_bringup/hf_bringup/config/robot.yaml'),
-                  os.path.join(here, '../../../../../99_bringup/hf_bringup/config/robot.yaml')]
-    for c in candidates:
-        if os.path.isfile(c):
-            with open(c) as f:
-                return yaml.safe_load(f)
-    raise FileNotFoundError('robot.yaml not found (set HF_ROOT): tried ' + ', '.join(candidates))
+@functools.lru_cache(maxsize=None)
+def bringup_config_dir():
+    """hf_bringup/config, found once through the ROS package path (source launch_scripts/env.bash)."""
+    import rospkg
+    try:
+        return os.path.join(rospkg.RosPack().get_path('hf_bringup'), 'config')
+    except rospkg.ResourceNotFound as err:
+        raise FileNotFoundError('package hf_bringup not found on ROS_PACKAGE_PATH (%s): source '
+                                'launch_scripts/env.bash' % err)
+
+
+def robot_yaml_path():
+    return os.path.join(bringup_config_dir(), 'robot.yaml')
+
+
+@functools.lru_cache(maxsize=None)
+def robot_config():
+    """hf_bringup/config/robot.yaml, read once per process (the simulator and the planner get the same path)."""
+    from hf_sim.robot import load_robot_config
+    return load_robot_config(robot_yaml_path())
 
 
 def _load_yaml(name):
     import yaml
-    path = os.path.join(os.environ.get('HF_ROOT', ''), 'src/99_bringup/hf_bringup/config', name)
-    if not os.path.isfile(path):
-        return {}
-    with open(path) as f:
+    with open(os.path.join(bringup_config_dir(), name)) as f:
         return yaml.safe_load(f) or {}
 
 
@@ -109,6 +119,16 @@ def camera_intrinsics(robot):
                     fe['width'], fe['height'], 'equidistant'),
         'rgbd': (f_rgbd, f_rgbd, rg['width'] / 2.0, rg['height'] / 2.0, rg['width'], rg['height'], 'pinhole'),
     }
+
+
+def trial_scenario(spec):
+    """hf_sim's scenario of the trial: its condition, then the experiment's `scenario` overrides."""
+    return dict(spec.overrides.get('scenario', {}), condition=spec.condition)
+
+
+def trial_sim_params(spec):
+    """hf_sim's Simulation params of the trial (the experiment's `sim` overrides)."""
+    return dict(spec.overrides.get('sim', {}))
 
 
 @dataclass
@@ -134,12 +154,11 @@ def make_components(spec: TrialSpec) -> Components:
     # spec.overrides were checked by run_trial (check_overrides), the entry point
     # what-if experiments on the platform: the simulated base and the planner get the same limits
     limits = {k: float(v) for k, v in spec.overrides.get('robot_limits', {}).items()}
-    robot = _robot_yaml()
+    robot = robot_config()
     intr = camera_intrinsics(robot)
     world = load_world(spec.world)
-    sim = Simulation(world, seed=spec.seed, mode=spec.mode,
-                     scenario=dict(spec.overrides.get('scenario', {}), condition=spec.condition),
-                     params=spec.overrides.get('sim'))
+    sim = Simulation(world, seed=spec.seed, mode=spec.mode, scenario=trial_scenario(spec),
+                     robot_yaml=robot_yaml_path(), params=trial_sim_params(spec))
     if limits:
         sim.robot.lim = replace(sim.robot.lim, **limits)
 
@@ -171,7 +190,7 @@ def make_components(spec: TrialSpec) -> Components:
                           int(target.image_height or h), fx, fy, cx, cy, model, **kw)
 
     from hf_local_planner import robot_params
-    pcfg = robot_params()
+    pcfg = robot_params(robot_yaml_path())
     pcfg.update({k: v for k, v in _load_yaml('hf_local_planner.yaml').items() if k not in PLANNER_NODE_ONLY})
     pcfg.update(limits)
     if sw['action_mode'] == 'servo_only':
@@ -208,38 +227,13 @@ def make_perception(intr, config=None):
     def perceive(images, camera_to_base, need_embeddings):
         frames = {}
         for cam, im in images.items():
-            rgb = _get(im, 'rgb', 'image')
-            if rgb is None:
-                continue
-            bgr = np.ascontiguousarray(np.asarray(rgb)[..., ::-1])
-            frames[cam] = pipe.process(bgr, stamp=float(_get(im, 'stamp')), camera=cam,
-                                       frame_id=frame_ids.get(cam, cam), compute_embeddings=need_embeddings,
-                                       depth_m=_get(im, 'depth'), camera_model=models.get(cam),
+            bgr = np.ascontiguousarray(np.asarray(im['rgb'])[..., ::-1])
+            frames[cam] = pipe.process(bgr, stamp=float(im['stamp']), camera=cam,
+                                       frame_id=frame_ids[cam], compute_embeddings=need_embeddings,
+                                       depth_m=im.get('depth'), camera_model=models[cam],
                                        cam_to_base=np.asarray(camera_to_base[cam], float))
         return frames
     return perceive
-
-
-# ------------------------------------------------------------------ observation accessors
-def _get(obj, *names, default=None):
-    for n in names:
-        if isinstance(obj, dict) and n in obj:
-            return obj[n]
-        if hasattr(obj, n):
-            return getattr(obj, n)
-    return default
-
-
-def _pose3(p):
-    """(x, y, yaw) from a tuple / array / dict or object with x, y, yaw."""
-    if p is None:
-        return None
-    if isinstance(p, dict) and 'x' in p:
-        return float(p['x']), float(p['y']), float(p.get('yaw', 0.0))
-    if hasattr(p, 'x') and hasattr(p, 'yaw'):
-        return float(p.x), float(p.y), float(p.yaw)
-    a = np.asarray(p, float).ravel()
-    return float(a[0]), float(a[1]), float(a[2]) if a.size > 2 else 0.0
 
 
 def _odom_to_base(odom, xy_odom):
@@ -260,13 +254,10 @@ def _to_map(robot_map, robot_odom, xy_base):
 def _target_path_clearance(sim, rec):
     """Smallest distance from the target's true path to a static obstacle (m): where it is below the robot's
     footprint radius, the robot cannot physically follow the target's route."""
-    world = getattr(sim, 'world', None)
+    world = sim.world
     if world is None or not rec.rows:
         return math.nan
-    try:
-        from hf_sim.geometry import clearance
-    except ImportError:
-        return math.nan
+    from hf_sim.geometry import clearance
     pts = np.array([(r['tx'], r['ty']) for r in rec.rows[::4]])
     return float(np.min(clearance(world, pts)))
 
@@ -284,7 +275,7 @@ def _reid_delay(frames, in_reid, now, latency):
                 out[cam] = held
                 del in_reid[cam]
             continue
-        if _get(fr, 'embeddings_computed', default=False):
+        if fr.embeddings_computed:
             in_reid[cam] = (now + latency, fr)
             continue
         out[cam] = fr
@@ -338,7 +329,7 @@ class _Trial:
     def __init__(self, spec, comp):
         self.spec, self.comp = spec, comp
         self.sim, self.tracker, self.ctrl = comp.sim, comp.tracker, comp.controller
-        ry = _robot_yaml()
+        ry = robot_config()
         self.rec = M.TrialRecorder(
             lidar_range_offset=M.lidar_range_offset(dict(ry['robot'], sensors=ry.get('sensors', {}))),
             lidar_xy=ry.get('sensors', {}).get('lidar', {}).get('xyz', [0.0, 0.0])[:2])
@@ -352,7 +343,8 @@ class _Trial:
         self.steps = 0
         self.last_emb = -1e9
         self.reid_latency = float(spec.overrides.get('reid_latency', REID_LATENCY))
-        sync_reid = not bool(getattr(self.tracker, 'cfg', {}).get('use_motion', True))
+        # without the motion model the target decision waits for re-id (the variant's switch or an override)
+        sync_reid = not spec.overrides.get('tracker', {}).get('use_motion', VARIANT_SWITCHES[spec.variant]['use_motion'])
         if not (sync_reid or spec.overrides.get('reid_latency_all', False)):
             self.reid_latency = 0.0
         self.in_reid = {}             # camera -> (time its frame leaves the re-id models, frame)
@@ -364,10 +356,12 @@ class _Trial:
         spec, sim, ctrl = self.spec, self.sim, self.ctrl
         obs = sim.step(0.0, 0.0)
         while True:
+            if not isinstance(obs, Observation):
+                raise TypeError('the simulator returned %s, not an hf_sim Observation' % type(obs).__name__)
             self.steps += 1
-            gt = _get(obs, 'truth', 'ground_truth', 'gt', default=obs)
-            phase = _get(gt, 'phase', default='walking')
-            now = float(_get(obs, 't', 'time', 'stamp'))
+            gt = obs.truth
+            phase = gt.phase
+            now = float(obs.t)
             if now > spec.max_time:
                 raise RuntimeError('trial exceeded %.0f s of sim time in phase %s' % (spec.max_time, phase))
             if phase == 'done':
@@ -377,11 +371,10 @@ class _Trial:
                 self.reg_started = True
             active = ctrl.active_camera
             self.tracker.set_active_camera(active)
-            c2b = _get(obs, 'camera_to_base', default={}) or {}
-            self._track(obs, self._frames(obs, c2b, now), c2b, active, now)
-            odom = _pose3(_get(obs, 'odom'))
-            od = _get(obs, 'odom')
-            odom_v = (float(od[3]), float(od[4])) if od is not None and len(od) >= 5 else (self.v_cmd, self.w_cmd)
+            c2b = obs.camera_to_base
+            odom = tuple(float(x) for x in obs.odom[:3])       # x, y, yaw in odom
+            odom_v = (float(obs.odom[3]), float(obs.odom[4]))    # v, omega
+            self._track(odom, self._frames(obs, c2b, now), c2b, active, now)
             servo_cmd = self._servo_command(active, c2b, now)
             d = ctrl.update(now, self.info, servo_cmd, odom, self._target_pose(now, odom))
             if d.local_goal is not None:
@@ -391,17 +384,16 @@ class _Trial:
             if phase == 'registration':
                 request = ('velocity', (0.0, 0.0))
             obstacles = self._obstacles(obs, odom)
-            if _get(obs, 'obstacle_points_new', default=True):
+            if obs.obstacle_points_new:
                 self.scan_stamp = now     # the scan's time, as the lidar cloud's header says in ROS
             self.v_cmd, self.w_cmd, status = self.comp.planner(odom, odom_v, request, obstacles, now,
                                                                fresh_people(self.detected, now),
                                                                obstacles_stamp=self.scan_stamp)
             ctrl.planner_feedback(now, self.v_cmd)
-            if _get(status, 'intervened', default=False):
+            if status['intervened']:
                 self.interventions += 1
-            rt = _get(gt, 'robot_twist', default=(0.0, 0.0))
-            for c in _get(gt, 'collisions', default=[]) or []:   # every phase; a person walking into the
-                self.rec.add_collision(now, _get(c, 'other', default='?'), _get(c, 'kind', default='?'), rt[0])
+            for c in gt.collisions:                                # every phase; a person walking into the
+                self.rec.add_collision(now, c['other'], c['kind'], gt.robot_twist[0])
             if phase == 'walking':                                # stopped robot is counted apart
                 self._record(now, gt, odom, odom_v, d, request, status)
             obs = sim.step(self.v_cmd, self.w_cmd)
@@ -409,9 +401,9 @@ class _Trial:
 
     def _frames(self, obs, c2b, now):
         """This step's PersonFrames per camera: the simulator's (sensor mode) or perception's on its images."""
-        frames = _get(obs, 'frames', default={}) or {}
+        frames = obs.frames
         if self.comp.perception is not None:
-            images = _get(obs, 'images', default={}) or {}
+            images = obs.images
             if images:
                 # embeddings at most at the re-id module's rate (8 Hz), as the sensor-level mode does
                 due = bool(self.tracker.need_embeddings) and now - self.last_emb >= 1.0 / 8.0 - 1e-6
@@ -420,14 +412,13 @@ class _Trial:
                 frames = self.comp.perception(images, c2b, due)
         return frames
 
-    def _track(self, obs, frames, c2b, active, now):
+    def _track(self, odom_now, frames, c2b, active, now):
         """The planner's people, the re-id delay, the tracker (self.info) and the registration's result."""
         tracker = self.tracker
-        odom_now = _pose3(_get(obs, 'odom'))
         for cam, fr in frames.items():
             # the planner's people (perception/<camera>/persons in ROS), straight from perception: the
             # re-id delay below is the tracker's
-            if fr is not None and cam in c2b and odom_now is not None:
+            if fr is not None:
                 self.detected[cam] = (float(fr.stamp), people_in_odom(fr, c2b[cam], odom_now))
         if self.reid_latency > 0:
             frames = _reid_delay(frames, self.in_reid, now, self.reid_latency)
@@ -436,14 +427,12 @@ class _Trial:
         for cam in sorted(frames, key=lambda c: c == active):
             if frames[cam] is not None:
                 self.info = tracker.update(frames[cam], np.asarray(c2b[cam], float))
-        if hasattr(self.sim, 'need_embeddings'):
-            self.sim.need_embeddings = bool(tracker.need_embeddings)
+        self.sim.need_embeddings = bool(tracker.need_embeddings)
         if self.reg_started and not self.reg_done:
-            res = tracker.registration_result() if hasattr(tracker, 'registration_result') else None
+            res = tracker.registration_result()       # hf_tracking's RegistrationResult, None while it runs
             if res is not None:
-                ok = _get(res, 'success', default=bool(res))
-                if not ok:
-                    raise RuntimeError('registration failed: %s' % _get(res, 'message', default=res))
+                if not res.success:
+                    raise RuntimeError('registration failed: %s' % res.message)
                 self.reg_done = True
 
     def _servo_command(self, active, c2b, now):
@@ -466,13 +455,13 @@ class _Trial:
         return None
 
     def _obstacles(self, obs, odom):
-        obstacles = np.asarray(_get(obs, 'obstacle_points', default=np.zeros((0, 2))), float).reshape(-1, 2)
+        obstacles = np.asarray(obs.obstacle_points, float).reshape(-1, 2)
         excl = float(self.spec.overrides.get('exclude_target_radius', 0.0))
         info = self.info
         if excl > 0 and info is not None and info.state == T.TRACKING and odom is not None and len(obstacles):
             # experiment: the followed person is not an obstacle for the planner (points within excl of the
             # tracked target's position dropped), so goals short of the target are reachable
-            txy = self.ctrl._target_xy(info)
+            txy = self.ctrl.target_xy(info)
             if txy is not None:
                 c_, s_ = math.cos(odom[2]), math.sin(odom[2])
                 to = (odom[0] + c_ * txy[0] - s_ * txy[1], odom[1] + s_ * txy[0] + c_ * txy[1])
@@ -482,25 +471,21 @@ class _Trial:
     def _record(self, now, gt, odom, odom_v, d, request, status):
         """One walking-phase step for the metrics (and the trace)."""
         info = self.info
-        rp = _pose3(_get(gt, 'robot_pose', 'robot'))
-        people = _get(gt, 'people', default=[])
-        tgt = [p for p in people if _get(p, 'role') == 'target']
-        ints = [p for p in people if _get(p, 'role') == 'interferer']
+        rp = tuple(float(x) for x in gt.robot_pose)
+        tgt = [p for p in gt.people if p['role'] == 'target']
         if not tgt:
             raise RuntimeError('ground truth has no target person')
-        txy = _pose3(_get(tgt[0], 'pose', default=tgt[0]))[:2]
-        self.rec.person_radius = float(_get(tgt[0], 'radius', default=M.PERSON_RADIUS))  # range to its surface
-        ixy = [_pose3(_get(p, 'pose', default=p))[:2] for p in ints]
+        txy = (tgt[0]['x'], tgt[0]['y'])
+        self.rec.person_radius = float(tgt[0]['radius'])       # the range is to the body's surface
+        ixy = [(p['x'], p['y']) for p in gt.people if p['role'] == 'interferer']
         tracking = info is not None and info.state == T.TRACKING
         sxy = None
         if tracking:
-            bxy = self.ctrl._target_xy(info)
+            bxy = self.ctrl.target_xy(info)
             if bxy is not None:
                 sxy = _to_map(rp, odom, bxy)
-        rt = _get(gt, 'robot_twist', default=None)      # (v, omega) of the true base
-        speed = abs(float(rt[0])) if rt is not None else abs(float(odom_v[0]))
-        self.rec.add(now, rp[:2], rp[2], speed, txy, ixy, tracking, sxy,
-                     _get(gt, 'min_obstacle_distance', 'obstacle_distance', default=math.nan), 0)
+        speed = abs(float(gt.robot_twist[0]))          # the true base
+        self.rec.add(now, rp[:2], rp[2], speed, txy, ixy, tracking, sxy, gt.min_obstacle_distance, 0)
         self.state_counts[d.mode_name] = self.state_counts.get(d.mode_name, 0) + 1
         if self.spec.record_trace:
             self.trace.append(dict(
@@ -508,12 +493,11 @@ class _Trial:
                 camera=d.active_camera, state=T.STATE_NAMES[info.state] if info else 'none',
                 face=info.face_similarity if info else math.nan,
                 torso=info.torso_similarity if info else math.nan, v=self.v_cmd, w=self.w_cmd,
-                planner=_get(status, 'reason', default=''),
+                planner=status['reason'],
                 request=request[1] if request[0] == 'velocity' else None,
                 goal=_to_map(rp, odom, _odom_to_base(odom, request[1]))
                 if request[0] == 'goal' and odom is not None else None,
-                nominal=tuple(_get(status, 'nominal', default=(math.nan, math.nan))),
-                clearance=_get(status, 'min_clearance', default=math.nan),
+                nominal=tuple(status['nominal']), clearance=status['min_clearance'],
                 why=d.reason, tracker=info.message if info else ''))
 
     def _metrics(self):

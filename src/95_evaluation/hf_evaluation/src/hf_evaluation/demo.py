@@ -9,8 +9,8 @@ import traceback
 
 import rospy
 
-from hf_following.evaluation import report
-from hf_following.run_monitor import RunError, RunMonitor
+from hf_evaluation import report
+from hf_evaluation.run_monitor import RunError, RunMonitor
 
 
 def main():

@@ -9,10 +9,12 @@ import pytest
 
 from hf_common import types as T
 from hf_following.controller import FollowingController
-from hf_following.evaluation import metrics as M
-from hf_following.evaluation.cli import table_markdown
-from hf_following.evaluation.runner import (Components, TrialSpec, _reid_delay, fresh_people, people_in_odom,
-                                            run_trial)
+from hf_evaluation import metrics as M
+from hf_evaluation.cli import table_markdown
+from hf_evaluation.runner import (Components, TrialSpec, _reid_delay, fresh_people, people_in_odom,
+                                  run_trial)
+from hf_sim.simulation import GroundTruth, Observation
+from hf_tracking.target_tracker import RegistrationResult
 
 
 def rows_rec(n=200, dt=0.05, dist=1.5, tracking=True, stack_on='target', behind_after=None, lidar_offset=0.0):
@@ -129,6 +131,7 @@ class FakeSim:
         self.walk_time = walk_time
         self.wall_y = wall_y
         self.need_embeddings = False
+        self.world = None
 
     def people(self):
         tw = max(0.0, self.t - 1.0)
@@ -161,14 +164,16 @@ class FakeSim:
                               image_width=640, image_height=480, persons=persons)
         rgbd = T.PersonFrame(stamp=self.t, camera='rgbd', frame_id='rgbd_optical_frame',
                              image_width=640, image_height=480, persons=persons)
-        # same field names as hf_sim.simulation.Observation / GroundTruth
-        gt = SimpleNamespace(phase=phase, robot_pose=tuple(self.robot), robot_twist=(v, w),
-                             people=[dict(name='t', role='target', x=target[0], y=target[1], yaw=target[2]),
-                                     dict(name='i', role='interferer', x=inter[0], y=inter[1], yaw=inter[2])],
-                             collisions=[], min_obstacle_distance=abs(y - self.wall_y) - 0.3)
-        return SimpleNamespace(t=self.t, frames={'fisheye': frame, 'rgbd': rgbd},
-                               camera_to_base={'fisheye': np.eye(4), 'rgbd': np.eye(4)},
-                               odom=(x, y, yaw, v, w), obstacle_points=np.zeros((0, 2)), truth=gt)
+        # hf_sim's own types: the runner reads their fields, nothing else
+        gt = GroundTruth(phase=phase, robot_pose=tuple(self.robot), robot_twist=(v, w),
+                         people=[dict(name='t', role='target', x=target[0], y=target[1], yaw=target[2], radius=0.22),
+                                 dict(name='i', role='interferer', x=inter[0], y=inter[1], yaw=inter[2],
+                                      radius=0.22)],
+                         collisions=[], min_obstacle_distance=abs(y - self.wall_y) - 0.3, nearest_obstacle='',
+                         in_contact=[])
+        return Observation(t=self.t, frames={'fisheye': frame, 'rgbd': rgbd}, obstacle_points=np.zeros((0, 2)),
+                           obstacle_points_new=True, odom=(x, y, yaw, v, w), odom_samples=[],
+                           camera_to_base={'fisheye': np.eye(4), 'rgbd': np.eye(4)}, truth=gt)
 
 
 class FakeTracker:
@@ -184,7 +189,7 @@ class FakeTracker:
         self.registered = True
 
     def registration_result(self):
-        return {'success': True} if self.registered else None
+        return RegistrationResult(True, 'registered') if self.registered else None
 
     def set_active_camera(self, cam):
         self.camera = cam
@@ -210,13 +215,14 @@ def fake_servo(info, camera, camera_to_base=None):
 
 def fake_planner(pose, vel, request, obstacles, now, people=None, obstacles_stamp=None):
     kind, val = request
+    status = {'intervened': False, 'reason': '', 'nominal': (math.nan, math.nan), 'min_clearance': math.nan}
     if kind == 'velocity':
-        return val[0], val[1], {'intervened': False}
+        return val[0], val[1], status
     dx, dy = val[0] - pose[0], val[1] - pose[1]
     err = math.atan2(dy, dx) - pose[2]
     err = (err + math.pi) % (2 * math.pi) - math.pi
     d = math.hypot(dx, dy)
-    return min(1.6, 1.2 * d) * max(0.0, math.cos(err)), 2.0 * err, {'intervened': False}
+    return min(1.6, 1.2 * d) * max(0.0, math.cos(err)), 2.0 * err, status
 
 
 def comps(swap=False, action_mode='both', **controller):
@@ -255,23 +261,8 @@ def test_broken_component_is_reported_not_raised():
     assert not r['ok'] and 'AttributeError' in r['error']
 
 
-def test_check_bag_names_missing_topics():
-    from hf_following.check_bag import missing_topics
-    assert missing_topics(['/tracking/target', '/following/state'], 'visualise') == []
-    miss = missing_topics(['/odom', '/lidar/points', '/fisheye/image_raw'], 'stack')
-    assert 'rgbd/depth/image_raw' in miss and 'odom' not in miss
-
-
-def test_play_bag_leaves_out_the_recorded_clock():
-    from hf_following.play_bag import main, play_topics, rosbag_play_args
-    assert play_topics(['/tf', '/clock', 'clock', '/odom', '/sim/clock']) == ['/odom', '/sim/clock', '/tf']
-    args = rosbag_play_args('/b.bag', ['/clock', '/tf'], ['--rate', '2'])
-    assert args == ['rosbag', 'play', '--clock', '--rate', '2', '/b.bag', '--topics', '/tf']
-    assert main(['/nonexistent/run.bag']) == 2
-
-
 def test_report_files(tmp_path):
-    from hf_following.evaluation import report
+    from hf_evaluation import report
     r = run_trial(TrialSpec('ours', 'courses', 0, 0, 'fake', record_trace=True), comps())
     out = report.write_metrics(str(tmp_path / 'metrics.json'), r)
     assert set(out['ours']['courses']) == (set(M.METRIC_KEYS) | set(M.SECOND_READING_KEYS) | set(M.CLEARANCE_KEYS)
@@ -330,7 +321,7 @@ def test_people_for_the_planner_are_the_detections_in_odom():
 
 
 def test_overrides_are_checked_a_misspelled_key_is_an_error():
-    from hf_following.evaluation.runner import check_overrides
+    from hf_evaluation.runner import check_overrides
     ok = {'controller': {'goal_lead_time': 0.0}, 'robot_limits': {'max_acc': 2.0}, 'reid_latency': 0.1}
     assert check_overrides(ok) is ok
     with pytest.raises(ValueError, match="did you mean 'controller'"):
@@ -345,7 +336,7 @@ def test_overrides_are_checked_a_misspelled_key_is_an_error():
 
 
 def test_cli_rejects_a_misspelled_override():
-    from hf_following.evaluation.cli import parse_args
+    from hf_evaluation.cli import parse_args
     with pytest.raises(SystemExit):
         parse_args(['--override', '{"contoller": {}}'])
     assert parse_args(['--override', '{"robot_limits": {"max_acc": 2.0}}']).override == {'robot_limits': {'max_acc': 2.0}}

@@ -1,6 +1,6 @@
 """evaluate: the paper's Table in simulation (launch_scripts/evaluate.sh wraps this).
 
-    python -m hf_following.evaluation.cli --condition markers,courses --variants ours,wo_reid \
+    python -m hf_evaluation.cli --condition markers,courses --variants ours,wo_reid \
         --trials N --seed S --world NAME[,NAME] --mode sensor --jobs J --out DIR
 
 Writes DIR/results.json ({variant: {condition: {...}}}), DIR/trials.jsonl (one line per trial),
@@ -14,9 +14,9 @@ import os
 import sys
 import time
 
-from hf_following.evaluation import distribute, metrics as M
-from hf_following.evaluation.paper import CONDITIONS, LABELS, PAPER, PAPER_TRIALS, VARIANTS
-from hf_following.evaluation.runner import TrialSpec, check_overrides, run_trial
+from hf_evaluation import distribute, metrics as M
+from hf_evaluation.paper import CONDITIONS, LABELS, PAPER, PAPER_TRIALS, VARIANTS
+from hf_evaluation.runner import TrialSpec, check_overrides, run_trial
 
 
 def fail(msg):
@@ -211,7 +211,7 @@ def main(argv=None):
         except distribute.BackendError as err:
             fail('evaluate: %s' % err)
     # preflight: every real core must import and build (clear message instead of 630 failed trials)
-    from hf_following.evaluation.runner import make_components
+    from hf_evaluation.runner import make_components
     try:
         for v in sorted({s.variant for s in specs}):
             comp = make_components(next(s for s in specs if s.variant == v))

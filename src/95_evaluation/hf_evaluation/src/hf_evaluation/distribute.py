@@ -22,7 +22,7 @@ class BackendError(RuntimeError):
 
 def _worker(spec):
     os.environ.setdefault('OMP_NUM_THREADS', '1')
-    from hf_following.evaluation.runner import run_trial
+    from hf_evaluation.runner import run_trial
     return run_trial(spec)
 
 

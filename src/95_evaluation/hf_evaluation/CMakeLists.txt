@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.10)
+project(hf_evaluation)
+find_package(catkin REQUIRED)
+catkin_python_setup()
+catkin_package()
+catkin_install_python(PROGRAMS nodes/demo_run DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -1,0 +1,1 @@
+"""hf_evaluation: the paper's evaluation in simulation (docs/evaluation.md)."""
