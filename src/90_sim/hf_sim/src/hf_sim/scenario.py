@@ -1,4 +1,10 @@
-"""Trial scenario: registration turn, then markers or a course for the target; a disruptive interferer."""
+"""Trial scenario: registration turn, then markers or a course for the target; disruptive interferers.
+
+Condition `crowd`: the target walks a course as in `courses`; the interferers have fixed roles, in this order:
+a look-alike (the identity whose clothes resemble the target's, `Simulation(params={'torso_similarity'})`, and a
+height within `lookalike_height_delta` of the target's) that walks around like the interferer of the other
+conditions, a crosser that cuts between the robot and the target again and again, and a companion that walks
+beside the target for `companion_min..max` s at a time (then wanders off and comes back)."""
 import math
 
 import numpy as np
@@ -8,8 +14,8 @@ from hf_common.params import Param, non_negative, one_of, positive, validate
 from hf_sim.people import Action, Person
 
 SCENARIO_SCHEMA = {
-    'condition': Param('markers', str, 'target behaviour after registration: markers | courses',
-                       one_of('markers', 'courses')),
+    'condition': Param('markers', str, 'target behaviour after registration: markers | courses | crowd (a course '
+                       'with interferers in roles: look-alike, crosser, companion)', one_of('markers', 'courses', 'crowd')),
     'course': Param('', str, "course name for condition 'courses' ('' = chosen by the seed)"),
     'n_markers': Param(1, int, 'markers visited in condition markers (the paper: one trial = one walk to a '
                        'random marker, 5 participants x 15 markers = 75 trials)', lambda x: x >= 1),
@@ -43,7 +49,15 @@ SCENARIO_SCHEMA = {
     'target_identity': Param(-1, int, 'appearance of the target (0..n_identities-1, -1 = by seed)', lambda x: x >= -1),
     'n_identities': Param(6, int, 'size of the appearance pool (participants)', lambda x: x >= 2),
     'robot_start': Param(-1, int, 'index into the world start.robot list (-1 = by seed)', lambda x: x >= -1),
+    'lookalike_height_delta': Param(0.03, float, 'condition crowd: m, the look-alike\'s height is the target\'s '
+                                    '+- U(0, this)', non_negative),
+    'companion_min': Param(8.0, float, 'condition crowd: s, shortest walk beside the target', positive),
+    'companion_max': Param(15.0, float, 'condition crowd: s, longest walk beside the target', positive),
+    'companion_offset': Param(0.8, float, 'condition crowd: m, centre distance of the companion beside the target',
+                              positive),
 }
+
+CROWD_ROLES = ('lookalike', 'crosser', 'companion')
 
 
 def scenario_config(values=None):
@@ -52,6 +66,8 @@ def scenario_config(values=None):
         raise ValueError('scenario: pause_max < pause_min')
     if cfg['target_speed_max'] < cfg['target_speed_min'] or cfg['interferer_speed_max'] < cfg['interferer_speed_min']:
         raise ValueError('scenario: speed max < min')
+    if cfg['companion_max'] < cfg['companion_min']:
+        raise ValueError('scenario: companion_max < companion_min')
     if not cfg['adapt_resume_distance'] <= cfg['adapt_wait_distance'] or \
             not cfg['adapt_slow_distance'] <= cfg['adapt_wait_distance']:
         raise ValueError('scenario: adapt_resume_distance and adapt_slow_distance must be <= adapt_wait_distance')
@@ -70,6 +86,7 @@ class Scenario:
         self.markers_visited = []
         self.behaviours = []     # interferer behaviour log: (time, name, kind)
         self.last_kind = {}
+        self.roles = {}          # condition crowd: interferer name -> role (CROWD_ROLES)
         # target adaptation (participant waits for the robot): log of waits [start, end, reason]
         self.target_waits = []
         self._waiting_since = None
@@ -118,9 +135,18 @@ class Scenario:
             sx, sy, syaw = starts[k % len(starts)]
             pos = np.array([sx, sy]) + (rng.uniform(-0.3, 0.3, 2) if k >= len(starts) else 0.0)
             ident = others[0] if k == 0 else others[(k + int(rng.integers(len(others) - 1))) % len(others)]
-            it = Person('interferer%d' % (k + 1) if cfg['n_interferers'] > 1 else 'interferer', 'interferer', ident, pos, syaw,
-                        height=float(rng.uniform(1.65, 1.85)),
+            height = float(rng.uniform(1.65, 1.85))
+            name = 'interferer%d' % (k + 1) if cfg['n_interferers'] > 1 else 'interferer'
+            if cfg['condition'] == 'crowd':
+                role = CROWD_ROLES[k % len(CROWD_ROLES)]
+                self.roles[name] = role
+                if role == 'lookalike':          # identity others[0]: the clothes the simulation made similar
+                    d = cfg['lookalike_height_delta']
+                    height = target.height + float(rng.uniform(-d, d))
+            it = Person(name, 'interferer', ident, pos, syaw, height=height,
                         pref_speed=float(rng.uniform(cfg['interferer_speed_min'], cfg['interferer_speed_max'])))
+            if self.roles.get(name) == 'companion':   # keeps the target's pace while beside it
+                it.pref_speed = max(it.pref_speed, target.pref_speed)
             it.actions = [Action('pause', duration=self.reg_end + float(rng.uniform(0.0, 3.0)), final_yaw=syaw,
                                  tag='wait_registration')]
             people.append(it)
@@ -138,7 +164,7 @@ class Scenario:
     def _target_walk(self, target):
         cfg, rng, w = self.cfg, self.rng, self.world
         acts = []
-        if cfg['condition'] == 'courses':
+        if cfg['condition'] in ('courses', 'crowd'):
             if not w.courses:
                 raise ValueError('world %s has no courses' % w.name)
             names = sorted(w.courses)
@@ -248,7 +274,13 @@ class Scenario:
         if w.sum() <= 0:
             w = np.array([1.0, 0, 0])
         kind = ['wander', 'cross', 'pass_close'][int(rng.choice(3, p=w / w.sum()))]
-        if per.name not in self.last_kind and cfg['cross_weight'] > 0:
+        role = self.roles.get(per.name)
+        if role == 'crosser':
+            kind = 'cross'          # again and again, at the midpoint of the robot and the target
+        elif role == 'companion':
+            # beside the target, then off to a random marker, then beside it again
+            kind = 'wander' if self.last_kind.get(per.name) == 'companion' else 'companion'
+        elif per.name not in self.last_kind and cfg['cross_weight'] > 0:
             kind = 'cross'          # the first thing after registration: cut between robot and target
         elif kind != 'wander' and self.last_kind.get(per.name) == kind and rng.random() < 0.5:
             kind = 'wander'
@@ -261,6 +293,11 @@ class Scenario:
                                   duration=40.0),
                            Action('pause', duration=float(rng.uniform(0.3, 2.0)),
                                   final_yaw=float(rng.uniform(-math.pi, math.pi)), tag='wander_pause')]
+            return
+        if kind == 'companion':
+            per.actions = [Action('goto', goal=per.pos.copy(), goal_fn=self._beside_target(per), tag='companion',
+                                  tolerance=0.0, duration=float(rng.uniform(cfg['companion_min'],
+                                                                            cfg['companion_max'])))]
             return
         state = {}
 
@@ -292,6 +329,26 @@ class Scenario:
                               tag=kind, tolerance=0.45, duration=25.0),
                        Action('goto', goal=None, goal_fn=beyond, tag=kind + '_beyond', tolerance=0.4, duration=8.0),
                        Action('pause', duration=float(rng.uniform(0.0, 1.5)), tag=kind + '_pause')]
+
+    def _beside_target(self, per):
+        """Moving goal of a companion: `companion_offset` beside the target (on the companion's side of its walking
+        direction, the other side where that is not free), a little ahead by the target's velocity so it keeps
+        pace; the goal does not end by arrival (tolerance 0), only by the action's duration."""
+        pl, off = self.planner, self.cfg['companion_offset']
+
+        def goal(s):
+            t = s.people[0]
+            v = np.asarray(t.vel, float)
+            sp = float(np.hypot(v[0], v[1]))
+            h = v / sp if sp > 0.2 else np.array([math.cos(t.yaw), math.sin(t.yaw)])
+            n = np.array([-h[1], h[0]])
+            side = 1.0 if np.dot(per.pos - t.pos, n) >= 0 else -1.0
+            for sgn in (side, -side):
+                g = t.pos + sgn * off * n + 0.4 * v
+                if pl.clearance_at(g) >= 0.3:
+                    return g
+            return t.pos - off * h          # behind it where neither side is free (a doorway)
+        return goal
 
     def phase(self, now):
         if now >= self.cfg['time_limit']:

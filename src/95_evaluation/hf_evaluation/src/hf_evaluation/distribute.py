@@ -28,7 +28,7 @@ def _worker(spec):
 
 def crashed_result(spec, error):
     """The result of a trial whose worker died: reported with its seed, never aggregated (ok=False)."""
-    return {'ok': False, 'error': error, 'variant': spec.variant, 'condition': spec.condition,
+    return {'ok': False, 'error': error, 'variant': spec.variant, 'condition': spec.condition, 'world': spec.world,
             'trial': spec.trial, 'seed': spec.seed, 'wall_s': 0.0}
 
 

@@ -6,8 +6,22 @@ VARIANTS = ('wo_reid', 'wo_motion', 'wo_torso', 'wo_face', 'wo_visualservo', 'wo
 LABELS = {'wo_reid': 'Ours_w/o_reid', 'wo_motion': 'Ours_w/o_motion', 'wo_torso': 'Ours_w/o_torso',
           'wo_face': 'Ours_w/o_face', 'wo_visualservo': 'Ours_w/o_visualservo',
           'wo_pathplanning': 'Ours_w/o_pathplanning', 'ours': 'Ours'}
-CONDITIONS = ('markers', 'courses')
+# markers and courses: the paper's two conditions; crowd: ours, harder (docs/evaluation.md), no paper figures
+CONDITIONS = ('markers', 'courses', 'crowd')
 PAPER_TRIALS = {'markers': 75, 'courses': 15}
+DEFAULT_TRIALS = dict(PAPER_TRIALS, crowd=45)
+TITLES = {'markers': 'Target walking to random markers', 'courses': 'Target following courses',
+          'crowd': 'Crowd: brisk target on the courses, look-alike, crosser and companion'}
+
+# The worlds the stack was tuned in; every other world (hf_sim's held-out worlds, a path to one's own) is reported
+# apart as held-out. The default rotation of a run is the tuned worlds, as in every table before.
+TUNED_WORLDS = ('office_a', 'office_b', 'office_c')
+HELDOUT_WORLDS = ('corridor_rooms', 'chair_hall', 'lab_doors')
+HELDOUT = 'heldout'           # results.json / table key suffix: 'markers@heldout'
+
+
+def world_group(world):
+    return 'tuned' if world in TUNED_WORLDS else HELDOUT
 
 # avg_speed, avg_follow_dist, avg_obstacle_dist, lost, wrong_person
 PAPER = {

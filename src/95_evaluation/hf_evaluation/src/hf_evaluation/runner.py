@@ -69,7 +69,7 @@ def check_overrides(overrides):
 @dataclass
 class TrialSpec:
     variant: str
-    condition: str           # 'markers' | 'courses'
+    condition: str           # 'markers' | 'courses' | 'crowd' (CONDITION_SETTINGS)
     trial: int
     seed: int
     world: str
@@ -121,14 +121,30 @@ def camera_intrinsics(robot):
     }
 
 
+# condition -> hf_sim's scenario and Simulation params of its trials (an experiment's overrides come on top, the
+# condition itself stays). crowd: the target walks the courses at a brisk pace (U(1.4, 1.8) m/s) and does not wait
+# for the robot; three interferers in the roles of hf_sim.scenario.CROWD_ROLES: a look-alike (torso similarity 0.9,
+# a height within 3 cm), a crosser between robot and target, a companion beside the target.
+CONDITION_SETTINGS = {
+    'markers': {'scenario': {'condition': 'markers'}},
+    'courses': {'scenario': {'condition': 'courses'}},
+    'crowd': {'scenario': {'condition': 'crowd', 'target_speed_min': 1.4, 'target_speed_max': 1.8,
+                           'target_adapt': False, 'n_interferers': 3},
+              'sim': {'torso_similarity': 0.9}},
+}
+
+
 def trial_scenario(spec):
-    """hf_sim's scenario of the trial: its condition, then the experiment's `scenario` overrides."""
-    return dict(spec.overrides.get('scenario', {}), condition=spec.condition)
+    """hf_sim's scenario of the trial: its condition's settings, then the experiment's `scenario` overrides."""
+    if spec.condition not in CONDITION_SETTINGS:
+        raise ValueError('unknown condition %r (known: %s)' % (spec.condition, ', '.join(CONDITION_SETTINGS)))
+    base = CONDITION_SETTINGS[spec.condition]['scenario']
+    return dict(base, **dict(spec.overrides.get('scenario', {}), condition=base['condition']))
 
 
 def trial_sim_params(spec):
-    """hf_sim's Simulation params of the trial (the experiment's `sim` overrides)."""
-    return dict(spec.overrides.get('sim', {}))
+    """hf_sim's Simulation params of the trial: its condition's, then the experiment's `sim` overrides."""
+    return dict(CONDITION_SETTINGS[spec.condition].get('sim', {}), **spec.overrides.get('sim', {}))
 
 
 @dataclass
@@ -291,7 +307,7 @@ def run_trial(spec: TrialSpec, components: Optional[Components] = None):
         out['ok'] = True
     except Exception as err:  # one broken trial must not kill the whole evaluation: report it
         out = {'ok': False, 'error': '%s: %s' % (type(err).__name__, err), 'traceback': traceback.format_exc()}
-    out.update(variant=spec.variant, condition=spec.condition, trial=spec.trial, seed=spec.seed,
+    out.update(variant=spec.variant, condition=spec.condition, trial=spec.trial, seed=spec.seed, world=spec.world,
                wall_s=time.time() - t_wall)
     return out
 
