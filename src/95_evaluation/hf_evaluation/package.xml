@@ -15,8 +15,8 @@
   <exec_depend>hf_following</exec_depend>
   <exec_depend>hf_visual_servo</exec_depend>
   <exec_depend>hf_local_planner</exec_depend>
-  <!-- robot.yaml and the cores' configuration -->
-  <exec_depend>hf_bringup</exec_depend>
+  <!-- It reads robot.yaml and the cores' configuration from hf_bringup/config (found through rospkg), as hf_sim
+       does; not declared, since hf_bringup exec_depends on this package (demo.launch) and catkin builds no cycle. -->
   <exec_depend>rospy</exec_depend>
   <exec_depend>actionlib</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

@@ -100,3 +100,40 @@ def test_scenario_as_string_and_bad_scenario(world):
         Simulation(world, seed=2, scenario={'n_marker': 3})
     with pytest.raises(ValueError):
         Simulation(world, seed=2, mode='fancy')
+
+
+def test_crowd_roles_lookalike_crosser_companion(world):
+    """Condition crowd: the target walks a course; interferer1 is the look-alike (the identity whose clothes
+    resemble the target's, a height within lookalike_height_delta), interferer2 only crosses between robot and
+    target, interferer3 walks beside the target for companion_min..max s, then wanders off."""
+    scn = {'condition': 'crowd', 'n_interferers': 3, 'registration_lead': 0.0, 'registration_duration': 1.0,
+           'registration_tail': 0.0, 'target_adapt': False, 'companion_min': 6.0, 'companion_max': 6.0}
+    sim = Simulation(world, seed=4, scenario=scn, params={'torso_similarity': 0.9})
+    target, look, cross, comp = sim.people
+    assert sim.scenario.roles == {'interferer1': 'lookalike', 'interferer2': 'crosser', 'interferer3': 'companion'}
+    assert sim.scenario.course_name in world.courses
+    assert abs(look.height - target.height) <= 0.03 + 1e-9
+    ids = sim.identities
+    cos = float(np.dot(ids[look.identity].torso_back, ids[target.identity].torso_back))
+    assert cos == pytest.approx(0.9, abs=0.02)
+    assert float(np.dot(ids[cross.identity].torso_back, ids[target.identity].torso_back)) < 0.6
+    beside = []
+    for _ in range(int(16.0 / CONTROL_PERIOD)):
+        sim.step(0.0, 0.0)
+        beside.append(float(np.hypot(*(comp.pos - target.pos))))
+    kinds = {}
+    for _, name, kind in sim.scenario.behaviours:
+        kinds.setdefault(name, []).append(kind)
+    assert set(kinds['interferer2']) == {'cross'} and len(kinds['interferer2']) >= 2
+    assert kinds['interferer3'][:2] == ['companion', 'wander']
+    # it caught up with the target and stayed beside it (centre distance <= 1.3 m) for seconds, then left
+    near = np.array(beside) <= 1.3
+    assert near.sum() * CONTROL_PERIOD >= 2.0, min(beside)
+    assert max(beside[-40:]) > 1.3
+
+
+def test_crowd_is_a_known_condition_and_the_others_are_unchanged(world):
+    with pytest.raises(Exception, match='condition'):
+        Simulation(world, seed=0, scenario={'condition': 'crowded'})
+    sim = Simulation(world, seed=0, scenario={'condition': 'courses', 'n_interferers': 3})
+    assert sim.scenario.roles == {}

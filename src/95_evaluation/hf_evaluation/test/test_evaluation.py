@@ -341,3 +341,65 @@ def test_cli_rejects_a_misspelled_override():
         parse_args(['--override', '{"contoller": {}}'])
     assert parse_args(['--override', '{"robot_limits": {"max_acc": 2.0}}']).override == {'robot_limits': {'max_acc': 2.0}}
 
+
+
+def test_crowd_condition_settings_and_overrides_on_top():
+    from hf_evaluation.runner import trial_scenario, trial_sim_params
+    spec = TrialSpec('ours', 'crowd', 0, 0, 'office_a')
+    scn = trial_scenario(spec)
+    assert scn['condition'] == 'crowd' and scn['n_interferers'] == 3 and not scn['target_adapt']
+    assert (scn['target_speed_min'], scn['target_speed_max']) == (1.4, 1.8)
+    assert trial_sim_params(spec) == {'torso_similarity': 0.9}
+    ov = TrialSpec('ours', 'crowd', 0, 0, 'office_a', overrides={'scenario': {'condition': 'markers', 'n_interferers': 2},
+                                                                   'sim': {'slip': 0.1}})
+    assert trial_scenario(ov)['condition'] == 'crowd' and trial_scenario(ov)['n_interferers'] == 2
+    assert trial_sim_params(ov) == {'torso_similarity': 0.9, 'slip': 0.1}
+    assert trial_scenario(TrialSpec('ours', 'courses', 0, 0, 'office_a')) == {'condition': 'courses'}
+    with pytest.raises(ValueError, match='unknown condition'):
+        trial_scenario(TrialSpec('ours', 'crowdy', 0, 0, 'office_a'))
+
+
+def test_the_runner_takes_hf_sims_observation_only():
+    c = comps()
+
+    class Untyped(FakeSim):
+        def step(self, v, w):
+            return SimpleNamespace(**vars(super().step(v, w)))
+    c.sim = Untyped()
+    r = run_trial(TrialSpec('ours', 'markers', 0, 0, 'fake'), c)
+    assert not r['ok'] and 'not an hf_sim Observation' in r['error']
+
+
+def test_cli_bad_input_is_exit_2_before_any_trial(tmp_path, capsys):
+    from hf_evaluation import cli
+    out = tmp_path / 'out'
+    for argv, msg in ((['--condition', 'crowdd'], 'unknown condition'), (['--variants', 'ours,wo_x'], 'unknown variant'),
+                      (['--world', 'office_z'], "world 'office_z' does not load"),
+                      (['--override', '{"scenaro": {}}'], "did you mean 'scenario'")):
+        with pytest.raises(SystemExit) as e:
+            cli.main(argv + ['--trials', '1', '--out', str(out)])
+        assert e.value.code == 2, argv
+        assert msg in capsys.readouterr().err, argv
+        assert not out.exists(), argv            # nothing ran, nothing written
+
+
+def test_world_groups_and_heldout_cells():
+    from hf_evaluation import cli
+    from hf_evaluation.paper import HELDOUT_WORLDS, TUNED_WORLDS
+    assert cli.select_worlds('tuned') == list(TUNED_WORLDS)
+    assert cli.select_worlds('heldout,office_a') == list(HELDOUT_WORLDS) + ['office_a']
+    assert cli.cell_key('markers', 'office_b') == 'markers' and cli.cell_key('crowd', 'lab_doors') == 'crowd@heldout'
+    assert cli.cell_key('courses', '/somewhere/their_world.yaml') == 'courses@heldout'
+    a = M.aggregate([M.trial_metrics(rows_rec())])
+    md = cli.table_markdown({'ours': {'markers': a, 'markers@heldout': a, 'crowd': a}}, ['ours'], ['markers', 'crowd'],
+                            {'markers@heldout': ['lab_doors']})
+    heads = [l for l in md.splitlines() if l.startswith('### ')]
+    assert heads == ['### Target walking to random markers (markers)',
+                     '### Target walking to random markers (markers), held-out worlds (lab_doors): not tuned in',
+                     '### Crowd: brisk target on the courses, look-alike, crosser and companion (crowd)']
+    crowd_row = md.strip().splitlines()[-1]
+    assert crowd_row.startswith('| Ours | 1.00 / – |') and '| 0/1 / – |' in crowd_row
+    trials = [dict(M.trial_metrics(rows_rec()), ok=True, variant='ours', condition='markers', trial=i, world=w)
+              for i, w in enumerate(['office_a', 'lab_doors', 'lab_doors'])]
+    wt = cli.world_table_markdown(trials, ['ours'], ['markers'])
+    assert '| Ours | markers | lab_doors | heldout | 2 |' in wt and '| Ours | markers | office_a | tuned | 1 |' in wt

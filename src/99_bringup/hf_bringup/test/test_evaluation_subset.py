@@ -1,6 +1,7 @@
 """CI subset of the paper's evaluation with the REAL cores (hf_sim sensor mode, hf_tracking,
 hf_following, hf_visual_servo, hf_local_planner) in process: a few seeded trials of Ours and of one
-ablation, so regressions show. The full table: launch_scripts/evaluate.sh (docs/evaluation.md)."""
+ablation, plus 2 trials of the crowd condition, so regressions show. The full tables: launch_scripts/evaluate.sh
+(docs/evaluation.md)."""
 import math
 
 import pytest
@@ -47,6 +48,23 @@ def test_ablation_runs_and_differs(ours):
         assert math.isfinite(agg[k])
     # the planner passthrough must change the driving: not the same trajectory as Ours
     assert any(abs(a['avg_obstacle_dist'] - b['avg_obstacle_dist']) > 1e-6 for a, b in zip(ab, ours[:len(SEEDS)]))
+
+
+def test_crowd_trials_run_with_the_crowd_and_follow_safely():
+    """2 trials of the crowd condition (brisk target that does not wait, look-alike, crosser, companion), Ours."""
+    from hf_evaluation.runner import make_components
+    comp = make_components(TrialSpec('ours', 'crowd', 0, SEEDS[0], 'office_b'))
+    assert comp.sim.scenario.roles == {'interferer1': 'lookalike', 'interferer2': 'crosser', 'interferer3': 'companion'}
+    assert 1.4 <= comp.sim.people[0].pref_speed <= 1.8 and not comp.sim.scenario.cfg['target_adapt']
+    assert comp.sim.embedder.torso_similarity == pytest.approx(0.9)
+    crowd = [run_trial(TrialSpec('ours', 'crowd', 0, SEEDS[0], 'office_b'), comp),
+             run_trial(TrialSpec('ours', 'crowd', 1, SEEDS[1], 'office_c'))]
+    assert all(t['ok'] for t in crowd), [t.get('traceback') for t in crowd]
+    agg = aggregate(crowd)
+    assert agg['collisions'] == 0, [t['collision_log'] for t in crowd]
+    # regression floors (docs/evaluation.md has the 45-trial figures): the brisk target is still followed
+    assert sum(t['followed_fraction'] for t in crowd) / len(crowd) > 0.35, [t['followed_fraction'] for t in crowd]
+    assert agg['avg_speed'] > 0.5
 
 
 def test_robot_limits_override_reaches_the_simulated_base_and_the_servo():
