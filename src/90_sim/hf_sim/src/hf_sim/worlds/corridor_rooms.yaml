@@ -32,6 +32,7 @@ obstacles:
   - {type: box, center: [15.0, 9.3], size: [0.8, 0.8]}
   - {type: bin, center: [12.5, 5.65], radius: 0.2}
   - {type: plant, center: [6.0, 4.4], radius: 0.25}
+  - {type: pillar, center: [14.5, 2.8], radius: 0.2}
 markers:
   A: [2.0, 1.5]
   B: [5.5, 2.6]

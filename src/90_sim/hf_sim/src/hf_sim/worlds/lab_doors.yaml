@@ -32,6 +32,7 @@ obstacles:
   - {type: desk, center: [14.4, 7.0], size: [0.8, 1.6]}
   - {type: chair, center: [13.7, 7.0], size: [0.5, 0.5]}
   - {type: bin, center: [10.6, 9.5], radius: 0.2}
+  - {type: pillar, center: [11.5, 6.0], radius: 0.2}
 markers:
   A: [1.5, 3.5]
   B: [3.8, 2.0]
