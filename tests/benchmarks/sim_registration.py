@@ -23,7 +23,7 @@ import numpy as np  # noqa: E402
 
 
 def grab(out, latest, t):
-    from hf_following.evaluation import report
+    from hf_evaluation import report
     os.makedirs(out, exist_ok=True)
     path = os.path.join(out, 'cameras_t%04.1f.png' % t)
     report.write_camera_grab(path, [np.ascontiguousarray(latest[c][:, :, ::-1]) for c in ('fisheye', 'rgbd')],

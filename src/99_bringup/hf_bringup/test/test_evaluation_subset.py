@@ -1,12 +1,13 @@
 """CI subset of the paper's evaluation with the REAL cores (hf_sim sensor mode, hf_tracking,
 hf_following, hf_visual_servo, hf_local_planner) in process: a few seeded trials of Ours and of one
-ablation, so regressions show. The full table: launch_scripts/evaluate.sh (docs/evaluation.md)."""
+ablation, plus 2 trials of the crowd condition, so regressions show. The full tables: launch_scripts/evaluate.sh
+(docs/evaluation.md)."""
 import math
 
 import pytest
 
-from hf_following.evaluation.metrics import aggregate
-from hf_following.evaluation.runner import TrialSpec, run_trial
+from hf_evaluation.metrics import aggregate
+from hf_evaluation.runner import TrialSpec, run_trial
 
 SEEDS = (11, 12)
 
@@ -49,8 +50,25 @@ def test_ablation_runs_and_differs(ours):
     assert any(abs(a['avg_obstacle_dist'] - b['avg_obstacle_dist']) > 1e-6 for a, b in zip(ab, ours[:len(SEEDS)]))
 
 
+def test_crowd_trials_run_with_the_crowd_and_follow_safely():
+    """2 trials of the crowd condition (brisk target that does not wait, look-alike, crosser, companion), Ours."""
+    from hf_evaluation.runner import make_components
+    comp = make_components(TrialSpec('ours', 'crowd', 0, SEEDS[0], 'office_b'))
+    assert comp.sim.scenario.roles == {'interferer1': 'lookalike', 'interferer2': 'crosser', 'interferer3': 'companion'}
+    assert 1.4 <= comp.sim.people[0].pref_speed <= 1.8 and not comp.sim.scenario.cfg['target_adapt']
+    assert comp.sim.embedder.torso_similarity == pytest.approx(0.9)
+    crowd = [run_trial(TrialSpec('ours', 'crowd', 0, SEEDS[0], 'office_b'), comp),
+             run_trial(TrialSpec('ours', 'crowd', 1, SEEDS[1], 'office_c'))]
+    assert all(t['ok'] for t in crowd), [t.get('traceback') for t in crowd]
+    agg = aggregate(crowd)
+    assert agg['collisions'] == 0, [t['collision_log'] for t in crowd]
+    # regression floors (docs/evaluation.md has the 45-trial figures): the brisk target is still followed
+    assert sum(t['followed_fraction'] for t in crowd) / len(crowd) > 0.35, [t['followed_fraction'] for t in crowd]
+    assert agg['avg_speed'] > 0.5
+
+
 def test_robot_limits_override_reaches_the_simulated_base_and_the_servo():
-    from hf_following.evaluation.runner import make_components
+    from hf_evaluation.runner import make_components
     base = make_components(TrialSpec('ours', 'markers', 0, 1, 'office_a'))
     fast = make_components(TrialSpec('ours', 'markers', 0, 1, 'office_a',
                                      overrides={'robot_limits': {'max_acc': 2.0, 'max_v': 2.0}}))
@@ -67,7 +85,7 @@ def test_robot_limits_override_reaches_the_simulated_base_and_the_servo():
 def test_sim_override_reaches_the_simulator():
     """--override '{"sim": {...}}' sets hf_sim's Simulation params (e.g. a look-alike interferer); a misspelled
     one is an error from hf_sim's schema, not a silent default."""
-    from hf_following.evaluation.runner import check_overrides, make_components
+    from hf_evaluation.runner import check_overrides, make_components
     ov = check_overrides({'sim': {'torso_similarity': 0.95}})
     comp = make_components(TrialSpec('ours', 'markers', 0, 0, 'office_a', overrides=ov))
     assert comp.sim.embedder.torso_similarity == pytest.approx(0.95)

@@ -22,13 +22,13 @@ class BackendError(RuntimeError):
 
 def _worker(spec):
     os.environ.setdefault('OMP_NUM_THREADS', '1')
-    from hf_following.evaluation.runner import run_trial
+    from hf_evaluation.runner import run_trial
     return run_trial(spec)
 
 
 def crashed_result(spec, error):
     """The result of a trial whose worker died: reported with its seed, never aggregated (ok=False)."""
-    return {'ok': False, 'error': error, 'variant': spec.variant, 'condition': spec.condition,
+    return {'ok': False, 'error': error, 'variant': spec.variant, 'condition': spec.condition, 'world': spec.world,
             'trial': spec.trial, 'seed': spec.seed, 'wall_s': 0.0}
 
 

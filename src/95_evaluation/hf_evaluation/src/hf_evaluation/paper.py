@@ -1,12 +1,27 @@
 """The paper's Table (tbl:results), for side-by-side reporting. Copied from
 ../shared/paper/human_following_reid.tex (tbl_tex/results)."""
+from hf_following.variants import VARIANT_SWITCHES  # noqa: F401  (re-exported: the variants evaluated)
 
 VARIANTS = ('wo_reid', 'wo_motion', 'wo_torso', 'wo_face', 'wo_visualservo', 'wo_pathplanning', 'ours')
 LABELS = {'wo_reid': 'Ours_w/o_reid', 'wo_motion': 'Ours_w/o_motion', 'wo_torso': 'Ours_w/o_torso',
           'wo_face': 'Ours_w/o_face', 'wo_visualservo': 'Ours_w/o_visualservo',
           'wo_pathplanning': 'Ours_w/o_pathplanning', 'ours': 'Ours'}
-CONDITIONS = ('markers', 'courses')
+# markers and courses: the paper's two conditions; crowd: ours, harder (docs/evaluation.md), no paper figures
+CONDITIONS = ('markers', 'courses', 'crowd')
 PAPER_TRIALS = {'markers': 75, 'courses': 15}
+DEFAULT_TRIALS = dict(PAPER_TRIALS, crowd=45)
+TITLES = {'markers': 'Target walking to random markers', 'courses': 'Target following courses',
+          'crowd': 'Crowd: brisk target on the courses, look-alike, crosser and companion'}
+
+# The worlds the stack was tuned in; every other world (hf_sim's held-out worlds, a path to one's own) is reported
+# apart as held-out. The default rotation of a run is the tuned worlds, as in every table before.
+TUNED_WORLDS = ('office_a', 'office_b', 'office_c')
+HELDOUT_WORLDS = ('corridor_rooms', 'chair_hall', 'lab_doors')
+HELDOUT = 'heldout'           # results.json / table key suffix: 'markers@heldout'
+
+
+def world_group(world):
+    return 'tuned' if world in TUNED_WORLDS else HELDOUT
 
 # avg_speed, avg_follow_dist, avg_obstacle_dist, lost, wrong_person
 PAPER = {
@@ -28,17 +43,4 @@ PAPER = {
         'wo_pathplanning': (0.81, 1.9, 0.39, 4, 1),
         'ours': (1.24, 1.5, 0.74, 2, 0),
     },
-}
-
-# Variant -> switches (paper Table tbl:baselines)
-VARIANT_SWITCHES = {
-    'ours': dict(use_reid=True, use_motion=True, use_torso=True, use_face=True, action_mode='both'),
-    'wo_reid': dict(use_reid=False, use_motion=True, use_torso=False, use_face=False, action_mode='both'),
-    'wo_motion': dict(use_reid=True, use_motion=False, use_torso=True, use_face=True, action_mode='both'),
-    'wo_torso': dict(use_reid=True, use_motion=True, use_torso=False, use_face=True, action_mode='both'),
-    'wo_face': dict(use_reid=True, use_motion=True, use_torso=True, use_face=False, action_mode='both'),
-    'wo_visualservo': dict(use_reid=True, use_motion=True, use_torso=True, use_face=True,
-                           action_mode='planner_only'),
-    'wo_pathplanning': dict(use_reid=True, use_motion=True, use_torso=True, use_face=True,
-                            action_mode='servo_only'),
 }
