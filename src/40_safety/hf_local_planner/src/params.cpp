@@ -33,6 +33,10 @@ void declare(hf_param_check::Declarations<PlannerParams>& d) {
         "s, planning cycle; the dynamic window is what the limits reach in one period");
   d.add("horizon", &PlannerParams::horizon, kDefaults.horizon, Range::positive(),
         "s, rollout length of each sampled trajectory");
+  d.add("command_hold", &PlannerParams::command_hold, kDefaults.command_hold, Range::closed(0.0, 2.0),
+        "s, how long the base keeps the last command if the planner stops sending (the base's cmd_vel "
+        "timeout); a command is admissible only if holding it that long, then braking, is collision-free "
+        "(0: the next command comes one control_period later)");
   d.add("path_step", &PlannerParams::path_step, kDefaults.path_step, Range::positive(),
         "m, arc length between checked rollout points (half of it is added to the radius)");
   d.add("samples_v", &PlannerParams::samples_v, kDefaults.samples_v, Range::closed(1, 201), "samples along v per window");

@@ -97,7 +97,10 @@ RolloutStepper::RolloutStepper(const PlannerParams& params, const TrajectoryGene
 void RolloutStepper::startHold() {
   const double T1 = p_.control_period;
   ramp_arc_ = arc_;
-  stop_arc_ = ramp_arc_ + gen_.brakingArc(v_, omega_);
+  // A crashed planner sends nothing: the base drives the last command until its own timeout, so the
+  // command must stay collision-free for that blind stretch before the braking.
+  const double blind = std::max(0.0, p_.command_hold - T1) * std::fabs(v_);
+  stop_arc_ = ramp_arc_ + blind + gen_.brakingArc(v_, omega_);
   // pose at the horizon (constant (v, omega) after the ramp): what the score sees
   {
     const double tau = std::max(0.0, p_.horizon - T1), dth = omega_ * tau;

@@ -81,6 +81,23 @@ TEST(RolloutStepper, StraightRampThenHoldPastTheStoppingPoint) {
   EXPECT_GT(steps, 20);
 }
 
+TEST(RolloutStepper, CommandHoldAddsTheBlindStretchBeforeTheBraking) {
+  // A dead planner sends nothing more: the base keeps the command until its cmd_vel timeout.
+  PlannerParams p;
+  p.command_hold = 0.5;
+  TrajectoryGenerator gen(p);
+  RolloutStepper r(p, gen, moving(1.0, 0.0), 1.0, 0.0);
+  rollOut(&r);
+  const double blind = 1.0 * (p.command_hold - p.control_period);
+  EXPECT_NEAR(r.stopArc(), r.rampArc() + blind + gen.brakingArc(1.0, 0.0), 1e-12);
+  EXPECT_GE(r.arc(), r.stopArc());  // checked up to the stopping point
+  PlannerParams p0;  // no hold: the next command comes one period later
+  TrajectoryGenerator gen0(p0);
+  RolloutStepper r0(p0, gen0, moving(1.0, 0.0), 1.0, 0.0);
+  rollOut(&r0);
+  EXPECT_NEAR(r.stopArc() - r0.stopArc(), blind, 1e-12);
+}
+
 TEST(RolloutStepper, StopInTheRampCompletesTheRampOnly) {
   PlannerParams p;
   TrajectoryGenerator gen(p);

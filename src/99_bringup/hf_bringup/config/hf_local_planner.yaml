@@ -11,6 +11,7 @@ estop_half_angle: 1.5708      # rad around the direction of motion
 safety_margin: 0.20           # m, footprint inflation no admissible trajectory (incl. braking) enters (was 0.25; 0.15 leaves less than the map voxels' error above stop_distance: docs/evaluation.md round 10)
 control_period: 0.05          # s (20 Hz)
 horizon: 1.5                  # s rollout
+command_hold: 0.5             # s = the base's cmd_vel timeout (hf_sim.yaml cmd_timeout): a command stays safe if the planner dies
 path_step: 0.05               # m between checked rollout points
 samples_v: 21                 # per window (focused and, as fallback, full): 21 x 25 = 525 rollouts
 samples_omega: 25

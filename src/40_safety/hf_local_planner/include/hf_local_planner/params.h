@@ -29,6 +29,8 @@ struct PlannerParams {
   double safety_margin = 0.25;     // m, inflation of the footprint for admissibility
   double control_period = 0.05;    // s, one planning cycle (20 Hz)
   double horizon = 1.5;            // s, rollout length
+  double command_hold = 0.0;       // s, how long the base keeps a command when no new one comes (its
+                                   // cmd_vel timeout): each command must be safe for that long, then braking
   double path_step = 0.05;         // m, arc length between checked rollout points
   int samples_v = 21;              // samples along v in a window
   int samples_omega = 25;          // samples along omega in a window
