@@ -33,10 +33,6 @@ CONTROL_DT = 0.05
 # 'reid_latency' (s), 'reid_latency_all' (true: delay every variant's embedding frames, one perception
 # thread; costs Ours many targets because each check stalls the motion path).
 REID_LATENCY = 0.125
-SERVO_NODE_ONLY = ('base_frame', 'tf_timeout', 'max_target_age')                  # servo_node only
-PLANNER_NODE_ONLY = ('tf_timeout', 'max_marker_rollouts', 'diagnostics_period', 'lidar_obstacles', 'lidar_min_z',
-                     'lidar_max_z', 'lidar_max_range', 'lidar_body_margin', 'lidar_cell',
-                     'expected_cloud_rate', 'expected_odom_rate')   # local_planner_node only
 
 
 # TrialSpec.overrides: the sections and keys an experiment may override (a misspelled key is an error,
@@ -193,7 +189,10 @@ def make_components(spec: TrialSpec) -> Components:
     ccfg.update(spec.overrides.get('controller', {}))
     controller = FollowingController(ccfg)
 
-    scfg = {k: v for k, v in _load_yaml('hf_visual_servo.yaml').items() if k not in SERVO_NODE_ONLY}
+    # The bringup YAML also holds the nodes' own keys (frames, tf, diagnostics); the in-process core takes
+    # the keys it declares. The nodes validate the whole file strictly at start-up.
+    servo_keys = set(servo_core.known_params())
+    scfg = {k: v for k, v in _load_yaml('hf_visual_servo.yaml').items() if k in servo_keys}
     if 'max_v' in limits:        # the servo and its feed-forward may use a faster base's top speed
         scfg['max_v'] = limits['max_v']
     scfg.update(spec.overrides.get('servo', {}))
@@ -207,8 +206,9 @@ def make_components(spec: TrialSpec) -> Components:
                           int(target.image_height or h), fx, fy, cx, cy, model, **kw)
 
     from hf_local_planner import robot_params
+    planner_keys = planner_core.defaults()
     pcfg = robot_params(robot_yaml_path())
-    pcfg.update({k: v for k, v in _load_yaml('hf_local_planner.yaml').items() if k not in PLANNER_NODE_ONLY})
+    pcfg.update({k: v for k, v in _load_yaml('hf_local_planner.yaml').items() if k in planner_keys})
     pcfg.update(limits)
     if sw['action_mode'] == 'servo_only':
         pcfg['mode'] = 'passthrough'
