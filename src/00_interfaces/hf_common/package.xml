@@ -12,4 +12,5 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>dynamic_reconfigure</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
 </package>

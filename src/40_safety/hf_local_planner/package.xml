@@ -27,9 +27,9 @@
   <depend>hf_msgs</depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>hf_common</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
   <test_depend>rostest</test_depend>
-  <test_depend>hf_common</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>python3-numpy</test_depend>
 </package>

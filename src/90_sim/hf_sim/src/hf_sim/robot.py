@@ -1,27 +1,17 @@
 """Differential-drive base: velocity/acceleration limits, command validation, optional wheel slip."""
 import math
-import os
 from dataclasses import dataclass
 
 import numpy as np
 import yaml
 
+from hf_common.bringup_paths import bringup_config
 from hf_common.geometry import wrap_angle
 
 
 def default_robot_yaml():
-    """Path of hf_bringup/config/robot.yaml (source tree or installed via rospkg)."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    for cand in (os.path.join(here, '..', '..', '..', '..', '99_bringup', 'hf_bringup', 'config', 'robot.yaml'),
-                 os.path.join(os.environ.get('HF_ROOT', '/nonexistent'), 'src', '99_bringup', 'hf_bringup',
-                              'config', 'robot.yaml')):
-        if os.path.isfile(cand):
-            return os.path.normpath(cand)
-    try:
-        import rospkg
-        return os.path.join(rospkg.RosPack().get_path('hf_bringup'), 'config', 'robot.yaml')
-    except Exception:  # noqa: BLE001 - rospkg missing or package not found
-        raise FileNotFoundError('hf_bringup/config/robot.yaml not found (set HF_ROOT or pass robot_yaml)')
+    """Path of hf_bringup/config/robot.yaml, through the ROS package path."""
+    return bringup_config('robot.yaml')
 
 
 def load_robot_config(path=None):

@@ -10,7 +10,6 @@ import collections
 import difflib
 import functools
 import math
-import os
 import time
 import traceback
 from dataclasses import dataclass, field, replace
@@ -19,6 +18,7 @@ from typing import Optional
 import numpy as np
 
 from hf_common import types as T
+from hf_common.bringup_paths import bringup_config
 from hf_following.controller import FollowingController
 from hf_evaluation import metrics as M
 from hf_evaluation.paper import VARIANT_SWITCHES
@@ -78,19 +78,8 @@ class TrialSpec:
     overrides: dict = field(default_factory=dict)   # {'tracker': {...}, 'controller': {...}, ...}
 
 
-@functools.lru_cache(maxsize=None)
-def bringup_config_dir():
-    """hf_bringup/config, found once through the ROS package path (source launch_scripts/env.bash)."""
-    import rospkg
-    try:
-        return os.path.join(rospkg.RosPack().get_path('hf_bringup'), 'config')
-    except rospkg.ResourceNotFound as err:
-        raise FileNotFoundError('package hf_bringup not found on ROS_PACKAGE_PATH (%s): source '
-                                'launch_scripts/env.bash' % err)
-
-
 def robot_yaml_path():
-    return os.path.join(bringup_config_dir(), 'robot.yaml')
+    return bringup_config('robot.yaml')
 
 
 @functools.lru_cache(maxsize=None)
@@ -102,7 +91,7 @@ def robot_config():
 
 def _load_yaml(name):
     import yaml
-    with open(os.path.join(bringup_config_dir(), name)) as f:
+    with open(bringup_config(name)) as f:
         return yaml.safe_load(f) or {}
 
 
