@@ -215,7 +215,8 @@ def reg_rows(gt, target):
     return {int(r[0]): tuple(r[2:6]) for r in mine if r[0] < first + REG_FRAMES}
 
 
-def run_one(name, seq, cache, gt, target, variant, mode, params):
+def run_one(name, seq, cache, gt, target, variant, mode, params, losses=None):
+    """One run; `losses` (a dict) gets the lost-recall breakdown of the run (frame_losses)."""
     from hf_perception.embedding_gate import EmbeddingGate
     from hf_tracking.target_tracker import TargetTracker
     reg = reg_rows(gt, target)
@@ -226,8 +227,10 @@ def run_one(name, seq, cache, gt, target, variant, mode, params):
                            seq['fps'])
     source = [(n, n) for n, _, _, _ in cache if n <= seq['last']]
     note = ''
+    frames = []
     try:
-        rows, summ = FV.run(source, reg, fol)
+        rows, summ = FV.run(source, reg, fol, on_frame=(lambda r, _img: frames.append(frame_record(fol.tt, r)))
+                            if losses is not None else None)
     except FV.InputError as err:          # e.g. w/o torso: no face big enough in any REG frame
         rows, summ, note = [], FV.RunSummary(frames=len(source)), str(err).split(': ', 1)[-1]
     claims = {}
@@ -240,7 +243,86 @@ def run_one(name, seq, cache, gt, target, variant, mode, params):
     res['reg_samples'] = summ.registration.torso_samples if summ.registration else 0
     res['first'] = first
     res['note'] = note
+    if losses is not None:
+        losses.update(frame_losses(gt, target, first, seq['last'], frames, by_frame={n: fr for n, fr, _, _ in cache}))
     return res, rows
+
+
+# ---------------------------------------------------------------------------------------------------- losses
+LOSS_KINDS = ('correct', 'no_detection', 'no_track', 'reid_wait', 'reid_below', 'reid_rejected', 'reid_ambiguous',
+              'reid_confirming', 'searching', 'claim_low_iou', 'claim_other')
+LOSS_DOC = {
+    'no_detection': 'no detection (any published score) at IoU >= 0.5 with the target',
+    'no_track': "the target's detection carries no confirmed track",
+    'reid_wait': 're-identifying, no embeddings on this frame',
+    'reid_below': "re-identifying, the target's track scores below the threshold",
+    'reid_rejected': "re-identifying, the target's track was dropped by a swap check (swap_reject_time)",
+    'reid_ambiguous': "re-identifying, the target's track is above the threshold but not reid_margin ahead",
+    'reid_confirming': "re-identifying, the target's track wins but awaits reid_confirmations",
+    'searching': 'SEARCHING (after reid_grace) or another state',
+    'claim_low_iou': 'claimed a box on the target at 0.1 < IoU < 0.5',
+    'claim_other': 'claimed someone else or nothing',
+}
+
+
+def frame_record(tt, r):
+    """What frame_losses needs of one frame: state, claimed box, the tracks, the target track, the status."""
+    tracks = r.tracks.persons if r.tracks is not None else []
+    rec = dict(frame=r.frame, stage=r.stage, state=r.info.state, bbox=r.info.bbox, emb=r.embeddings,
+               message=r.info.message, target_id=tt.cameras[FV.CAMERA].target_id,
+               tracks=[(tuple(p.bbox), p.track_id) for p in tracks], scores={}, margin=tt.cfg['reid_margin'])
+    if r.stage == 'follow' and r.info.state != T.TRACKING and tt.bank is not None:
+        valid = [p for p in tracks if T.box_valid(p.bbox)]
+        for p in valid:
+            if p.track_id != T.NO_TRACK:
+                rec['scores'][p.track_id] = tt._score(tt._embeddings(p)).excess
+        rec['rejected'] = {k[1] for k, until in tt.rejected_tracks.items() if r.info.stamp < until}
+    return rec
+
+
+def frame_losses(gt, target, first, last, frames, by_frame):
+    """Counts of LOSS_KINDS over the frames where the target is visible (the recall's denominator)."""
+    gt = gt[gt[:, 6] != 0]
+    out = {k: 0 for k in LOSS_KINDS}
+    for rec in frames:
+        f = rec['frame']
+        if rec['stage'] != 'follow' or f < first or f > last:
+            continue
+        rows = gt[gt[:, 0] == f]
+        mine = rows[rows[:, 1] == target]
+        others = [r[2:6] for r in rows if r[1] != target]
+        if not len(mine) or _unoccluded(mine[0][2:6], others) < 0.5:
+            continue
+        box = mine[0][2:6]
+        if rec['state'] == T.TRACKING and rec['bbox'] is not None:
+            o = iou(rec['bbox'], box)
+            out['correct' if o >= 0.5 else 'claim_low_iou' if o > 0.1 else 'claim_other'] += 1
+            continue
+        dets = [p.bbox for p in by_frame[f].persons]
+        if not dets or max(iou(d, box) for d in dets) < 0.5:
+            out['no_detection'] += 1
+            continue
+        tb = max(rec['tracks'], key=lambda t: iou(t[0], box), default=None)
+        if tb is None or iou(tb[0], box) < 0.5 or tb[1] == T.NO_TRACK:
+            out['no_track'] += 1
+            continue
+        tid = tb[1]
+        if rec['state'] != T.REIDENTIFYING:
+            out['searching'] += 1
+        elif not rec['emb']:
+            out['reid_wait'] += 1
+        elif tid in rec.get('rejected', ()):
+            out['reid_rejected'] += 1
+        else:
+            mine_s = rec['scores'].get(tid, float('nan'))
+            rest = [v for k, v in rec['scores'].items() if k != tid and math.isfinite(v)]
+            if not math.isfinite(mine_s) or mine_s < 0:
+                out['reid_below'] += 1
+            elif rest and max(rest) > mine_s - rec['margin']:
+                out['reid_ambiguous'] += 1
+            else:
+                out['reid_confirming'] += 1
+    return out
 
 
 def fmt_row(name, target, variant, mode, r):
@@ -287,6 +369,8 @@ def main():
     ap.add_argument('--loso', action='store_true', help='leave-one-sequence-out check of the online settings')
     ap.add_argument('--loso-grid', default='', metavar='JSON',
                     help='another grid for --loso: a JSON list of dicts of TargetTracker keys')
+    ap.add_argument('--losses', action='store_true', help='also print where recall is lost (per target and '
+                    'pooled: the state of each visible frame without a correct claim)')
     ap.add_argument('--json', help='write every result here')
     ap.add_argument('--doc', nargs='?', const=DOC, default='', metavar='MD',
                     help='write the tables between the REAL-VIDEO markers of this file (default docs/hf_tracking.md)')
@@ -319,7 +403,10 @@ def main():
         for mode in (modes if variant != 'wo_reid' else modes[:1]):
             for name, t in jobs:
                 seq = SEQUENCES[name]
-                res, rows = run_one(name, seq, caches[name], gts[name], t, variant, mode, args.param)
+                lost = {} if args.losses else None
+                res, rows = run_one(name, seq, caches[name], gts[name], t, variant, mode, args.param, lost)
+                if lost is not None:
+                    res['losses'] = lost
                 results[(name, t, variant, mode)] = res
                 print(fmt_row(name, t, variant, mode, res), flush=True)
                 claims_path = os.path.join(tmp, '%s_%d_%s_%s.txt' % (name, t, variant, mode))
@@ -348,6 +435,8 @@ def main():
     if os.path.isfile(os.path.join(SHARED, 'tools', 'realvideo_score.py')):
         md += ['', 'reference scorer (../shared/tools/realvideo_score.py) agrees on %d of %d runs%s'
                % (agree, agree + len(disagree), '' if not disagree else ': DISAGREES on %s' % disagree)]
+    if args.losses:
+        md += [''] + loss_tables(results, variants, modes)
     print('\n' + '\n'.join(md))
     if args.cli:
         cli_check(jobs, caches, gts, args.param, tmp)
@@ -362,6 +451,24 @@ def main():
         with open(args.json, 'w') as f:
             json.dump({'|'.join(map(str, k)): v for k, v in results.items()}, f, indent=1)
     return 1 if disagree else 0
+
+
+def loss_tables(results, variants, modes):
+    """Visible frames of the targets by what happened on them (LOSS_KINDS), pooled per run kind and per target."""
+    head = '| variant | reid_mode | target | visible | ' + ' | '.join(LOSS_KINDS) + ' |'
+    out = ['Where recall is lost: the visible frames by what happened on them (%s):' % '; '.join(
+        '%s = %s' % kv for kv in LOSS_DOC.items()), '', head, '|' + '---|' * (4 + len(LOSS_KINDS))]
+    for variant in variants:
+        for mode in (modes if variant != 'wo_reid' else modes[:1]):
+            rs = [(k, r) for k, r in results.items() if k[2] == variant and k[3] == mode and 'losses' in r]
+            tot = {k: sum(r['losses'][k] for _, r in rs) for k in LOSS_KINDS}
+            m = mode if variant != 'wo_reid' else '-'
+            out.append('| %s | %s | all | %d | ' % (variant, m, sum(tot.values())) +
+                       ' | '.join(str(tot[k]) for k in LOSS_KINDS) + ' |')
+            for (n, t, _, _), r in rs:
+                out.append('| %s | %s | %s %d | %d | ' % (variant, m, n, t, sum(r['losses'].values())) +
+                           ' | '.join(str(r['losses'][k]) for k in LOSS_KINDS) + ' |')
+    return out
 
 
 def cli_check(jobs, caches, gts, params, tmp):

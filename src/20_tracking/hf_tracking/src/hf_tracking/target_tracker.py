@@ -32,7 +32,7 @@ from hf_common.geometry import equidistant_ray, iou_matrix
 from hf_common.params import Param, ParamError, non_negative, one_of, positive, unit_interval, validate
 from hf_tracking import reid
 from hf_tracking.bank import BankError, FeatureBank, check_embedding
-from hf_tracking.sort_tracker import SORT_SCHEMA, SortTracker
+from hf_tracking.sort_tracker import SORT_SCHEMA, SortTracker, x_to_box
 from hf_tracking.viewpoint import BIN_NAMES, N_BINS, FrontalRatio, viewpoint, viewpoint_bin
 
 NAN = float('nan')
@@ -44,6 +44,12 @@ DEFAULT_THRESHOLDS = {
     'hf_torso_v1': 0.70,     # hf_perception torso: tests/benchmarks/calibrate_torso.py (FA 0.6 %, FR 48 %)
     'hf_torso_market_v1': 0.68,  # hf_perception's default torso model: calibrate_torso.py (FA 0.6 %, FR 40 %)
     'hf_torso_market_v2': 0.55,  # calibrate_torso.py (FA 0.6 %, FR 34 %)
+}
+
+# track continuity (pairwise cosine of one person's embeddings a second apart); not for the simulator's models,
+# whose look-alike interferers are built to be near the target
+DEFAULT_CONTINUITY = {
+    'hf_torso_market_v1': 0.5,
 }
 
 DEFAULT_CAMERAS = {
@@ -95,6 +101,12 @@ SCHEMA = {
                                'a jump, a crossing) is kept only if its score reaches the threshold plus this; '
                                'periodic checks of an established track tolerate swap_margin below it',
                                lambda x: -1.0 <= x <= 1.0),
+    'continuity_thresholds': Param(dict(DEFAULT_CONTINUITY), dict, "per embedding model name: an appearance check "
+                                   "of the target's track that fails against the bank passes when the track's "
+                                   "embedding matches the track's own last confirmed embedding at this cosine and "
+                                   "no other person's comes within reid_margin of it (the same person seen from "
+                                   'another side, not a swap); models not listed: no such rescue',
+                                   _thresholds_ok, 'dict model name -> cosine in [-1, 1]'),
     'swap_reject_time': Param(3.0, float, 's a track that failed the swap check is not re-accepted',
                               non_negative),
     'overlap_iou': Param(0.1, float, 'target box overlapping another this much: check appearance after',
@@ -188,6 +200,7 @@ class _Registration:
         self.frontal = FrontalRatio()     # the subject's own frontal shoulder/torso ratio (viewpoint bins)
         self.skipped_overlap = 0
         self.hint_box = None              # recorded video: the subject's box in this frame (set_registration_box)
+        self.last_sample = None           # (track id, (face, torso)) of the subject's latest bank sample
         self.hinted = False
         self.message = 'waiting for a person in front of the %s camera' % camera
         self.result: Optional[RegistrationResult] = None
@@ -204,6 +217,7 @@ class _Camera:
         self.target_missed = 0            # frames the target track has not been matched
         self.tracks = None                # PersonFrame of the last frame with track ids
         self.T = None                     # camera_to_base of the last frame
+        self.target_expected = None       # the target track's motion prediction for the current frame
 
     def reset(self):
         self.sort = SortTracker(self.sort_cfg)
@@ -282,7 +296,7 @@ class TargetTracker:
             self.active = name
             cam = self.cameras[name]
             if cam.target_id != T.NO_TRACK:
-                self.check_due = True     # confirm the hand-over by re-id when embeddings come
+                self.check_due, self.check_reason = True, 'camera switch'   # confirm by re-id when embeddings come
             self.reid_votes = {}
 
     def start_registration(self, duration=0.0, face_bank_size=0, torso_bank_size=0, camera=''):
@@ -426,6 +440,7 @@ class TargetTracker:
         n_bad = int(np.count_nonzero(~np.all(np.isfinite(boxes), axis=1)))
         if n_bad:
             self._warn('%d person(s) with an invalid box ignored (%s)' % (n_bad, cam.name), 'bad_box')
+        cam.target_expected = self._expected_box(cam, dt)
         outs = cam.sort.update(boxes, np.array([p.score for p in persons], float), dt=dt, all_tracks=True)
         by_det = {o.det_index: o for o in outs}
         for i, p in enumerate(persons):
@@ -453,9 +468,11 @@ class TargetTracker:
     # ------------------------------------------------------------------ helpers
     def _reset_target(self):
         self.check_due = False
+        self.check_reason = ''            # what made the pending check due (status, --viz)
         self.next_check = -math.inf
         self.check_fails = 0
         self.confirmed_now = False        # the target's appearance was confirmed on this frame
+        self.track_ref = None             # (camera, track id, (face, torso)): the target track's last confirmed look
         self.reid_votes = {}              # (camera, track_id) -> (consecutive wins, sum of their excess)
         self.rejected_tracks = {}         # (camera, track_id) -> stamp until which it is not accepted
         self.last_seen = None             # stamp of the last sighting (any camera)
@@ -668,6 +685,8 @@ class TargetTracker:
                     got = True
                 if got and b >= 0:
                     r.bins[b] += 1
+                if got:
+                    r.last_sample = (p.track_id, (fv, tv))
             self._mark_seen(cam, p, stamp)
         if not c['use_reid']:
             if idx is not None and r.subject != T.NO_TRACK and r.elapsed >= c['registration_noreid_time']:
@@ -726,6 +745,8 @@ class TargetTracker:
                 # where the subject was last seen survives the reset (jump check, side, hand-over)
                 self.last_box, self.last_bearing, self.last_side, self.last_seen, self.last_seen_active = seen
                 cam.target_id = r.subject
+                if r.last_sample is not None and r.last_sample[0] == r.subject:
+                    self.track_ref = (cam.name, r.subject, r.last_sample[1])
                 self.status = 'tracking the registered track'
                 self.next_check = (self.last_stamp or 0.0) + self.cfg['swap_check_period']
         self._last_result = res
@@ -759,18 +780,17 @@ class TargetTracker:
             else:
                 p = persons[i]
                 if cam.target_missed >= c['reattach_check_frames']:
-                    self.check_due = True          # re-attached by motion after a gap: verify
-                elif self.last_box is not None and self.last_box[0] == cam.name and \
-                        iou_matrix([self.last_box[1]], [p.bbox])[0, 0] < c['jump_iou']:
-                    self.check_due = True          # a jump (loose 2nd-stage match): verify
+                    self.check_due, self.check_reason = True, 're-attached after a gap'   # verify
+                elif self._jumped(cam, p):
+                    self.check_due, self.check_reason = True, 'jump'   # a loose 2nd-stage match: verify
                 cam.target_missed = 0
                 others = [q.bbox for j, q in enumerate(persons) if j != i]
                 if others and iou_matrix([p.bbox], others).max() > c['overlap_iou']:
-                    self.check_due = True          # crossing someone: an ID swap is possible
+                    self.check_due, self.check_reason = True, 'crossing'   # an ID swap is possible
                 if active:
                     pending = c['use_reid'] and (self.check_due or stamp >= self.next_check)
-                    self.status = 'tracking track %d%s' % (cam.target_id, ' (appearance check pending)'
-                                                             if pending else '')
+                    self.status = 'tracking track %d%s' % (cam.target_id, ' (appearance check pending: %s)' % (
+                        self.check_reason if self.check_due else 'periodic') if pending else '')
                 self.confirmed_now = False
                 if active and c['use_reid']:
                     self._swap_check(cam, persons, emb, i, stamp)
@@ -794,6 +814,31 @@ class TargetTracker:
             if cam.target_id == T.NO_TRACK and (stamp - self.lost_since >= c['naive_grace'] or
                                                  self._recent_other_camera(cam, stamp)):
                 self._adopt_nearest(cam, persons, stamp)
+
+    @staticmethod
+    def _expected_box(cam, dt):
+        """Where the target track's filter puts it in this frame (x, y, w, h), before this frame's detections;
+        None without a target track."""
+        tr = next((t for t in cam.sort.tracks if t.id == cam.target_id), None) if cam.target_id != T.NO_TRACK \
+            else None
+        if tr is None:
+            return None
+        kf = copy.deepcopy(tr.kf)
+        nominal = cam.sort.cfg['dt_nominal']
+        kf.predict((nominal if dt is None else dt) / nominal)
+        box = x_to_box(kf.x)
+        return tuple(float(v) for v in box) if np.all(np.isfinite(box)) else None
+
+    def _jumped(self, cam, p):
+        """The target track's detection lies away from where its motion put it (IoU < jump_iou): a loose
+        2nd-stage match. Compared with the prediction, not the last box, so that a person who walked on during a
+        short gap (fewer than reattach_check_frames) is no jump."""
+        ref = cam.target_expected
+        if ref is None:
+            if self.last_box is None or self.last_box[0] != cam.name:
+                return False
+            ref = self.last_box[1]
+        return iou_matrix([ref], [p.bbox])[0, 0] < self.cfg['jump_iou']
 
     def _recent_other_camera(self, cam, stamp):
         return (self.last_box is not None and self.last_box[0] != cam.name and self.last_seen is not None
@@ -822,7 +867,20 @@ class TargetTracker:
             self.check_due = False
             self.next_check = stamp + c['swap_check_period']
             self.confirmed_now = s.excess >= 0
+            self._set_track_ref(cam, persons, emb, i)
             self.status = 'tracking (appearance confirmed, score %+.2f)' % s.excess
+            return
+        vetoed = math.isfinite(s.face) and self.bank.face_model in c['thresholds'] and \
+            s.face - c['thresholds'][self.bank.face_model] < -c['face_veto']     # a face that says no stands
+        cont = None if vetoed else self._continuity(cam, persons, emb, i)
+        if cont is not None:
+            # it looks as it did at its last confirmation (and more so than anyone else): the bank has not seen
+            # this side of the person; keep the track, learn no positive from it
+            self.check_fails = 0
+            self.check_due = False
+            self.next_check = stamp + c['swap_check_period']
+            self._set_track_ref(cam, persons, emb, i)
+            self.status = 'tracking (bank score %+.2f; consistent with the track, excess %+.2f)' % (s.excess, cont)
             return
         self.check_fails += 1
         # a provisional association (re-attach, jump, crossing, hand-over) that clearly fails (below even the
@@ -840,6 +898,39 @@ class TargetTracker:
             self.check_due = False
             self.reid_votes = {}
             self.lost_since = stamp
+
+    def _set_track_ref(self, cam, persons, emb, i):
+        """The target track's look to compare later checks with (only from an unoccluded crop)."""
+        if (emb[i][0] is not None or emb[i][1] is not None) and \
+                occlusion(persons, i) <= self.cfg['sample_max_occlusion']:
+            self.track_ref = (cam.name, persons[i].track_id, emb[i])
+
+    def _continuity(self, cam, persons, emb, i) -> Optional[float]:
+        """Excess of the cosine of the target track's embedding to the track's last confirmed embedding over the
+        model's continuity threshold (max over parts), when it is >= 0 and every other person's is reid_margin
+        lower; else None."""
+        ref = self.track_ref
+        if ref is None or ref[0] != cam.name or ref[1] != persons[i].track_id or self.bank is None:
+            return None
+        th = self.cfg['continuity_thresholds']
+        models = (self.bank.face_model, self.bank.torso_model)
+
+        def excess(e):
+            best = NAN
+            for k in (0, 1):
+                if e[k] is not None and ref[2][k] is not None and models[k] in th and len(e[k]) == len(ref[2][k]):
+                    x = float(np.dot(e[k], ref[2][k])) - th[models[k]]
+                    best = x if not math.isfinite(best) else max(best, x)
+            return best
+        mine = excess(emb[i])
+        if not math.isfinite(mine) or mine < 0:
+            return None
+        for j, q in enumerate(persons):
+            if j != i:
+                x = excess(emb[j])
+                if math.isfinite(x) and x > mine - self.cfg['reid_margin']:
+                    return None
+        return mine
 
     def _candidates(self, cam, persons, stamp):
         out = []
@@ -886,6 +977,7 @@ class TargetTracker:
             self.lost_since = None
             s = d.scores[d.index]
             self.face_sim, self.torso_sim = s.face, s.torso
+            self._set_track_ref(cam, persons, emb, cand[d.index])
             self.status = 're-identified track %d (score %+.2f)' % (win.track_id, s.excess)
             self._mark_seen(cam, win, stamp)
         else:
@@ -914,7 +1006,7 @@ class TargetTracker:
             return False
         cam.target_id = persons[i].track_id
         cam.target_missed = 0
-        self.check_due = True             # confirm by re-id on the next frame with embeddings
+        self.check_due, self.check_reason = True, 'hand-over'   # confirm by re-id on the next frame with embeddings
         self.lost_since = None
         self.status = 'hand-over from %s by bearing: track %d (re-id check pending)' % (
             self.last_box[0], cam.target_id)
