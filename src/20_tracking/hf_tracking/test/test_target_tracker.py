@@ -422,3 +422,89 @@ def test_without_the_motion_model_nothing_is_provisional(world):
         seen += info.state == T.TRACKING
         assert not info.provisional
     assert seen > 0
+
+
+def _walk_with_gap(tt, t, rng, tgt, shift_after_gap=0.0, v=-25.0, gap=2):
+    """The target walks from where it registered at v px/frame, is not detected for `gap` frames and comes back
+    where its motion puts it (plus `shift_after_gap` px); no embeddings, so a due check stays pending."""
+    cx = 320.0
+    for k in range(9):
+        _, t = step(tt, t, [S.person(tgt, cx, 300, 0, emb=False, rng=rng)])
+        cx += v
+    assert not tt.check_due
+    for k in range(gap):
+        _, t = step(tt, t, [])
+        cx += v
+    info, t = step(tt, t, [S.person(tgt, cx + shift_after_gap, 300, 0, emb=False, rng=rng)])
+    assert info.state == T.TRACKING
+    return t
+
+
+def test_walking_on_through_a_short_gap_is_no_jump(world):
+    """A target that walked on for the 2 frames it was not detected comes back 75 px from its last box (IoU
+    0.23 < jump_iou) but where its motion put it: no appearance check (the gap is below reattach_check_frames).
+    Compared with the last box instead, every short detector miss of a walking person became a provisional
+    association whose check a turned person fails (real video: the target dropped and not re-identified)."""
+    rng, tgt, _ = world
+    tt, t = _registered(world, {'swap_check_period': 100.0})
+    _walk_with_gap(tt, t, rng, tgt)
+    assert not tt.check_due, tt.pop_warnings()
+
+
+def test_a_box_away_from_the_prediction_is_a_jump(world):
+    rng, tgt, _ = world
+    tt, t = _registered(world, {'swap_check_period': 100.0})
+    _walk_with_gap(tt, t, rng, tgt, shift_after_gap=150.0)     # 75 px behind its last box: not where it was going
+    assert tt.check_due and tt.check_reason == 'jump'
+
+
+def _changed_look(tgt, rng, cos):
+    """The target's front torso with a new component (a jacket taken off): cosine `cos` to its old front."""
+    v = cos * tgt.torso_front + math.sqrt(1 - cos ** 2) * S.unit(rng.normal(size=S.TORSO_DIM))
+    return S.unit(v)
+
+
+def _track_changed_look(config, others=()):
+    rng = np.random.default_rng(3)
+    tgt = S.Identity(rng)
+    cfg = dict({'use_face': False, 'reid_mode': 'paper'}, **config)
+    tt, t = _registered((rng, tgt, None), cfg)
+    for k in range(20):                  # confirmed from the front: that look is the track's reference
+        info, t = step(tt, t, [S.person(tgt, 320, 300, 0, rng=rng)] +
+                       [S.person(o, cx, 300, 0, rng=rng) for o, cx in others])
+    assert info.state == T.TRACKING
+    new = _changed_look(tgt, rng, 0.75)
+    states = []
+    for k in range(60):                  # 4 s, a check every second
+        p = S.person(tgt, 320, 300, 0, rng=rng)
+        p.torso_embedding = S.unit(new + rng.normal(size=S.TORSO_DIM) * 0.3 / math.sqrt(S.TORSO_DIM))
+        ps = [p]
+        for o, cx in others:
+            q = S.person(o, cx, 300, 0, rng=rng)
+            if o is None:
+                q.torso_embedding = S.unit(new + rng.normal(size=S.TORSO_DIM) * 0.3 / math.sqrt(S.TORSO_DIM))
+                q.torso_model = S.TORSO_MODEL
+            ps.append(q)
+        info, t = step(tt, t, ps)
+        states.append(info.state)
+        tt.pop_warnings()
+    bank_cos = float(np.dot(new, tt.bank.torso_mean / np.linalg.norm(tt.bank.torso_mean)))
+    return states, bank_cos
+
+
+def test_continuity_keeps_a_target_whose_look_changed():
+    """The bank no longer matches (cosine ~0.6 < 0.8 - swap_margin), but the track looks as it did at its last
+    confirmation (cosine ~0.75 >= 0.6): kept with continuity_thresholds, dropped without."""
+    states, bank_cos = _track_changed_look({'continuity_thresholds': {S.TORSO_MODEL: 0.6}})
+    assert bank_cos < 0.8 - 0.05
+    assert all(s == T.TRACKING for s in states)
+    states, _ = _track_changed_look({'continuity_thresholds': {}})
+    assert states[-1] != T.TRACKING
+
+
+def test_continuity_needs_the_track_to_match_its_reference_better_than_anyone():
+    """Someone beside the target looks as much like the track's reference: no rescue, the check fails."""
+    rng = np.random.default_rng(5)
+    states, _ = _track_changed_look({'continuity_thresholds': {S.TORSO_MODEL: 0.6}},
+                                    others=((S.Identity(rng), 80.0), (None, 560.0)))
+    assert states[-1] != T.TRACKING

@@ -32,6 +32,8 @@ core:
   swap_fail_checks: 2
   swap_margin: 0.05
   swap_reject_time: 3.0
+  continuity_thresholds:         # a failing check passes when the track still looks as at its last confirmation (pairwise cosine), and more so than anyone else
+    hf_torso_market_v1: 0.6      # chosen leave-one-sequence-out on the real videos (docs/hf_tracking.md); the simulator's models are not listed
   overlap_iou: 0.1
   reattach_check_frames: 3
   jump_iou: 0.3                  # target box vs its previous box below this: appearance check

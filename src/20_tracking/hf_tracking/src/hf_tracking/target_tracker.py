@@ -49,7 +49,7 @@ DEFAULT_THRESHOLDS = {
 # track continuity (pairwise cosine of one person's embeddings a second apart); not for the simulator's models,
 # whose look-alike interferers are built to be near the target
 DEFAULT_CONTINUITY = {
-    'hf_torso_market_v1': 0.5,
+    'hf_torso_market_v1': 0.6,     # chosen leave-one-sequence-out on the real videos (docs/hf_tracking.md)
 }
 
 DEFAULT_CAMERAS = {
