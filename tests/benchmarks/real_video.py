@@ -17,7 +17,8 @@ embeddings only on the frames where the nodes' timing (hf_perception.embedding_g
 what follow_video does (--cli runs follow_video.sh itself for `ours` and checks its OUT.txt is identical).
 frames/s = frames / (detection time + embedding time of the frames that got embeddings + tracking time).
 When ../shared/tools/realvideo_score.py is there, every run's claims are scored by it too and the two must
-agree (printed). --loso: leave-one-sequence-out check of the online re-id settings (grid below).
+agree (printed). --loso: leave-one-sequence-out check of the online re-id and continuity settings (grid below).
+--losses: where recall is lost (every visible frame without a correct claim, by what happened on it).
 """
 import argparse
 import copy
@@ -59,7 +60,10 @@ DOC_BEGIN, DOC_END = '<!-- REAL-VIDEO-BEGIN -->', '<!-- REAL-VIDEO-END -->'
 MIN_FOLLOW = 30
 VARIANTS = ('ours', 'wo_reid', 'wo_motion', 'wo_face', 'wo_torso')
 MODES = ('online', 'paper')
-LOSO_GRID = [dict(online_l2=l2, online_cosine_floor=cf) for l2 in (0.003, 0.01, 0.03) for cf in (0.0, 0.05, 0.1)]
+# the online re-id settings, and the track-continuity cosine of the default torso model ({} = off; 0.31 =
+# hf_perception's pairwise threshold of that model)
+LOSO_GRID = [dict(online_l2=l2, online_cosine_floor=cf) for l2 in (0.003, 0.01, 0.03) for cf in (0.0, 0.05, 0.1)] + \
+    [dict(continuity_thresholds=({'hf_torso_market_v1': v} if v else {})) for v in (None, 0.31, 0.4, 0.5, 0.6)]
 
 
 # ---------------------------------------------------------------------------------------------------- scoring
@@ -245,21 +249,22 @@ def run_one(name, seq, cache, gt, target, variant, mode, params, losses=None):
     res['note'] = note
     if losses is not None:
         losses.update(frame_losses(gt, target, first, seq['last'], frames, by_frame={n: fr for n, fr, _, _ in cache}))
+        res['unwritten'] = sum(1 for f in frames if f['stage'] == 'follow' and f['state'] == T.TRACKING) - len(rows)
     return res, rows
 
 
 # ---------------------------------------------------------------------------------------------------- losses
 LOSS_KINDS = ('correct', 'no_detection', 'no_track', 'reid_wait', 'reid_below', 'reid_rejected', 'reid_ambiguous',
-              'reid_confirming', 'searching', 'claim_low_iou', 'claim_other')
+              'reid_confirming', 'other_state', 'claim_low_iou', 'claim_other')
 LOSS_DOC = {
     'no_detection': 'no detection (any published score) at IoU >= 0.5 with the target',
     'no_track': "the target's detection carries no confirmed track",
-    'reid_wait': 're-identifying, no embeddings on this frame',
+    'reid_wait': 're-identifying (REIDENTIFYING or SEARCHING), no embeddings on this frame',
     'reid_below': "re-identifying, the target's track scores below the threshold",
     'reid_rejected': "re-identifying, the target's track was dropped by a swap check (swap_reject_time)",
     'reid_ambiguous': "re-identifying, the target's track is above the threshold but not reid_margin ahead",
     'reid_confirming': "re-identifying, the target's track wins but awaits reid_confirmations",
-    'searching': 'SEARCHING (after reid_grace) or another state',
+    'other_state': 'neither TRACKING nor re-identifying',
     'claim_low_iou': 'claimed a box on the target at 0.1 < IoU < 0.5',
     'claim_other': 'claimed someone else or nothing',
 }
@@ -271,7 +276,7 @@ def frame_record(tt, r):
     rec = dict(frame=r.frame, stage=r.stage, state=r.info.state, bbox=r.info.bbox, emb=r.embeddings,
                message=r.info.message, target_id=tt.cameras[FV.CAMERA].target_id,
                tracks=[(tuple(p.bbox), p.track_id) for p in tracks], scores={}, margin=tt.cfg['reid_margin'])
-    if r.stage == 'follow' and r.info.state != T.TRACKING and tt.bank is not None:
+    if r.stage == 'follow' and r.info.state in (T.REIDENTIFYING, T.SEARCHING) and tt.bank is not None:
         valid = [p for p in tracks if T.box_valid(p.bbox)]
         for p in valid:
             if p.track_id != T.NO_TRACK:
@@ -307,8 +312,8 @@ def frame_losses(gt, target, first, last, frames, by_frame):
             out['no_track'] += 1
             continue
         tid = tb[1]
-        if rec['state'] != T.REIDENTIFYING:
-            out['searching'] += 1
+        if rec['state'] not in (T.REIDENTIFYING, T.SEARCHING):
+            out['other_state'] += 1
         elif not rec['emb']:
             out['reid_wait'] += 1
         elif tid in rec.get('rejected', ()):
@@ -366,7 +371,8 @@ def main():
     ap.add_argument('--cache', default=os.path.join(tempfile.gettempdir(), 'hf_real_video_cache'))
     ap.add_argument('--cli', action='store_true', help='also run follow_video.sh (ours, default mode) per target '
                     'and check its OUT.txt equals the cached run')
-    ap.add_argument('--loso', action='store_true', help='leave-one-sequence-out check of the online settings')
+    ap.add_argument('--loso', action='store_true', help='leave-one-sequence-out check of the online re-id and '
+                    'continuity settings')
     ap.add_argument('--loso-grid', default='', metavar='JSON',
                     help='another grid for --loso: a JSON list of dicts of TargetTracker keys')
     ap.add_argument('--losses', action='store_true', help='also print where recall is lost (per target and '
@@ -456,8 +462,10 @@ def main():
 def loss_tables(results, variants, modes):
     """Visible frames of the targets by what happened on them (LOSS_KINDS), pooled per run kind and per target."""
     head = '| variant | reid_mode | target | visible | ' + ' | '.join(LOSS_KINDS) + ' |'
-    out = ['Where recall is lost: the visible frames by what happened on them (%s):' % '; '.join(
-        '%s = %s' % kv for kv in LOSS_DOC.items()), '', head, '|' + '---|' * (4 + len(LOSS_KINDS))]
+    unwritten = sum(r.get('unwritten', 0) for r in results.values())
+    out = ['Where recall is lost: the visible frames by what happened on them (%s). TRACKING frames without an '
+           'OUT row: %d.' % ('; '.join('%s = %s' % kv for kv in LOSS_DOC.items()), unwritten), '', head,
+           '|' + '---|' * (4 + len(LOSS_KINDS))]
     for variant in variants:
         for mode in (modes if variant != 'wo_reid' else modes[:1]):
             rs = [(k, r) for k, r in results.items() if k[2] == variant and k[3] == mode and 'losses' in r]
