@@ -36,7 +36,7 @@ core:
     hf_torso_market_v1: 0.6      # chosen leave-one-sequence-out on the real videos (docs/hf_tracking.md); the simulator's models are not listed
   overlap_iou: 0.1
   reattach_check_frames: 3
-  jump_iou: 0.3                  # target box vs its previous box below this: appearance check
+  jump_iou: 0.3                  # target box vs its motion prediction below this: appearance check
   naive_grace: 0.5               # w/o re-id: s before the nearest track is adopted
   track_max_age: 1.0             # s a SORT track survives without detections
   # SortTracker overrides (iou_threshold, min_hits, ...); see docs. ByteTrack: detections below high_score

@@ -113,8 +113,8 @@ SCHEMA = {
                          unit_interval),
     'reattach_check_frames': Param(3, int, 'target track re-attached after this many missed frames: check',
                                    lambda x: x >= 1),
-    'jump_iou': Param(0.3, float, 'target box overlapping its previous box less than this: check appearance',
-                      unit_interval),
+    'jump_iou': Param(0.3, float, "target box overlapping its track's motion prediction less than this: check "
+                      'appearance', unit_interval),
     'naive_grace': Param(0.5, float, 'w/o re-id: s before the nearest track is adopted', non_negative),
     'track_max_age': Param(1.0, float, 's a SORT track survives without detections', positive),
     'sort': Param({}, dict, 'SortTracker parameters (max_age and dt_nominal are derived; min_score and high_score '
