@@ -19,6 +19,13 @@ import os
 import numpy as np
 
 
+# clipping planes in metres: MuJoCo scales <map znear/zfar> by the model's extent (0.02 x ~33-44 m put the
+# near plane at 0.65-0.89 m: a person 1 m from a camera lost the front of its body to the clip, and the
+# detector missed or mis-boxed it); set absolute distances once the extent is known
+ZNEAR_M = 0.05
+ZFAR_M = 60.0
+
+
 def _fmt(a):
     return ' '.join('%.5g' % x for x in np.asarray(a).ravel())
 
@@ -43,6 +50,9 @@ class Renderer:
         xml, self.person_bodies = self._mjcf()
         self.model = mujoco.MjModel.from_xml_string(xml, self.mesh_files)
         self.mesh_files = None
+        ext = max(float(self.model.stat.extent), 1e-6)
+        self.model.vis.map.znear = ZNEAR_M / ext
+        self.model.vis.map.zfar = ZFAR_M / ext
         self.data = mujoco.MjData(self.model)
         self.robot_body = self.model.body('robot').id
         self._mocap = {}
