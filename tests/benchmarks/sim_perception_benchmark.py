@@ -66,6 +66,28 @@ def true_bin(yaw_deg):
     return viewpoint_bin(yaw_deg)
 
 
+BRINGUP_YAML = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'src', '99_bringup', 'hf_bringup',
+                            'config', 'hf_perception.yaml')
+
+
+def node_config(cam_name):
+    """The pipeline keys of the perception node of that camera (hf_bringup/config/hf_perception.yaml), so
+    the benchmark scores what the robot runs (e.g. the fisheye's far_roi pass)."""
+    import yaml
+    from hf_perception.pipeline import SCHEMA
+    with open(BRINGUP_YAML) as f:
+        node = (yaml.safe_load(f) or {}).get('perception_%s' % cam_name, {})
+    return {k: v for k, v in node.items() if k in SCHEMA}
+
+
+def camera_model(cam):
+    from hf_perception.camera import CameraModel
+    K = [cam.fx, 0.0, cam.cx, 0.0, cam.fy, cam.cy, 0.0, 0.0, 1.0]
+    if cam.model == 'equidistant':
+        return CameraModel.from_info(cam.width, cam.height, K, [0.0] * 4, 'equidistant')
+    return CameraModel.from_info(cam.width, cam.height, K, [0.0] * 5, 'plumb_bob')
+
+
 def collect(reps, seed, out_dir, progress=True):
     import cv2
     from hf_perception.pipeline import PerceptionPipeline
@@ -76,11 +98,12 @@ def collect(reps, seed, out_dir, progress=True):
     from hf_sim.sensors import load_cameras
     from hf_sim.world import parse_world
     from hf_tracking.viewpoint import viewpoint
-    pipe = PerceptionPipeline({})
+    pipes = {c: PerceptionPipeline(node_config(c), where='perception_%s' % c) for c in ('fisheye', 'rgbd')}
     assets = BodyAssets.get()
     n_id = len(assets.identities)
     cfg = load_robot_config()
     cams = load_cameras(cfg)
+    models = {c: camera_model(cams[c]) for c in cams}
     world = parse_world(ROOM, 'recall_room')
     rng = np.random.default_rng(seed)
     heights = [assets.identities[k]['height'] for k in range(n_id)]
@@ -117,15 +140,21 @@ def collect(reps, seed, out_dir, progress=True):
         if truth['box'] is None:
             continue
         bgr = np.ascontiguousarray(img['rgb'][:, :, ::-1])
-        frame = pipe.process(bgr, camera=cam_name, compute_embeddings=True)
+        pipe = pipes[cam_name]
+        # as the perception node calls it: the rgbd with its registered depth, the fisheye with its pose
+        frame = pipe.process(bgr, camera=cam_name, compute_embeddings=True, depth_m=img.get('depth'),
+                             camera_model=models[cam_name], cam_to_base=cams[cam_name].T_base_cam)
+        # published low-score detections (low_score_threshold) only extend existing tracks: not counted
+        thr = pipe.cfg['person_score_threshold']
         best, best_iou = None, 0.0
         for q in frame.persons:
-            o = iou(q.bbox, truth['box'])
+            o = iou(q.bbox, truth['box']) if q.score >= thr else 0.0
             if o > best_iou:
                 best, best_iou = q, o
         s = dict(camera=cam_name, distance=dist, bearing=bear, identity=who, walking=walking,
                  yaw=truth['yaw_deg'], bin=true_bin(truth['yaw_deg']), hit=best_iou >= 0.5,
-                 false=sum(1 for q in frame.persons if iou(q.bbox, truth['box']) < 0.3))
+                 false=sum(1 for q in frame.persons if q.score >= thr and iou(q.bbox, truth['box']) < 0.3),
+                 detect_ms=1000.0 * pipe.timings['detect'])
         if s['hit']:
             s['vp'] = viewpoint(best)
             s['kps'] = best.keypoints
@@ -179,6 +208,9 @@ def report(samples):
         row = [[s['hit'] for s in samples if s['camera'] == cam and s['distance'] == d] for d in DISTANCES]
         fp = [s['false'] for s in samples if s['camera'] == cam]
         p('| %s | ' % cam + ' | '.join(_cell(r) for r in row) + ' | %.3f |' % (np.mean(fp) if fp else float('nan')))
+    p('\ndetection stage (hf_perception PerceptionPipeline.timings[\'detect\'], this machine): '
+      + ', '.join('%s median %.0f ms/frame' % (cam, np.median([s['detect_ms'] for s in samples if s['camera'] == cam]))
+                  for cam in ('fisheye', 'rgbd') if any(s['camera'] == cam and 'detect_ms' in s for s in samples)))
     p('\n### Viewpoint bin (hf_tracking.viewpoint.viewpoint of the matched detection) vs the true yaw\n')
     from hf_tracking.viewpoint import FrontalRatio, viewpoint
     # self-calibrated: each identity's frontal shoulder ratio per camera from its own samples (all yaws, as

@@ -58,9 +58,10 @@ class PoseDetector:
         self.confident_score = float(confident_score)
         self.low_score_min_keypoints = int(low_score_min_keypoints)
 
-    def detect(self, bgr: np.ndarray) -> List[Detection]:
+    def detect(self, bgr: np.ndarray, input_size: int = 0) -> List[Detection]:
+        """`input_size` > 0 overrides the letterbox size for this call (a zoomed pass on a crop, hf_perception.roi)."""
         h, w = bgr.shape[:2]
-        img, scale, (px, py) = letterbox(bgr, self.input_size, border=self.border)
+        img, scale, (px, py) = letterbox(bgr, int(input_size) or self.input_size, border=self.border)
         blob = cv2.dnn.blobFromImage(img, 1.0 / 255.0, swapRB=True)   # NCHW float32 RGB
         out = self.session.run(None, {self.input_name: blob})[0][0]    # (56, N)
         scores = out[4]

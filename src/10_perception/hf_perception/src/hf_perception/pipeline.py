@@ -21,6 +21,7 @@ from hf_common.types import Person, PersonFrame, box_valid
 from hf_perception import geometry as G
 from hf_perception.camera import CameraModel, ground_position, rgbd_position
 from hf_perception.detector import PoseDetector
+from hf_perception import roi as R
 from hf_perception.face import FACE_MODEL_ID, FaceDetector, FaceEmbedder
 from hf_perception.torso import DEFAULT_TORSO_MODEL, TORSO_MODEL_ID, TORSO_MODELS, make_torso_embedder
 
@@ -59,6 +60,12 @@ SCHEMA = {
                                      lambda x: 0 <= x <= 17, '0..17'),
     'nms_iou': Param(0.5, float, 'person NMS IoU', unit_interval),
     'max_persons': Param(20, int, 'most persons per frame', lambda x: x >= 1, '>= 1'),
+    'far_roi': Param([], list, 'second detector pass on this region, [x0, y0, x1, y1] as fractions of the image '
+                     '([] = off): the band around the horizon where far people are (the fisheye node: people at '
+                     '7-8 m are ~33 px tall at the full pass; see docs/hf_sim.md)', R.valid_fractions,
+                     '[] or 0 <= x0 < x1 <= 1, 0 <= y0 < y1 <= 1'),
+    'far_roi_input_size': Param(512, int, 'letterbox long side of the far_roi pass (multiple of 32)', _mult32,
+                                'multiple of 32 in [64, 1280]'),
     'min_person_height': Param(16.0, float, 'drop person boxes lower than this (pixels)', non_negative),
     'keypoint_threshold': Param(0.5, float, 'keypoint confidence needed for the face/torso boxes',
                                 unit_interval),
@@ -129,7 +136,7 @@ class PerceptionPipeline:
         """Persons with box, score, keypoints, pose face box (in face_bbox's place: not set) and torso box."""
         c = self.cfg
         persons, pose_faces = [], []
-        for d in self.detector.detect(bgr):
+        for d in self._detections(bgr):
             if d.bbox[3] < c['min_person_height']:
                 continue
             p = Person(bbox=d.bbox, score=d.score, keypoints=d.keypoints)
@@ -138,6 +145,17 @@ class PerceptionPipeline:
             persons.append(p)
             pose_faces.append(G.pose_face_box(d.keypoints, c['keypoint_threshold']))
         return persons, pose_faces
+
+    def _detections(self, bgr):
+        """The full-image pass, plus the zoomed far_roi pass when configured (hf_perception.roi)."""
+        dets = self.detector.detect(bgr)
+        H, W = bgr.shape[:2]
+        box = R.roi_box(self.cfg['far_roi'], W, H)
+        if box is None:
+            return dets
+        x0, y0, x1, y1 = box
+        far = R.shift(self.detector.detect(bgr[y0:y1, x0:x1], self.cfg['far_roi_input_size']), x0, y0)
+        return R.merge_roi(dets, far, box, W, H, self.cfg['nms_iou'])
 
     def faces(self, bgr, persons, pose_faces):
         """Detect faces, assign them to persons (sets face_bbox), return the assigned boxes per person."""
