@@ -221,11 +221,12 @@ def report(samples):
             ratio.setdefault((s['identity'], s['camera']), FrontalRatio()).add(s['kps'])
     for s in samples:
         if s['hit']:
-            s['vp_cal'] = viewpoint(s['person'], frontal_ratio=ratio[(s['identity'], s['camera'])].value)
+            fr = ratio[(s['identity'], s['camera'])]
+            s['vp_cal'] = viewpoint(s['person'], frontal_ratio=fr.value, hip_ratio=fr.hip_value)
     p('| estimate | camera | true bin | n | exact | within one bin | undecided |')
     p('|---|---|---|---|---|---|---|')
     rows = [('both', b) for b in range(8)] + [('fisheye', 'all'), ('rgbd', 'all'), ('both', 'all')]
-    for key, label in (('vp', 'viewpoint(p)'), ('vp_cal', 'viewpoint(p, frontal_ratio)')):
+    for key, label in (('vp', 'viewpoint(p)'), ('vp_cal', 'viewpoint(p, frontal_ratio, hip_ratio)')):
         for cam, b in rows:
             row_stats(p, samples, key, label, cam, b)
     return out

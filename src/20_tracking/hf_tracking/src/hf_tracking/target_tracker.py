@@ -654,7 +654,7 @@ class TargetTracker:
             elif c['use_reid']:
                 fv, tv = emb[idx]
                 r.frontal.add(p.keypoints)
-                b = viewpoint_bin(viewpoint(p, frontal_ratio=r.frontal.value))
+                b = viewpoint_bin(viewpoint(p, frontal_ratio=r.frontal.value, hip_ratio=r.frontal.hip_value))
                 got = False
                 if fv is not None:
                     r.face.append(fv)

@@ -31,90 +31,112 @@ def _ok(kps, name, min_conf):
     return kps[KP[name], 2] >= min_conf
 
 
-def keypoint_yaw(kps, min_conf=0.3, frontal_ratio=0.75, face_conf=0.5, apart=0.3, ear_gap=0.2):
+def _sgn(x):
+    return 1 if x > 0 else (-1 if x < 0 else 0)
+
+
+def keypoint_yaw(kps, min_conf=0.3, frontal_ratio=0.75, face_conf=0.5, hip_ratio=None):
     """(unsigned yaw 0..180 or NaN, side +1 left / -1 right / 0 unknown) from keypoints.
 
-    Front or back half: when the shoulders are clearly apart (|cos yaw| > `apart`) their left/right order
-    decides unless the whole face (nose and both eyes >= `face_conf`) is seen; otherwise any face (nose + an
-    eye) means front. Side: the nose offset from the shoulder centre, else the one visible ear, else the
-    clearly more confident ear (by > `ear_gap`). On hf_sim's rendered people (sim_perception_benchmark.py)
-    the pose detector still gave nose and one eye at 0.3-0.8 in back-oblique views (120-150 deg), which
-    the face-only rule read as front; the ear rule decides the side of many back-oblique views."""
+    Magnitude: |cos yaw| = shoulder span / (frontal_ratio x shoulder-to-hip length); with `hip_ratio` (the
+    person's frontal hip span / torso, FrontalRatio.hip_value) the mean of that and the hips' own cue
+    (YOLO11n-pose collapses the far shoulder of oblique views more than the far hip).
+    Front or back half: a majority of three votes, the left/right order of the shoulders, the same order of
+    the hips (COCO's left joints appear on the image right when the person faces the camera) and the face
+    (nose and an eye >= `face_conf`: front, else back); a tie goes to the face.
+    Side: a majority of the eyes' and the ears' confidence order (the eye / ear on the side turned to the
+    camera is the more confident one) and the nose offset from the shoulder centre (toward the image left:
+    the person looks to its left).
+    On hf_sim's rendered people (sim_perception_benchmark.py, seeds 24 and 25) each vote alone decides the
+    half in 0.87-0.94 / the side in 0.85-1.00 of the views; the earlier rule (face first, the shoulder order
+    only when the shoulders were clearly apart, the nose before the ears) put 14-17 % of the views into the
+    wrong half or side, the majority 8-9 %."""
     kps = np.asarray(kps, np.float64).reshape(17, 3)
-    face = _ok(kps, 'nose', min_conf) and (_ok(kps, 'l_eye', min_conf) or _ok(kps, 'r_eye', min_conf))
-    whole_face = min(kps[KP['nose'], 2], kps[KP['l_eye'], 2], kps[KP['r_eye'], 2]) >= face_conf
-    side = 0
-    yaw = math.nan
-    if _ok(kps, 'l_shoulder', min_conf) and _ok(kps, 'r_shoulder', min_conf):
-        ls, rs = kps[KP['l_shoulder'], :2], kps[KP['r_shoulder'], :2]
-        span = ls[0] - rs[0]            # > 0: left shoulder on the image right = facing the camera
-        centre = (ls + rs) / 2.0
-        c = math.nan
-        if _ok(kps, 'l_hip', min_conf) and _ok(kps, 'r_hip', min_conf):
-            hips = (kps[KP['l_hip'], :2] + kps[KP['r_hip'], :2]) / 2.0
-            torso = float(np.hypot(*(hips - centre)))
-            if torso > 1.0:
-                c = min(abs(span) / (frontal_ratio * torso), 1.0)
-        if math.isfinite(c) and c > apart:
-            front = whole_face or (span > 0 and face)
-        else:
-            # front half: the face is visible (or at least the nose, with the shoulders in frontal order)
-            front = face or (_ok(kps, 'nose', min_conf) and span > 0)
-        if math.isfinite(c):
-            a = math.degrees(math.acos(c))
-            yaw = a if front else 180.0 - a
-        else:
-            yaw = 0.0 if front else 180.0
-        if _ok(kps, 'nose', min_conf):
-            dx = kps[KP['nose'], 0] - centre[0]
-            if abs(dx) > 0.1 * max(abs(span), 4.0):
-                side = 1 if dx < 0 else -1
-        if side == 0:
-            le, re = _ok(kps, 'l_ear', min_conf), _ok(kps, 'r_ear', min_conf)
-            if le != re:
-                side = 1 if le else -1
-            elif le and re and abs(kps[KP['l_ear'], 2] - kps[KP['r_ear'], 2]) > ear_gap:
-                side = 1 if kps[KP['l_ear'], 2] > kps[KP['r_ear'], 2] else -1
-    return yaw, side
+    if not (_ok(kps, 'l_shoulder', min_conf) and _ok(kps, 'r_shoulder', min_conf)):
+        return math.nan, 0
+    ls, rs = kps[KP['l_shoulder'], :2], kps[KP['r_shoulder'], :2]
+    span = ls[0] - rs[0]            # > 0: left shoulder on the image right = facing the camera
+    centre = (ls + rs) / 2.0
+    hspan = 0.0
+    c = math.nan
+    if _ok(kps, 'l_hip', min_conf) and _ok(kps, 'r_hip', min_conf):
+        lh, rh = kps[KP['l_hip'], :2], kps[KP['r_hip'], :2]
+        hspan = lh[0] - rh[0]
+        torso = float(np.hypot(*((lh + rh) / 2.0 - centre)))
+        if torso > 1.0:
+            c = min(abs(span) / (frontal_ratio * torso), 1.0)
+            if hip_ratio is not None:
+                c = 0.5 * (c + min(abs(hspan) / (hip_ratio * torso), 1.0))
+    face = min(kps[KP['nose'], 2], max(kps[KP['l_eye'], 2], kps[KP['r_eye'], 2])) >= face_conf
+    face_vote = 1 if face else -1
+    half = _sgn(span) + _sgn(hspan) + face_vote
+    front = half > 0 if half != 0 else face
+    side = _sgn(kps[KP['l_eye'], 2] - kps[KP['r_eye'], 2]) + _sgn(kps[KP['l_ear'], 2] - kps[KP['r_ear'], 2])
+    if _ok(kps, 'nose', min_conf):
+        dx = kps[KP['nose'], 0] - centre[0]
+        if abs(dx) > 0.1 * max(abs(span), 4.0):
+            side -= _sgn(dx)
+    if math.isfinite(c):
+        a = math.degrees(math.acos(c))
+        yaw = a if front else 180.0 - a
+    else:
+        yaw = 0.0 if front else 180.0
+    return yaw, _sgn(side)
 
 
-def shoulder_ratio(kps, min_conf=0.3):
-    """|shoulder span| / shoulder-to-hip length (NaN without both shoulders and both hips)."""
+def shoulder_ratio(kps, min_conf=0.3, joints=('l_shoulder', 'r_shoulder')):
+    """|span of `joints` (shoulders, or hips)| / shoulder-to-hip length (NaN without both shoulders and
+    both hips)."""
     kps = np.asarray(kps, np.float64).reshape(17, 3)
     if not all(_ok(kps, n, min_conf) for n in ('l_shoulder', 'r_shoulder', 'l_hip', 'r_hip')):
         return math.nan
     ls, rs = kps[KP['l_shoulder'], :2], kps[KP['r_shoulder'], :2]
     hips = (kps[KP['l_hip'], :2] + kps[KP['r_hip'], :2]) / 2.0
     torso = float(np.hypot(*(hips - (ls + rs) / 2.0)))
-    return abs(float(ls[0] - rs[0])) / torso if torso > 1.0 else math.nan
+    a, b = kps[KP[joints[0]], 0], kps[KP[joints[1]], 0]
+    return abs(float(a - b)) / torso if torso > 1.0 else math.nan
+
+
+def hip_ratio(kps, min_conf=0.3):
+    """|hip span| / shoulder-to-hip length (NaN as shoulder_ratio)."""
+    return shoulder_ratio(kps, min_conf, ('l_hip', 'r_hip'))
 
 
 class FrontalRatio:
     """Running estimate of one person's frontal shoulder/torso ratio: the `percentile` of the ratios seen
     (a turning person shows every yaw; the high end is the frontal/back view), clipped to [lo, hi]; None
-    before `min_samples` ratios."""
+    before `min_samples` ratios. `hip_value`: the same for the hip span, clipped to [hip_lo, hi]."""
 
-    def __init__(self, percentile=90.0, min_samples=5, lo=0.4, hi=1.0):
-        self.percentile, self.min_samples, self.lo, self.hi = percentile, min_samples, lo, hi
+    def __init__(self, percentile=90.0, min_samples=5, lo=0.4, hi=1.0, hip_lo=0.2):
+        self.percentile, self.min_samples, self.lo, self.hi, self.hip_lo = percentile, min_samples, lo, hi, hip_lo
         self.ratios = []
+        self.hip_ratios = []
 
     def add(self, kps, min_conf=0.3):
         r = shoulder_ratio(kps, min_conf)
         if math.isfinite(r):
             self.ratios.append(r)
+            self.hip_ratios.append(hip_ratio(kps, min_conf))
+
+    def _value(self, ratios, lo):
+        if len(ratios) < self.min_samples:
+            return None
+        return float(np.clip(np.percentile(ratios, self.percentile), lo, self.hi))
 
     @property
     def value(self):
-        if len(self.ratios) < self.min_samples:
-            return None
-        return float(np.clip(np.percentile(self.ratios, self.percentile), self.lo, self.hi))
+        return self._value(self.ratios, self.lo)
+
+    @property
+    def hip_value(self):
+        return self._value(self.hip_ratios, self.hip_lo)
 
 
-def viewpoint(person, min_conf=0.3, frontal_ratio=None):
+def viewpoint(person, min_conf=0.3, frontal_ratio=None, hip_ratio=None):
     """Signed viewpoint in degrees (NaN when unknown) of an hf_common.types.Person. With frontal_ratio
-    (this person's, see FrontalRatio) the magnitude comes from the keypoints alone."""
+    (this person's, see FrontalRatio; hip_ratio its hip_value) the magnitude comes from the keypoints alone."""
     if frontal_ratio is not None:
-        yaw, side = keypoint_yaw(person.keypoints, min_conf, frontal_ratio)
+        yaw, side = keypoint_yaw(person.keypoints, min_conf, frontal_ratio, hip_ratio=hip_ratio)
         v = math.nan
     else:
         yaw, side = keypoint_yaw(person.keypoints, min_conf)
