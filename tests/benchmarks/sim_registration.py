@@ -41,7 +41,10 @@ def main(argv=None):
     a = ap.parse_args(argv)
     try:
         from hf_perception.pipeline import PerceptionPipeline
-        pipe = PerceptionPipeline({'threads': 1})
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        from sim_perception_benchmark import node_config
+        # the fisheye node's configuration (hf_bringup/config/hf_perception.yaml: its far_roi pass included)
+        pipe = PerceptionPipeline(dict(node_config('fisheye'), threads=1), where='perception_fisheye')
     except Exception as err:  # noqa: BLE001 - models not prepared: report and skip
         print('sim_registration: skipped, hf_perception models missing (%s)' % err)
         return 0
