@@ -21,6 +21,7 @@ from hf_common.types import Person, PersonFrame, box_valid
 from hf_perception import geometry as G
 from hf_perception.camera import CameraModel, ground_position, rgbd_position
 from hf_perception.detector import PoseDetector
+from hf_perception import refine as RF
 from hf_perception import roi as R
 from hf_perception.face import FACE_MODEL_ID, FaceDetector, FaceEmbedder
 from hf_perception.torso import DEFAULT_TORSO_MODEL, TORSO_MODEL_ID, TORSO_MODELS, make_torso_embedder
@@ -66,6 +67,11 @@ SCHEMA = {
                      '[] or 0 <= x0 < x1 <= 1, 0 <= y0 < y1 <= 1'),
     'far_roi_input_size': Param(512, int, 'letterbox long side of the far_roi pass (multiple of 32)', _mult32,
                                 'multiple of 32 in [64, 1280]'),
+    'keypoint_refine': Param(False, bool, 'on frames with embeddings: the keypoints of each person the full pass saw '
+                             'small come from a second pose pass on its own crop (hf_perception.refine; viewpoint '
+                             'bins of far people, see docs/hf_sim.md)'),
+    'keypoint_refine_input_size': Param(320, int, 'letterbox side of the keypoint_refine crop pass (multiple of 32)',
+                                        _mult32, 'multiple of 32 in [64, 1280]'),
     'min_person_height': Param(16.0, float, 'drop person boxes lower than this (pixels)', non_negative),
     'keypoint_threshold': Param(0.5, float, 'keypoint confidence needed for the face/torso boxes',
                                 unit_interval),
@@ -156,6 +162,25 @@ class PerceptionPipeline:
         x0, y0, x1, y1 = box
         far = R.shift(self.detector.detect(bgr[y0:y1, x0:x1], self.cfg['far_roi_input_size']), x0, y0)
         return R.merge_roi(dets, far, box, W, H, self.cfg['nms_iou'])
+
+    def _refine(self, bgr, persons, pose_faces):
+        """keypoint_refine: new keypoints (and the boxes and viewpoint derived from them) for the people the
+        crop pass magnifies; returns the pose face boxes."""
+        c = self.cfg
+        H, W = bgr.shape[:2]
+        full_scale = (c['pose_input_size'] - 2 * c['pose_border']) / float(max(H, W))
+        out = list(pose_faces)
+        for i, p in enumerate(persons):
+            if RF.zoom(p.bbox, full_scale, c['keypoint_refine_input_size'], c['pose_border']) <= 1.0:
+                continue
+            k = RF.refine_keypoints(self.detector, bgr, p.bbox, c['keypoint_refine_input_size'])
+            if k is None:
+                continue
+            p.keypoints = k
+            p.torso_bbox = G.pose_torso_box(k, p.bbox, c['keypoint_threshold'])
+            p.viewpoint_deg = G.viewpoint_deg(k, c['keypoint_threshold'])
+            out[i] = G.pose_face_box(k, c['keypoint_threshold'])
+        return out
 
     def faces(self, bgr, persons, pose_faces):
         """Detect faces, assign them to persons (sets face_bbox), return the assigned boxes per person."""
@@ -250,6 +275,11 @@ class PerceptionPipeline:
                     p.position = rgbd_position(depth_m, p.torso_bbox, cam, c['depth_inner_fraction'],
                                                c['min_depth'], c['max_depth'])
         self.timings = {'detect': t1 - t0}
+        if compute_embeddings and persons and c['keypoint_refine']:
+            # after the positions: those stay the full pass's on every frame (the rgbd's from its torso box)
+            tr = time.perf_counter()
+            pose_faces = self._refine(bgr, persons, pose_faces)
+            self.timings['refine'] = time.perf_counter() - tr
         if compute_embeddings and persons:
             t2 = time.perf_counter()
             self.faces(bgr, persons, pose_faces)
