@@ -32,3 +32,16 @@ def test_refined_keypoints_only_on_embedding_frames(model_dir, astronaut):
     assert np.hypot(*(b.keypoints[0, :2] - a.keypoints[0, :2])) < 6.0
     assert 280 <= b.keypoints[0, 0] <= 360 and 200 <= b.keypoints[0, 1] <= 270
     assert b.has_face and b.torso_bbox is not None
+
+
+def test_refine_budget_takes_the_tallest_people_first(model_dir, astronaut):
+    canvas = np.full((480, 640, 3), 120, np.uint8)
+    canvas[150:290, 80:220] = cv2.resize(astronaut, (140, 140), interpolation=cv2.INTER_AREA)
+    canvas[200:310, 400:510] = cv2.resize(astronaut, (110, 110), interpolation=cv2.INTER_AREA)
+    plain = sorted(PerceptionPipeline({'model_dir': model_dir}).process(canvas).persons, key=lambda p: p.bbox[0])
+    assert len(plain) == 2
+    for budget, refined in ((1, [True, False]), (2, [True, True])):
+        pipe = PerceptionPipeline({'model_dir': model_dir, 'keypoint_refine': True,
+                                   'keypoint_refine_max_people': budget})
+        got = sorted(pipe.process(canvas).persons, key=lambda p: p.bbox[0])
+        assert [not np.array_equal(g.keypoints, p.keypoints) for g, p in zip(got, plain)] == refined

@@ -18,6 +18,7 @@ perception_fisheye:
   far_roi: [0.09, 0.33, 0.91, 0.67]   # second pass on the horizon band (+-55 deg azimuth, +-40 deg elevation): people at 5-8 m (docs/hf_sim.md)
   far_roi_input_size: 512         # ~1.8x the full pass's scale on the band, ~0.6x its cost
   keypoint_refine: true           # embedding frames: keypoints of small people from a pose pass on their crop (viewpoint bins)
+  keypoint_refine_max_people: 1   # the tallest (nearest) person only: each is one more pose pass
   keypoint_refine_input_size: 320
   keypoint_threshold: 0.5
   face_detector: crop
@@ -45,6 +46,7 @@ perception_rgbd:
   person_score_threshold: 0.11    # chosen with input size and border on 3 sequences (docs/hf_perception.md)
   low_score_threshold: 0.03       # ByteTrack: 0.03-0.11 published to extend tracks only (= hf_tracking sort min_score/high_score)
   keypoint_refine: true           # embedding frames: keypoints of small people from a pose pass on their crop (viewpoint bins)
+  keypoint_refine_max_people: 1   # the tallest (nearest) person only: each is one more pose pass
   keypoint_refine_input_size: 320
   keypoint_threshold: 0.5
   face_detector: crop

@@ -70,6 +70,11 @@ SCHEMA = {
     'keypoint_refine': Param(False, bool, 'on frames with embeddings: the keypoints of each person the full pass saw '
                              'small come from a second pose pass on its own crop (hf_perception.refine; viewpoint '
                              'bins of far people, see docs/hf_sim.md)'),
+    'keypoint_refine_max_people': Param(1, int, 'keypoint_refine: at most this many people per frame, the tallest '
+                                        'boxes first (the nearest, as the person being registered usually is); each '
+                                        'is one more pose pass, so a crowd of small people would multiply the frame '
+                                        'time (follow_video on TUD-Campus: 12.0 frames/s off, 10.5 at 1, 6.0 at 2)',
+                                        lambda x: x >= 1, '>= 1'),
     'keypoint_refine_input_size': Param(320, int, 'letterbox side of the keypoint_refine crop pass (multiple of 32)',
                                         _mult32, 'multiple of 32 in [64, 1280]'),
     'min_person_height': Param(16.0, float, 'drop person boxes lower than this (pixels)', non_negative),
@@ -170,9 +175,11 @@ class PerceptionPipeline:
         H, W = bgr.shape[:2]
         full_scale = (c['pose_input_size'] - 2 * c['pose_border']) / float(max(H, W))
         out = list(pose_faces)
-        for i, p in enumerate(persons):
-            if RF.zoom(p.bbox, full_scale, c['keypoint_refine_input_size'], c['pose_border']) <= 1.0:
-                continue
+        small = [i for i, p in enumerate(persons)
+                 if RF.zoom(p.bbox, full_scale, c['keypoint_refine_input_size'], c['pose_border']) > 1.0]
+        small.sort(key=lambda i: -persons[i].bbox[3])
+        for i in small[:c['keypoint_refine_max_people']]:
+            p = persons[i]
             k = RF.refine_keypoints(self.detector, bgr, p.bbox, c['keypoint_refine_input_size'])
             if k is None:
                 continue
