@@ -20,6 +20,7 @@ the other tracks seen beside it since registration (reid.OnlineClassifier).
 Recorded video (follow_video): `set_registration_box(box)` before a registration frame names the subject (the
 detection overlapping that box best), `finish_registration()` ends the registration after the last REG frame.
 """
+import collections
 import copy
 import math
 from dataclasses import dataclass, field, replace
@@ -28,7 +29,7 @@ from typing import Dict, List, Optional
 import numpy as np
 
 from hf_common import types as T
-from hf_common.geometry import equidistant_ray, iou_matrix
+from hf_common.geometry import equidistant_ray, fit_velocity, iou_matrix
 from hf_common.params import Param, ParamError, non_negative, one_of, positive, unit_interval, validate
 from hf_tracking import reid
 from hf_tracking.bank import BankError, FeatureBank, check_embedding
@@ -103,6 +104,27 @@ SCHEMA = {
                                    lambda x: x >= 1),
     'jump_iou': Param(0.3, float, 'target box overlapping its previous box less than this: check appearance',
                       unit_interval),
+    'motion_reacquire': Param(True, bool, 'beyond the paper: when the target track ends, a track born after it '
+                              'near the predicted position (last odom position + velocity; set_odom_pose) inherits '
+                              'the target without a re-id round (provisional: its appearance is checked on the next '
+                              'embeddings) unless another person is comparably near the prediction'),
+    'reacquire_window': Param(1.0, float, 's after the last sighting in which a track may inherit the target by '
+                              'motion', non_negative),
+    'reacquire_gate': Param(0.5, float, 'm: gate radius around the predicted position at once', positive),
+    'reacquire_gate_rate': Param(1.0, float, 'm/s: the gate grows by this per second since the last sighting '
+                                 '(the target turns, stops, accelerates)', non_negative),
+    'reacquire_exclusion': Param(2.0, float, 'another person within this many gate radii of the predicted '
+                                 'position makes the inheritance ambiguous: re-id decides', lambda x: x >= 1.0,
+                                 '>= 1'),
+    'reach_speed': Param(2.5, float, 'beyond the paper: m/s a person can walk; a re-id candidate farther from '
+                         'the target\'s last odom position than reach_margin + this times the time since is not '
+                         'the target, however its clothes score (0 = off)', non_negative),
+    'reach_margin': Param(1.0, float, 'm added to the reach (position noise, odom drift)', non_negative),
+    'lookalike_face_required': Param(True, bool, 'beyond the paper: once someone other than the target was '
+                                     'seen whose torso passes the threshold (a look-alike: the same clothes), a '
+                                     're-identification needs the face above its threshold; clothes alone wait '
+                                     '(motion inheritance and the checks of a tracked target are unchanged)'),
+    'lookalike_memory': Param(60.0, float, 's a look-alike sighting keeps the face requirement', non_negative),
     'naive_grace': Param(0.5, float, 'w/o re-id: s before the nearest track is adopted', non_negative),
     'track_max_age': Param(1.0, float, 's a SORT track survives without detections', positive),
     'sort': Param({}, dict, 'SortTracker parameters (max_age and dt_nominal are derived; min_score and high_score '
@@ -257,6 +279,7 @@ class TargetTracker:
         self.models_seen = {'face': '', 'torso': ''}
         self.rejected = {}                # reason -> count of rejected embeddings / frames
         self.last_stamp = None
+        self.odom_pose = None             # base_link in odom (x, y, yaw) for the next frames (set_odom_pose)
         self._reset_target()
         self._info = T.TargetInfo(camera=self.active, message='no bank loaded')
 
@@ -274,6 +297,17 @@ class TargetTracker:
         if cam.target_id == T.NO_TRACK or cam.target_missed > 0:
             return True
         return self.check_due or (self.last_stamp is not None and self.last_stamp >= self.next_check)
+
+    def set_odom_pose(self, pose):
+        """The robot's pose in odom (x, y, yaw) when the next frames were taken, or None (unknown: positions are
+        then compared in base_link, without the robot's own motion). The target's motion (motion_reacquire,
+        reach_speed) is kept in odom: in base_link a robot turning at 1.5 rad/s moves a person 2 m away 1.5 m
+        in half a second."""
+        if pose is None:
+            self.odom_pose = None
+            return
+        x, y, yaw = (float(v) for v in pose)
+        self.odom_pose = (x, y, yaw) if all(math.isfinite(v) for v in (x, y, yaw)) else None
 
     def set_active_camera(self, name: str):
         if name not in self.cameras:
@@ -466,6 +500,9 @@ class TargetTracker:
         self.last_side = T.SIDE_UNKNOWN
         self.face_sim = self.torso_sim = NAN
         self.current = None               # (camera, Person) of the target in the latest frame
+        self.target_odom = collections.deque()   # (stamp, x, y) of the target's sightings in odom (1 s)
+        self.coexist = {}                 # camera -> track ids seen beside the target when it was last seen there
+        self.lookalike_seen = None        # stamp of the last sighting of someone else whose torso passes
         self.status = 'no bank loaded'
 
     def _warn(self, msg, key):
@@ -578,6 +615,7 @@ class TargetTracker:
             for part, v in zip(('face', 'torso'), emb[j]):
                 if v is not None:
                     self.online.add_negative(part, v)
+            self._note_lookalike(emb[j])
         if positive and occlusion(persons, i) <= lim:
             for part, v in zip(('face', 'torso'), emb[i]):
                 if v is not None:
@@ -743,6 +781,116 @@ class TargetTracker:
                 self.last_side = T.SIDE_LEFT if b > 0 else T.SIDE_RIGHT
         self.last_box = (cam.name, tuple(p.bbox), frame_size(cam))
         self.current = (cam.name, p)
+        self._remember_motion(cam, p, stamp)
+
+    # ------------------------------------------------------------------ the target's motion (odom)
+    def _odom_xy(self, cam, p):
+        """(x, y) of person p in odom (base_link when the odom pose is unknown), or None."""
+        q = self._position(cam, p)
+        if not (math.isfinite(q[0]) and math.isfinite(q[1])):
+            return None
+        if self.odom_pose is None:
+            return q[0], q[1]
+        ox, oy, yaw = self.odom_pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        return ox + c * q[0] - s * q[1], oy + s * q[0] + c * q[1]
+
+    def _remember_motion(self, cam, p, stamp):
+        # the motion memory holds the active camera's established target only: an association still on trial
+        # (a hand-over, a re-attach, an inheritance) or the other camera's link by bearing may be someone else
+        if cam.name != self.active or self.check_due:
+            return
+        xy = self._odom_xy(cam, p)
+        if xy is not None:
+            h = self.target_odom
+            if h and (stamp <= h[-1][0] or stamp - h[-1][0] > 0.5):
+                h.clear()                 # another camera's frame of the same instant, or a gap: a new line
+            h.append((stamp, xy[0], xy[1]))
+            while h and h[0][0] < stamp - 1.0:
+                h.popleft()
+        if cam.tracks is not None:
+            self.coexist[cam.name] = {q.track_id for q in cam.tracks.persons
+                                      if q.track_id not in (T.NO_TRACK, p.track_id)}
+
+    def _predicted_target(self, stamp):
+        """(x, y, seconds since) of the target's odom position extrapolated to `stamp` by its velocity (the
+        least-squares line of its last second), or None when it was never seen with a position."""
+        h = self.target_odom
+        if not h:
+            return None
+        dt = max(0.0, stamp - h[-1][0])
+        vx = vy = 0.0
+        if len(h) >= 3 and h[-1][0] - h[0][0] >= 0.25:
+            vx, vy = fit_velocity(list(h))
+            sp = math.hypot(vx, vy)
+            if sp > 2.5:                  # not a walking person: noise
+                vx, vy = vx * 2.5 / sp, vy * 2.5 / sp
+        return h[-1][1] + vx * dt, h[-1][2] + vy * dt, dt
+
+    def _reacquire(self, cam, persons, emb, stamp):
+        """The target's track ended (or coasts unmatched): a track born after it, the only person near where the
+        target should be now, inherits it (provisional: appearance check on the next embeddings)."""
+        c = self.cfg
+        pred = self._predicted_target(stamp)
+        if not c['motion_reacquire'] or pred is None or pred[2] > c['reacquire_window']:
+            return False
+        px, py, dt = pred
+        gate = c['reacquire_gate'] + c['reacquire_gate_rate'] * dt
+        beside = self.coexist.get(cam.name, set()) if self.last_box is not None and \
+            self.last_box[0] == cam.name else set()
+        cands = set(i for i in self._candidates(cam, persons, stamp)
+                    if persons[i].track_id != cam.target_id and persons[i].track_id not in beside)
+        dist = []
+        for i, p in enumerate(persons):
+            xy = self._odom_xy(cam, p)
+            if xy is not None:
+                dist.append((math.hypot(xy[0] - px, xy[1] - py), i))
+        dist.sort()
+        if not dist or dist[0][1] not in cands or dist[0][0] > gate:
+            return False
+        best, i = dist[0]
+        if len(dist) > 1 and (dist[1][0] <= gate or dist[1][0] < c['reacquire_exclusion'] * best):
+            self.status = 're-identifying: two people near the predicted position'
+            return False
+        s = self._score(emb[i])
+        if s.valid and s.excess < -c['swap_margin']:
+            return False                  # its appearance says no: leave it to re-id
+        cam.target_id = persons[i].track_id
+        cam.target_missed = 0
+        self.check_due = True
+        self.check_fails = 0
+        self.reid_votes = {}
+        self.lost_since = None
+        self.status = 'track %d inherits the target by motion (%.2f m from its predicted position, %.1f s after ' \
+                      'its last sighting; re-id check pending)' % (cam.target_id, best, dt)
+        self._mark_seen(cam, persons[i], stamp)
+        return True
+
+    def _note_lookalike(self, e):
+        """Someone beside the target whose torso passes the bank's threshold on the cosine alone: clothes do not
+        tell the target from them."""
+        if e[1] is None or self.bank is None or not self.cfg['lookalike_face_required']:
+            return
+        s = reid.score_candidate(self.bank, None, e[1], self.cfg['thresholds'], False, self.cfg['use_torso'],
+                                 math.inf, self.cfg['bank_topk'], None)
+        if s.valid and s.excess >= 0:
+            self.lookalike_seen = self.last_stamp
+
+    def _face_required(self, stamp):
+        c = self.cfg
+        return c['lookalike_face_required'] and c['use_face'] and self.lookalike_seen is not None and \
+            stamp - self.lookalike_seen <= c['lookalike_memory']
+
+    def _out_of_reach(self, cam, p, stamp):
+        """Person p stands farther from the target's last odom position than a person can have walked since."""
+        c, h = self.cfg, self.target_odom
+        if c['reach_speed'] <= 0 or not h:
+            return False
+        xy = self._odom_xy(cam, p)
+        if xy is None:
+            return False
+        reach = c['reach_margin'] + c['reach_speed'] * max(0.0, stamp - h[-1][0])
+        return math.hypot(xy[0] - h[-1][1], xy[1] - h[-1][2]) > reach
 
     def _motion_step(self, cam, frame, persons, emb, has_emb, stamp):
         c = self.cfg
@@ -764,6 +912,10 @@ class TargetTracker:
                         iou_matrix([self.last_box[1]], [p.bbox])[0, 0] < c['jump_iou']:
                     self.check_due = True          # a jump (loose 2nd-stage match): verify
                 cam.target_missed = 0
+                if c['use_reid'] and not self.check_due:
+                    for j in range(len(persons)):
+                        if j != i:
+                            self._note_lookalike(emb[j])   # anyone seen beside the tracked target, any camera
                 others = [q.bbox for j, q in enumerate(persons) if j != i]
                 if others and iou_matrix([p.bbox], others).max() > c['overlap_iou']:
                     self.check_due = True          # crossing someone: an ID swap is possible
@@ -787,6 +939,8 @@ class TargetTracker:
             self.lost_since = stamp
         # 2. target unknown or lost in the active camera
         if c['use_reid']:
+            if (cam.target_id == T.NO_TRACK or cam.target_missed > 0) and self._reacquire(cam, persons, emb, stamp):
+                return
             if cam.target_id == T.NO_TRACK and self._handover(cam, persons, stamp):
                 return
             self._reidentify(cam, persons, emb, has_emb, stamp)
@@ -862,6 +1016,14 @@ class TargetTracker:
             return
         # (a lost target track that is still alive may also come back by motion: then a check is due)
         cand = self._candidates(cam, persons, stamp)
+        far = [i for i in cand if self._out_of_reach(cam, persons[i], stamp)]
+        if far:
+            for i in far:
+                self._note_lookalike(emb[i])      # out of reach yet in the target's clothes: a look-alike
+            cand = [i for i in cand if i not in far]
+            if not cand:
+                self.status = 're-identifying: nobody within reach of where the target was last seen'
+                return
         scores = [self._score(emb[i]) for i in cand]
         d = reid.decide(scores, c['reid_margin'])
         if d.index < 0:
@@ -873,6 +1035,13 @@ class TargetTracker:
             return
         win = persons[cand[d.index]]
         key = (cam.name, win.track_id)
+        sw = d.scores[d.index]
+        if self._face_required(stamp) and not (math.isfinite(sw.face) and self.bank.face_model and
+                                               sw.face >= c['thresholds'][self.bank.face_model]):
+            self.reid_votes.pop(key, None)
+            self.status = 're-identifying: candidate track %d matches by its clothes only and a look-alike was ' \
+                          'seen: waiting for its face' % win.track_id
+            return
         n, total = self.reid_votes.get(key, (0, 0.0))
         n, total = n + 1, total + d.scores[d.index].excess
         self.reid_votes = {key: (n, total)}

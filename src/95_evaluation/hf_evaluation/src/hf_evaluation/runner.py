@@ -441,6 +441,9 @@ class _Trial:
             frames = _reid_delay(frames, self.in_reid, now, self.reid_latency)
         # every camera's frame goes to the tracker (the inactive camera keeps its tracks linked by bearing,
         # for the hand-over); the returned TargetInfo is always the active camera's
+        # the pose the frames were taken at, as tracking_node looks up odom -> base_link at the frame's stamp
+        # (the target's motion is kept in odom)
+        tracker.set_odom_pose(odom_now)
         for cam in sorted(frames, key=lambda c: c == active):
             if frames[cam] is not None:
                 self.info = tracker.update(frames[cam], np.asarray(c2b[cam], float))
