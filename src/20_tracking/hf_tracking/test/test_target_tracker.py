@@ -422,3 +422,94 @@ def test_without_the_motion_model_nothing_is_provisional(world):
         seen += info.state == T.TRACKING
         assert not info.provisional
     assert seen > 0
+
+
+# ---------------------------------------------------------------- the target's motion in odom (crowd)
+def _opt(x_base, y_base):
+    """Optical-frame position of a torso at (x, y) in base_link (C2B: camera 0.2 m ahead, 0.9 m up)."""
+    return (-y_base, 0.0, x_base - 0.2)
+
+
+def _walk_then_fragment(world, config, others=()):
+    """The target walks left at 1.2 m/s, 2 m ahead; its box then halves (a new SORT track: no IoU, size ratio
+    2) while its position goes on along the same line; frames without embeddings from then on."""
+    rng, tgt, intf = world
+    tt, t = _registered(world, config)
+    tt.set_odom_pose((0.0, 0.0, 0.0))
+    y = 0.0
+    for k in range(15):
+        info, t = step(tt, t, [S.person(tgt, 320 - 4 * k, 300, 180, rng=rng, position=_opt(2.0, y))])
+        y += 1.2 / 15
+    assert info.state == T.TRACKING
+    old = info.target_track_id
+    states = []
+    for k in range(8):
+        ps = [S.person(tgt, 262 - 4 * k, 150, 180, emb=False, rng=rng, position=_opt(2.0, y))]
+        ps += [S.person(o, 420, 300, 180, emb=False, rng=rng, position=_opt(2.0, y + dy)) for o, dy in others]
+        info, t = step(tt, t, ps)
+        states.append(info.state)
+        y += 1.2 / 15
+    return tt, info, old, states
+
+
+def test_fragmented_track_inherits_the_target_by_motion(world):
+    """A new track born where the target's track ends, on its predicted path, is the target at once
+    (provisional), without waiting for three re-id confirmations (no embeddings come here)."""
+    tt, info, old, states = _walk_then_fragment(world, {})
+    assert info.state == T.TRACKING and info.target_track_id != old
+    assert info.provisional              # its appearance is still to be checked
+    assert 'inherits the target by motion' in info.message or tt.check_due
+    off = TargetTracker({'motion_reacquire': False})
+    assert off.cfg['motion_reacquire'] is False
+    _, info_off, _, _ = _walk_then_fragment(world, {'motion_reacquire': False})
+    assert info_off.state != T.TRACKING  # without it: re-id needs embeddings
+
+
+def test_motion_inheritance_waits_when_someone_else_is_near_the_prediction(world):
+    rng, tgt, intf = world
+    tt, info, old, states = _walk_then_fragment(world, {}, others=[(intf, 0.3)])
+    assert T.TRACKING not in states[3:], info.message
+
+
+def test_reid_candidate_out_of_reach_is_not_the_target(world):
+    """0.3 s after the target was lost 2 m ahead, someone in its clothes 9 m away cannot be it (2 m/s + 1 m)."""
+    rng, tgt, intf = world
+    for reach, expect in ((2.0, False), (0.0, True)):
+        tt, t = _registered(world, {'reach_speed': reach, 'reid_mode': 'paper'})
+        tt.set_odom_pose((0.0, 0.0, 0.0))
+        for k in range(10):
+            info, t = step(tt, t, [S.person(tgt, 320, 300, 180, rng=rng, position=_opt(2.0, 0.0))])
+        for k in range(4):
+            info, t = step(tt, t, [])
+        tracked = False
+        for k in range(8):
+            info, t = step(tt, t, [S.person(tgt, 330, 70, 180, rng=rng, position=_opt(9.0, 0.0))])
+            tracked |= info.state == T.TRACKING
+        assert tracked == expect, (reach, info.message)
+        if not expect:
+            assert 'within reach' in info.message
+
+
+def test_lookalike_seen_beside_the_target_needs_the_face(world):
+    """Someone in the target's clothes (torso cos 0.97: above the threshold) walked beside the target; the
+    target leaves and the look-alike stays, seen from the back: clothes alone never re-identify it (the paper's
+    torso rule would); once the real target shows its face it is re-identified."""
+    rng, tgt, _ = world
+    twin = S.Identity(rng, like=tgt, torso_cos=0.97)
+    for required in (True, False):
+        tt, t = _registered(world, {'lookalike_face_required': required, 'reid_mode': 'paper'})
+        for k in range(20):
+            info, t = step(tt, t, [S.person(tgt, 200, 300, 0, rng=rng), S.person(twin, 450, 300, 180, rng=rng)])
+        assert info.state == T.TRACKING and info.bbox[0] < 300
+        wrong = 0
+        for k in range(45):
+            info, t = step(tt, t, [S.person(twin, 450, 300, 180, rng=rng)])
+            wrong += info.state == T.TRACKING
+        if not required:
+            assert wrong > 0                 # the paper's rule: the look-alike's clothes pass
+            continue
+        assert wrong == 0, info.message
+        assert 'waiting for its face' in info.message
+        for k in range(15):
+            info, t = step(tt, t, [S.person(tgt, 200, 300, 0, rng=rng), S.person(twin, 450, 300, 180, rng=rng)])
+        assert info.state == T.TRACKING and info.bbox[0] < 300

@@ -365,3 +365,21 @@ def test_state_machine_names_each_cycle():
     assert c.state == State.FOLLOW_GOAL
     d = c.update(5.5, tgt(5.5, state=T.REIDENTIFYING, camera='rgbd'), None, (0, 0, 0))
     assert c.state == State.HOLD_GOAL and d.mode == T.F_HOLD_GOAL and d.local_goal is not None
+
+
+def test_search_rotates_toward_the_predicted_position_not_the_side_last_seen():
+    """A brisk target crossing from right to left, last seen just right of the heading at 1.5 m/s: by the time
+    the search starts it is on the left; the paper's rule (the side last seen) turns the long way round."""
+    for toward, sign in ((True, 1.0), (False, -1.0)):
+        c = FollowingController({'lost_grace_time': 0.0, 'search_goto_last_seen': False,
+                                 'search_toward_prediction': toward})
+        for i in range(11):
+            t = 0.1 * i
+            y = -1.5 + 1.5 * t                   # ends at y = 0, x = 1.5 m: last bearing slightly right
+            c.update(t, tgt(t, box=(400, 50, 40, 300), pos=(1.5, y - 0.05, 0.0)), (0.2, -0.3, t), (0, 0, 0))
+        d = c.update(1.6, tgt(1.6, state=T.REIDENTIFYING, box=None, side=T.SIDE_RIGHT), None, (0, 0, 0))
+        assert d.mode == T.F_SEARCH and d.cmd_request[0] == 0.0
+        assert math.copysign(1.0, d.cmd_request[1]) == sign, (toward, d)
+        # the direction is kept while the robot turns (the prediction's bearing changes sign on the way)
+        d = c.update(1.7, tgt(1.7, state=T.REIDENTIFYING, box=None, side=T.SIDE_RIGHT), None, (0, 0, 1.2))
+        assert math.copysign(1.0, d.cmd_request[1]) == sign

@@ -116,7 +116,7 @@ SCHEMA = {
     'reacquire_exclusion': Param(2.0, float, 'another person within this many gate radii of the predicted '
                                  'position makes the inheritance ambiguous: re-id decides', lambda x: x >= 1.0,
                                  '>= 1'),
-    'reach_speed': Param(2.5, float, 'beyond the paper: m/s a person can walk; a re-id candidate farther from '
+    'reach_speed': Param(2.0, float, 'beyond the paper: m/s a person can walk; a re-id candidate farther from '
                          'the target\'s last odom position than reach_margin + this times the time since is not '
                          'the target, however its clothes score (0 = off)', non_negative),
     'reach_margin': Param(1.0, float, 'm added to the reach (position noise, odom drift)', non_negative),
@@ -503,6 +503,7 @@ class TargetTracker:
         self.target_odom = collections.deque()   # (stamp, x, y) of the target's sightings in odom (1 s)
         self.coexist = {}                 # camera -> track ids seen beside the target when it was last seen there
         self.lookalike_seen = None        # stamp of the last sighting of someone else whose torso passes
+        self.lookalike_at = None          # (stamp, x, y) odom of that sighting, None when without a position
         self.status = 'no bank loaded'
 
     def _warn(self, msg, key):
@@ -615,7 +616,6 @@ class TargetTracker:
             for part, v in zip(('face', 'torso'), emb[j]):
                 if v is not None:
                     self.online.add_negative(part, v)
-            self._note_lookalike(emb[j])
         if positive and occlusion(persons, i) <= lim:
             for part, v in zip(('face', 'torso'), emb[i]):
                 if v is not None:
@@ -866,7 +866,7 @@ class TargetTracker:
         self._mark_seen(cam, persons[i], stamp)
         return True
 
-    def _note_lookalike(self, e):
+    def _note_lookalike(self, cam, p, e):
         """Someone beside the target whose torso passes the bank's threshold on the cosine alone: clothes do not
         tell the target from them."""
         if e[1] is None or self.bank is None or not self.cfg['lookalike_face_required']:
@@ -875,11 +875,22 @@ class TargetTracker:
                                  math.inf, self.cfg['bank_topk'], None)
         if s.valid and s.excess >= 0:
             self.lookalike_seen = self.last_stamp
+            xy = self._odom_xy(cam, p) if cam is not None else None
+            self.lookalike_at = None if xy is None else (self.last_stamp, xy[0], xy[1])
 
-    def _face_required(self, stamp):
+    def _face_required(self, cam, p, stamp):
+        """A look-alike was seen recently and candidate p may be it (within its reach, or where it went is
+        unknown): clothes cannot tell them apart, the face must."""
         c = self.cfg
-        return c['lookalike_face_required'] and c['use_face'] and self.lookalike_seen is not None and \
-            stamp - self.lookalike_seen <= c['lookalike_memory']
+        if not (c['lookalike_face_required'] and c['use_face'] and self.lookalike_seen is not None and
+                stamp - self.lookalike_seen <= c['lookalike_memory']):
+            return False
+        at = self.lookalike_at
+        xy = self._odom_xy(cam, p)
+        if at is None or xy is None or c['reach_speed'] <= 0:
+            return True
+        reach = c['reach_margin'] + c['reach_speed'] * max(0.0, stamp - at[0])
+        return math.hypot(xy[0] - at[1], xy[1] - at[2]) <= reach
 
     def _out_of_reach(self, cam, p, stamp):
         """Person p stands farther from the target's last odom position than a person can have walked since."""
@@ -915,7 +926,7 @@ class TargetTracker:
                 if c['use_reid'] and not self.check_due:
                     for j in range(len(persons)):
                         if j != i:
-                            self._note_lookalike(emb[j])   # anyone seen beside the tracked target, any camera
+                            self._note_lookalike(cam, persons[j], emb[j])   # beside the tracked target
                 others = [q.bbox for j, q in enumerate(persons) if j != i]
                 if others and iou_matrix([p.bbox], others).max() > c['overlap_iou']:
                     self.check_due = True          # crossing someone: an ID swap is possible
@@ -1019,7 +1030,7 @@ class TargetTracker:
         far = [i for i in cand if self._out_of_reach(cam, persons[i], stamp)]
         if far:
             for i in far:
-                self._note_lookalike(emb[i])      # out of reach yet in the target's clothes: a look-alike
+                self._note_lookalike(cam, persons[i], emb[i])   # out of reach yet in the target's clothes
             cand = [i for i in cand if i not in far]
             if not cand:
                 self.status = 're-identifying: nobody within reach of where the target was last seen'
@@ -1036,7 +1047,7 @@ class TargetTracker:
         win = persons[cand[d.index]]
         key = (cam.name, win.track_id)
         sw = d.scores[d.index]
-        if self._face_required(stamp) and not (math.isfinite(sw.face) and self.bank.face_model and
+        if self._face_required(cam, win, stamp) and not (math.isfinite(sw.face) and self.bank.face_model and
                                                sw.face >= c['thresholds'][self.bank.face_model]):
             self.reid_votes.pop(key, None)
             self.status = 're-identifying: candidate track %d matches by its clothes only and a look-alike was ' \

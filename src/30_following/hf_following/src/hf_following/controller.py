@@ -90,6 +90,11 @@ SCHEMA = {
     'search_occluded_bearing_deg': Param(45.0, float, 'target lost within this bearing of the heading: it went '
                                          'behind something, drive to where it was last seen first',
                                          non_negative),
+    'search_toward_prediction': Param(True, bool, 'beyond the paper: the search rotates toward where the target '
+                                      'should be by now (its last odom position + velocity, extrapolated for up '
+                                      'to search_extrapolation s) instead of toward the side it was last seen on '
+                                      '(a brisk target that left the view behind the robot\'s shoulder is the '
+                                      'short way round); the direction is kept for the whole rotation'),
     'search_goal_tolerance': Param(0.5, float, 'm: last-seen position reached, rotate again', positive),
     'search_extrapolation': Param(1.5, float, 's of target-velocity extrapolation of the last-seen position',
                                   non_negative),
@@ -229,6 +234,7 @@ class FollowingController:
         self._tgt_vel = (0.0, 0.0)
         self._last_bearing = None            # rad, base_link bearing of the target when last tracked
         self._search = None                  # ('rotate' | 'goto', since, goal) while searching
+        self._rotate_side = None             # search_toward_prediction: the side this search rotates to
         self._servo_request_v = None         # forward speed of the last servo request (None: not in servo)
         self._blocked_since = None           # first planner feedback that cut the servo request
         self._provisional_since = None       # first cycle of the current provisional association
@@ -386,6 +392,7 @@ class FollowingController:
             yaw = math.atan2(self._tgt_vel[1], self._tgt_vel[0]) if math.hypot(*self._tgt_vel) > 0.2 else \
                 math.atan2(p[1] - odom_pose[1], p[0] - odom_pose[0])
             self._search = phase, since, goal = ('goto', now, (p[0], p[1], yaw))
+            self._rotate_side = None         # the next rotation decides again from where the robot got to
         if phase == 'goto':
             if now - since > c['search_goto_time'] or \
                     math.hypot(goal[0] - odom_pose[0], goal[1] - odom_pose[1]) <= c['search_goal_tolerance']:
@@ -518,6 +525,7 @@ class FollowingController:
         self._last_seen_time = now
         self._lost_camera = None
         self._search = None
+        self._rotate_side = None
         if remember:
             self._last_bearing = bearing
             if xy is not None and self._odom_ok(odom_pose):
@@ -612,7 +620,7 @@ class FollowingController:
 
     def _on_search_rotate(self, cyc):
         """The paper's search: no forward speed, rotate toward the side where the target was last seen."""
-        side = cyc.side
+        side = self._predicted_side(cyc)
         w = self.cfg['search_omega'] * (1.0 if side == T.SIDE_LEFT else -1.0 if side == T.SIDE_RIGHT else 1.0)
         self._last_cmd = (0.0, w)
         state = cyc.target.state
@@ -620,6 +628,22 @@ class FollowingController:
                         'target lost %.1f s (%s): rotating %s' % (
                             cyc.lost_for, T.STATE_NAMES[state] if 0 <= state < 5 else '?',
                             'left' if w > 0 else 'right'), self._last_distance, camera_switched=cyc.switched)
+
+    def _predicted_side(self, cyc):
+        """The side to rotate to: toward the target's predicted position (search_toward_prediction, decided once
+        per search and kept so the rotation does not reverse as the robot turns), else the side last seen."""
+        if self._rotate_side is not None:
+            return self._rotate_side
+        side = cyc.side
+        p = self._last_seen_position(cyc.now) if self.cfg['search_toward_prediction'] else None
+        if p is not None and self._odom_ok(cyc.odom_pose):
+            ox, oy, oyaw = cyc.odom_pose
+            b = math.atan2(p[1] - oy, p[0] - ox) - oyaw
+            b = math.atan2(math.sin(b), math.cos(b))
+            if math.hypot(p[0] - ox, p[1] - oy) > 0.3 and abs(b) > math.radians(5.0):
+                side = T.SIDE_LEFT if b > 0 else T.SIDE_RIGHT
+            self._rotate_side = side
+        return side
 
     def _on_gave_up(self, cyc):
         return self._stop(T.F_GAVE_UP, 'target lost for %.1f s: gave up' % cyc.lost_for)
