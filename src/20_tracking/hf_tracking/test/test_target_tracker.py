@@ -455,7 +455,7 @@ def _walk_then_fragment(world, config, others=()):
 def test_fragmented_track_inherits_the_target_by_motion(world):
     """A new track born where the target's track ends, on its predicted path, is the target at once
     (provisional), without waiting for three re-id confirmations (no embeddings come here)."""
-    tt, info, old, states = _walk_then_fragment(world, {})
+    tt, info, old, states = _walk_then_fragment(world, {'motion_reacquire': True})
     assert info.state == T.TRACKING and info.target_track_id != old
     assert info.provisional              # its appearance is still to be checked
     assert 'inherits the target by motion' in info.message or tt.check_due
@@ -467,7 +467,7 @@ def test_fragmented_track_inherits_the_target_by_motion(world):
 
 def test_motion_inheritance_waits_when_someone_else_is_near_the_prediction(world):
     rng, tgt, intf = world
-    tt, info, old, states = _walk_then_fragment(world, {}, others=[(intf, 0.3)])
+    tt, info, old, states = _walk_then_fragment(world, {'motion_reacquire': True}, others=[(intf, 0.3)])
     assert T.TRACKING not in states[3:], info.message
 
 

@@ -104,7 +104,7 @@ SCHEMA = {
                                    lambda x: x >= 1),
     'jump_iou': Param(0.3, float, 'target box overlapping its previous box less than this: check appearance',
                       unit_interval),
-    'motion_reacquire': Param(True, bool, 'beyond the paper: when the target track ends, a track born after it '
+    'motion_reacquire': Param(False, bool, 'beyond the paper (off: no gain measured on crowd): when the target track ends, a track born after it '
                               'near the predicted position (last odom position + velocity; set_odom_pose) inherits '
                               'the target without a re-id round (provisional: its appearance is checked on the next '
                               'embeddings) unless another person is comparably near the prediction'),
@@ -113,17 +113,20 @@ SCHEMA = {
     'reacquire_gate': Param(0.5, float, 'm: gate radius around the predicted position at once', positive),
     'reacquire_gate_rate': Param(1.0, float, 'm/s: the gate grows by this per second since the last sighting '
                                  '(the target turns, stops, accelerates)', non_negative),
-    'reacquire_exclusion': Param(2.0, float, 'another person within this many gate radii of the predicted '
-                                 'position makes the inheritance ambiguous: re-id decides', lambda x: x >= 1.0,
+    'reacquire_exclusion': Param(2.0, float, 'another person inside the gate, or less than this many times '
+                                 'farther from the prediction than the best, makes the inheritance ambiguous: re-id '
+                                 'decides', lambda x: x >= 1.0,
                                  '>= 1'),
-    'reach_speed': Param(2.0, float, 'beyond the paper: m/s a person can walk; a re-id candidate farther from '
+    'reach_speed': Param(0.0, float, 'beyond the paper (off: no gain measured on crowd; e.g. 2.0): m/s a person can walk; a re-id candidate farther from '
                          'the target\'s last odom position than reach_margin + this times the time since is not '
                          'the target, however its clothes score (0 = off)', non_negative),
     'reach_margin': Param(1.0, float, 'm added to the reach (position noise, odom drift)', non_negative),
     'lookalike_face_required': Param(True, bool, 'beyond the paper: once someone other than the target was '
-                                     'seen whose torso passes the threshold (a look-alike: the same clothes), a '
-                                     're-identification needs the face above its threshold; clothes alone wait '
-                                     '(motion inheritance and the checks of a tracked target are unchanged)'),
+                                     'seen whose torso passes the threshold (a look-alike: the same clothes; beside '
+                                     'the tracked target, or out of its reach), a re-identification of a candidate '
+                                     'within that look-alike\'s reach needs the face above its threshold; clothes '
+                                     'alone wait (motion inheritance and the checks of a tracked target are '
+                                     'unchanged)'),
     'lookalike_memory': Param(60.0, float, 's a look-alike sighting keeps the face requirement', non_negative),
     'naive_grace': Param(0.5, float, 'w/o re-id: s before the nearest track is adopted', non_negative),
     'track_max_age': Param(1.0, float, 's a SORT track survives without detections', positive),
