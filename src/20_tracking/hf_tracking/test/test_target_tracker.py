@@ -513,3 +513,23 @@ def test_lookalike_seen_beside_the_target_needs_the_face(world):
         for k in range(15):
             info, t = step(tt, t, [S.person(tgt, 200, 300, 0, rng=rng), S.person(twin, 450, 300, 180, rng=rng)])
         assert info.state == T.TRACKING and info.bbox[0] < 300
+
+
+def test_clothes_still_decide_when_they_score_clearly_above_the_lookalike(world):
+    """An interferer whose torso just passes the threshold (cos 0.88 to the target's clothes) walked beside the
+    target; the target comes back alone from behind (torso only): its clothes score well above the interferer's
+    best, so it is re-identified without its face (a twin in the same clothes makes it wait: test above)."""
+    rng, tgt, _ = world
+    near = S.Identity(rng, like=tgt, torso_cos=0.88)
+    tt, t = _registered(world, {'reid_mode': 'paper'})
+    for k in range(20):
+        info, t = step(tt, t, [S.person(tgt, 200, 300, 0, rng=rng), S.person(near, 450, 300, 180, rng=rng)])
+    assert info.state == T.TRACKING
+    assert tt.lookalike_seen is not None          # its torso passed: the face rule is engaged
+    for k in range(10):
+        info, t = step(tt, t, [])
+    tracked = 0
+    for k in range(30):
+        info, t = step(tt, t, [S.person(tgt, 320, 300, 180, rng=rng)])
+        tracked += info.state == T.TRACKING
+    assert tracked > 0, info.message

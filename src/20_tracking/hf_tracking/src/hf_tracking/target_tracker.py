@@ -124,9 +124,9 @@ SCHEMA = {
     'lookalike_face_required': Param(True, bool, 'beyond the paper: once someone other than the target was '
                                      'seen whose torso passes the threshold (a look-alike: the same clothes; beside '
                                      'the tracked target, or out of its reach), a re-identification of a candidate '
-                                     'within that look-alike\'s reach needs the face above its threshold; clothes '
-                                     'alone wait (motion inheritance and the checks of a tracked target are '
-                                     'unchanged)'),
+                                     'within that look-alike\'s reach whose clothes do not score reid_margin above '
+                                     'the look-alike\'s best needs the face above its threshold; clothes alone '
+                                     'wait (motion inheritance and the checks of a tracked target are unchanged)'),
     'lookalike_memory': Param(60.0, float, 's a look-alike sighting keeps the face requirement', non_negative),
     'naive_grace': Param(0.5, float, 'w/o re-id: s before the nearest track is adopted', non_negative),
     'track_max_age': Param(1.0, float, 's a SORT track survives without detections', positive),
@@ -507,6 +507,7 @@ class TargetTracker:
         self.coexist = {}                 # camera -> track ids seen beside the target when it was last seen there
         self.lookalike_seen = None        # stamp of the last sighting of someone else whose torso passes
         self.lookalike_at = None          # (stamp, x, y) odom of that sighting, None when without a position
+        self.lookalike_excess = collections.deque(maxlen=200)   # (stamp, re-id excess of its torso)
         self.status = 'no bank loaded'
 
     def _warn(self, msg, key):
@@ -878,16 +879,24 @@ class TargetTracker:
                                  math.inf, self.cfg['bank_topk'], None)
         if s.valid and s.excess >= 0:
             self.lookalike_seen = self.last_stamp
+            # how well its clothes score as the target (the re-id excess a candidate is ranked by): a candidate
+            # that beats it by the margin is told apart by its clothes after all
+            full = self._score((None, e[1]))
+            if full.valid:
+                self.lookalike_excess.append((self.last_stamp, full.excess))
             xy = self._odom_xy(cam, p) if cam is not None else None
             self.lookalike_at = None if xy is None else (self.last_stamp, xy[0], xy[1])
 
-    def _face_required(self, cam, p, stamp):
+    def _face_required(self, cam, p, stamp, excess=-math.inf):
         """A look-alike was seen recently and candidate p may be it (within its reach, or where it went is
         unknown): clothes cannot tell them apart, the face must."""
         c = self.cfg
         if not (c['lookalike_face_required'] and c['use_face'] and self.lookalike_seen is not None and
                 stamp - self.lookalike_seen <= c['lookalike_memory']):
             return False
+        seen = [x for t, x in self.lookalike_excess if stamp - t <= c['lookalike_memory']]
+        if seen and excess >= max(seen) + c['reid_margin']:
+            return False                  # its clothes score clearly above the look-alike's best
         at = self.lookalike_at
         xy = self._odom_xy(cam, p)
         if at is None or xy is None or c['reach_speed'] <= 0:
@@ -1050,7 +1059,7 @@ class TargetTracker:
         win = persons[cand[d.index]]
         key = (cam.name, win.track_id)
         sw = d.scores[d.index]
-        if self._face_required(cam, win, stamp) and not (math.isfinite(sw.face) and self.bank.face_model and
+        if self._face_required(cam, win, stamp, sw.excess) and not (math.isfinite(sw.face) and self.bank.face_model and
                                                sw.face >= c['thresholds'][self.bank.face_model]):
             self.reid_votes.pop(key, None)
             self.status = 're-identifying: candidate track %d matches by its clothes only and a look-alike was ' \
