@@ -36,6 +36,7 @@ search_goto_last_seen: true        # beyond the paper: drive to where the target
 search_rotate_time: 4.0
 search_goto_time: 8.0
 search_occluded_bearing_deg: 45.0
+search_toward_prediction: true     # beyond the paper: rotate toward the target's predicted position, not the side last seen
 search_goal_tolerance: 0.5
 search_extrapolation: 1.5
 servo_blocked_time: 0.0            # beyond the paper, off: > 0 = a servo request the planner keeps cutting (corner,

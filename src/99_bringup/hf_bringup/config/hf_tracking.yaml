@@ -36,6 +36,15 @@ core:
   reattach_check_frames: 3
   jump_iou: 0.3                  # target box vs its previous box below this: appearance check
   naive_grace: 0.5               # w/o re-id: s before the nearest track is adopted
+  motion_reacquire: false        # beyond the paper: a fragmented track near the predicted position inherits the target (crowd, 45 trials: no gain)
+  reacquire_window: 1.0
+  reacquire_gate: 0.5
+  reacquire_gate_rate: 1.0
+  reacquire_exclusion: 2.0
+  reach_speed: 0.0               # m/s: re-id candidates out of a walker's reach of the last position are not the target (0 = off; crowd: no gain)
+  reach_margin: 1.0
+  lookalike_face_required: true  # someone else in the target's clothes seen: re-id by clothes alone waits for the face (crowd wrong person 15 -> 8 of 45)
+  lookalike_memory: 60.0
   track_max_age: 1.0             # s a SORT track survives without detections
   # SortTracker overrides (iou_threshold, min_hits, ...); see docs. ByteTrack: detections below high_score
   # (= hf_perception's person_score_threshold) only extend tracks; min_score = its low_score_threshold
