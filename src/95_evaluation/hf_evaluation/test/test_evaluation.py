@@ -185,6 +185,9 @@ class FakeTracker:
         self.want = 2 if swap else 1
         self.need_embeddings = False
 
+    def set_odom_pose(self, pose):
+        self.odom_pose = pose             # the runner passes the odom pose of the frames (TargetTracker's API)
+
     def start_registration(self, *a):
         self.registered = True
 
