@@ -15,7 +15,10 @@ shipped defaults are the same selection made on all sequences (the best mean ove
 the benchmark also lists the fold winners and says whether SORT_SCHEMA's defaults are the shipped choice.
 frames/s = tracker update time only (best of --repeat runs).
 
-    python tests/benchmarks/mot15.py [--data DIR]... [--repeat N] [--speed-only] [--fps HZ]
+    python tests/benchmarks/mot15.py [--data DIR]... [--repeat N] [--speed-only] [--fps HZ] [--param KEY=VALUE]...
+
+--param sets a SortTracker parameter outside the grid on every hf_tracking run (grid points, held-out and
+in-sample rows; never on the original SORT): the held-out table with and without it compares that setting.
 """
 import argparse
 import itertools
@@ -94,8 +97,12 @@ class Sequence:
         self.gt = load_gt(os.path.join(folder, 'gt', 'gt.txt'))
         self.n_frames = max(max(self.frames), int(self.gt.index.get_level_values(0).max()))
 
+    extra = {}      # --param: SortTracker parameters over every hf_tracking run (not the original SORT)
+
     def run(self, params=None, original=False, repeat=1, clock=time.perf_counter):
         """-> (counts dict, tracker frames/s by `clock`)"""
+        if not original:
+            params = dict(params or {}, **self.extra)
         best = None
         for _ in range(repeat):
             results, elapsed = run_tracker(self.frames, make_tracker(self.fps, original, params), self.n_frames,
@@ -108,6 +115,25 @@ class Sequence:
         acc = mm.utils.compare_to_groundtruth(self.gt, ts, 'iou', distth=0.5)
         s = mm.metrics.create().compute(acc, metrics=COUNTS)
         return {k: float(s[k].iloc[0]) for k in COUNTS}, self.n_frames / max(best, 1e-9)
+
+
+def parse_params(items):
+    """--param KEY=VALUE strings -> dict (values as YAML); keys must be SortTracker parameters outside GRID."""
+    import yaml
+    out = {}
+    for kv in items:
+        k, sep, v = kv.partition('=')
+        k = k.strip()
+        if not sep or k not in SORT_SCHEMA:
+            raise ValueError('--param %r: need KEY=VALUE with a SortTracker parameter (one of %s)'
+                             % (kv, ', '.join(sorted(SORT_SCHEMA))))
+        if k in GRID or k in ('cascade', 'ocr', 'dt_nominal'):
+            raise ValueError('--param %s: set by the grid or the sequence, not a free parameter' % k)
+        try:
+            out[k] = yaml.safe_load(v)
+        except yaml.YAMLError:
+            raise ValueError('--param %s: the value is not YAML' % kv)
+    return out
 
 
 def mota(c):
@@ -171,7 +197,14 @@ def main():
     ap.add_argument('--speed-only', action='store_true',
                     help='no grid: the shipped defaults and the original SORT on every sequence, frames/s (the '
                          'scores are then in-sample)')
+    ap.add_argument('--param', action='append', default=[], metavar='KEY=VALUE',
+                    help='a SortTracker parameter outside the grid, on every hf_tracking run (repeatable)')
     args = ap.parse_args()
+    try:
+        Sequence.extra = parse_params(args.param)
+    except ValueError as err:
+        print('mot15 benchmark: %s' % err, file=sys.stderr)
+        return 2
     folders = args.data or [os.path.join(shared, 'mot15'), os.path.join(shared, 'mot15_extra')]
     seq_dirs = sorted((os.path.join(f, d) for f in folders if os.path.isdir(f) for d in os.listdir(f)
                        if all(os.path.isfile(os.path.join(f, d, p))

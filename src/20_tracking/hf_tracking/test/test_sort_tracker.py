@@ -226,6 +226,30 @@ def test_byte_second_pass_extends_a_track_with_low_score_detections():
     assert trk.tracks == []
 
 
+def test_low_score_pass_reattaches_a_track_missed_for_a_short_time():
+    """low_max_gap: a confirmed track missed for two frames is re-attached (and reported) by a low-score
+    detection at its predicted place; with 0 (ByteTrack) it is not, and a low-score detection never starts a
+    track; a gap longer than low_max_gap, a detection away from the prediction, or a track never confirmed is
+    not re-attached either."""
+    def run(gap, miss=(8, 9), far=0.0, first_high=8, **cfg):
+        trk = SortTracker(high_score=0.6, min_score=0.1, low_max_gap=gap, dt_nominal=0.1, **cfg)
+        out = []
+        for f in range(14):
+            box = np.array([[100 + 4 * f + (far if f > miss[-1] else 0.0), 100, 40, 100]])
+            if f in miss:
+                out.append(trk.update(np.zeros((0, 4))))
+            else:
+                out.append(trk.update(box, scores=[0.9 if f < first_high else 0.3]))
+        return [[(o.track_id, o.det_index) for o in frame] for frame in out]
+    on = run(0.3)
+    assert on[10:] == [[(1, 0)]] * 4                      # re-attached after 0.2 s missed, reported
+    off = run(0.0)
+    assert off[10:] == [[]] * 4                           # ByteTrack: only tracks seen last frame
+    assert run(0.15)[10:] == [[]] * 4                     # missed longer than low_max_gap
+    assert run(0.3, far=60.0)[10:] == [[]] * 4            # the low-score box is not where the track went
+    assert run(0.3, miss=(2, 3), first_high=2)[4:] == [[]] * 10   # never confirmed (2 hits < min_hits 3)
+
+
 def test_observation_centric_recovery_refinds_a_track_by_its_last_box():
     """OC-SORT's OCR: a person who stops while hidden is re-found by the IoU of the last observed box, although
     the coasting prediction ran past them (one IoU pass alone gives a new identity)."""

@@ -57,6 +57,10 @@ SORT_SCHEMA = {
                         'seen in the previous frame, in a second pass; they never start a track. 0 = off',
                         unit_interval),
     'low_iou_threshold': Param(0.5, float, 'IoU gate of the low-score pass (ByteTrack: 0.5)', unit_interval),
+    'low_max_gap': Param(0.0, float, 's: the low-score detections left after the lost-track pass also re-attach '
+                         'confirmed tracks missed for at most this long (IoU with their prediction >= '
+                         'low_iou_threshold); 0 = only tracks seen in the previous frame (ByteTrack)',
+                         non_negative),
     'direction_weight': Param(0.0, float, "OC-SORT's velocity direction consistency: weight of the direction "
                               'agreement added to the IoU of the first pass (OC-SORT: 0.2); 0 = off',
                               non_negative),
@@ -371,6 +375,15 @@ class SortTracker:
                         matched[lost[r]] = free_high[ci]
                         used.add(free_high[ci])
                 free_high = [d for d in free_high if d not in used]
+        # pass 3b: confirmed tracks missed for a short time, with the low-score detections still free (after
+        # the lost-track pass, so a high-score detection keeps the first claim on them). A detector that scores
+        # a person low for a frame or two after a miss would otherwise leave the person without a track: a
+        # low-score detection never starts one
+        if free_low and c['low_max_gap'] > 0:
+            short = [i for i, t in enumerate(self.tracks) if i not in matched and t.time_since_update > 1
+                     and t.hits >= c['min_hits'] and self.time - t.t_last <= c['low_max_gap'] + _AGE_EPS]
+            self._match_iou(short, [d for d in free_low if d not in matched.values()], preds, dets, det_scores,
+                            c['low_iou_threshold'], matched, 0.0)
         # pass 4 (OC-SORT's OCR): the last observed box of the tracks still unmatched
         if c['ocr'] and free_high:
             left = [i for i in range(len(self.tracks)) if i not in matched]
