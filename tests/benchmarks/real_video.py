@@ -64,6 +64,14 @@ MODES = ('online', 'paper')
 # hf_perception's pairwise threshold of that model)
 LOSO_GRID = [dict(online_l2=l2, online_cosine_floor=cf) for l2 in (0.003, 0.01, 0.03) for cf in (0.0, 0.05, 0.1)] + \
     [dict(continuity_thresholds=({'hf_torso_market_v1': v} if v else {})) for v in (None, 0.31, 0.4, 0.5, 0.6)]
+# and how long a missed track may be re-attached by a low-score detection (sort/low_max_gap, s; 0 = ByteTrack's
+# previous frame only), over the bringup yaml's other sort settings
+LOW_MAX_GAPS = (0.0, 0.3, 0.5, 1.0)
+
+
+def loso_grid():
+    sort = dict(FV._bringup_yaml('hf_tracking.yaml').get('core', {}).get('sort', {}))
+    return LOSO_GRID + [dict(sort=dict(sort, low_max_gap=g)) for g in LOW_MAX_GAPS]
 
 
 # ---------------------------------------------------------------------------------------------------- scoring
@@ -447,7 +455,7 @@ def main():
     if args.cli:
         cli_check(jobs, caches, gts, args.param, tmp)
     if args.loso:
-        lines = loso(jobs, caches, gts, args.param, json.loads(args.loso_grid) if args.loso_grid else LOSO_GRID)
+        lines = loso(jobs, caches, gts, args.param, json.loads(args.loso_grid) if args.loso_grid else loso_grid())
         print('\n' + '\n'.join(lines))
         md += [''] + lines
     md += ['', 'Per target:', '', HEADER] + [fmt_row(n, t, v, m, r) for (n, t, v, m), r in results.items()]
@@ -513,9 +521,10 @@ def FV_default_mode():
     return tcfg.get('reid_mode', SCHEMA['reid_mode'].default)
 
 
-def loso(jobs, caches, gts, params, grid=LOSO_GRID):
+def loso(jobs, caches, gts, params, grid=None):
     """For each sequence: pick the grid setting that is best on the other sequences (most precise among those
     without wrong runs, then recall), report it on the held-out one."""
+    grid = loso_grid() if grid is None else grid
     out = ['Leave-one-sequence-out (ours, online; grid %s):' % grid, '']
     grid_res = {}
     for i, g in enumerate(grid):

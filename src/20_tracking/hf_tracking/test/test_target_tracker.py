@@ -508,3 +508,32 @@ def test_continuity_needs_the_track_to_match_its_reference_better_than_anyone():
     states, _ = _track_changed_look({'continuity_thresholds': {S.TORSO_MODEL: 0.6}},
                                     others=((S.Identity(rng), 80.0), (None, 560.0)))
     assert states[-1] != T.TRACKING
+
+
+def _frames_until_dropped(score):
+    """The target's track goes on with a stranger's look at detection score `score` (sort/high_score 0.5):
+    frames until it is no longer TRACKING."""
+    rng = np.random.default_rng(11)
+    tgt, stranger = S.Identity(rng), S.Identity(rng)
+    tt, t = _registered((rng, tgt, None), {'use_face': False, 'sort': {'min_score': 0.1, 'high_score': 0.5}})
+    for k in range(20):
+        info, t = step(tt, t, [S.person(tgt, 320, 300, 0, rng=rng)])
+    assert info.state == T.TRACKING
+    for k in range(120):
+        p = S.person(stranger, 320, 300, 0, rng=rng)
+        p.score = score
+        info, t = step(tt, t, [p])
+        if info.state != T.TRACKING:
+            return k
+    return None
+
+
+def test_a_low_score_crop_defers_a_failing_check_for_at_most_a_period():
+    """A low-score detection's crop (ByteTrack's second pass: often a cut or blurred person) may confirm the
+    target but not fail its check at once: the drop waits up to swap_check_period (1 s = 15 frames) for a
+    high-score crop, and then comes on the low-score crops (bounded: a look-alike on low-score boxes is
+    still dropped)."""
+    high = _frames_until_dropped(0.99)
+    low = _frames_until_dropped(0.3)
+    assert high is not None and low is not None
+    assert 14 <= low - high <= 17, (high, low)

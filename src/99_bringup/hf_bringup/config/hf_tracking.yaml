@@ -40,8 +40,9 @@ core:
   naive_grace: 0.5               # w/o re-id: s before the nearest track is adopted
   track_max_age: 1.0             # s a SORT track survives without detections
   # SortTracker overrides (iou_threshold, min_hits, ...); see docs. ByteTrack: detections below high_score
-  # (= hf_perception's person_score_threshold) only extend tracks; min_score = its low_score_threshold
-  sort: {min_score: 0.03, high_score: 0.11}
+  # (= hf_perception's person_score_threshold) only extend tracks; min_score = its low_score_threshold;
+  # low_max_gap: they also re-attach confirmed tracks missed for up to 1 s (real video, leave-one-sequence-out)
+  sort: {min_score: 0.03, high_score: 0.11, low_max_gap: 1.0}
   cameras:
     fisheye: {model: equidistant, focal_px: 262.0, rate_hz: 15.0}   # robot.yaml
     rgbd: {model: pinhole, focal_px: 457.0, rate_hz: 15.0}          # 640 px, 70 deg HFOV

@@ -228,6 +228,13 @@ class _Camera:
         return any(t.id == track_id for t in self.sort.tracks)
 
 
+def _low_score(cam, p):
+    """Whether `p`'s detection is a low-score one (below sort/high_score: ByteTrack's second pass only). Such a
+    box often cuts the person (partly hidden, blurred), so its embedding is not evidence of a swap."""
+    hs = cam.sort.cfg['high_score']
+    return hs > 0 and math.isfinite(p.score) and p.score < hs
+
+
 class TargetTracker:
     def __init__(self, config: Optional[dict] = None):
         cfg = validate(SCHEMA, dict(config or {}), where='TargetTracker')
@@ -471,6 +478,7 @@ class TargetTracker:
         self.check_reason = ''            # what made the pending check due (status, --viz)
         self.next_check = -math.inf
         self.check_fails = 0
+        self.low_defer_since = None       # stamp of the first failing check deferred on a low-score crop
         self.confirmed_now = False        # the target's appearance was confirmed on this frame
         self.track_ref = None             # (camera, track id, (face, torso)): the target track's last confirmed look
         self.reid_votes = {}              # (camera, track_id) -> (consecutive wins, sum of their excess)
@@ -864,6 +872,7 @@ class TargetTracker:
         if s.excess >= floor and not (best_rival and best_rival[0] >= 0 and
                                                   best_rival[0] - s.excess >= c['reid_margin']):
             self.check_fails = 0
+            self.low_defer_since = None
             self.check_due = False
             self.next_check = stamp + c['swap_check_period']
             self.confirmed_now = s.excess >= 0
@@ -877,11 +886,19 @@ class TargetTracker:
             # it looks as it did at its last confirmation (and more so than anyone else): the bank has not seen
             # this side of the person; keep the track, learn no positive from it
             self.check_fails = 0
+            self.low_defer_since = None
             self.check_due = False
             self.next_check = stamp + c['swap_check_period']
             self._set_track_ref(cam, persons, emb, i)
             self.status = 'tracking (bank score %+.2f; consistent with the track, excess %+.2f)' % (s.excess, cont)
             return
+        if _low_score(cam, persons[i]):
+            # a low-score crop may confirm the target but not fail it: wait for a better one, for at most
+            # swap_check_period since the first such wait (then low-score crops count until a check passes)
+            if self.low_defer_since is None:
+                self.low_defer_since = stamp
+            if stamp - self.low_defer_since < c['swap_check_period']:
+                return
         self.check_fails += 1
         # a provisional association (re-attach, jump, crossing, hand-over) that clearly fails (below even the
         # tolerance of an established track) goes at once: it was suspect before its appearance said no
