@@ -17,7 +17,8 @@ embeddings only on the frames where the nodes' timing (hf_perception.embedding_g
 what follow_video does (--cli runs follow_video.sh itself for `ours` and checks its OUT.txt is identical).
 frames/s = frames / (detection time + embedding time of the frames that got embeddings + tracking time).
 When ../shared/tools/realvideo_score.py is there, every run's claims are scored by it too and the two must
-agree (printed). --loso: leave-one-sequence-out check of the online re-id and continuity settings (grid below).
+agree (printed). --loso: leave-one-sequence-out check of the online re-id, continuity and sort/low_max_gap
+settings (grid below).
 --losses: where recall is lost (every visible frame without a correct claim, by what happened on it).
 """
 import argparse
