@@ -381,7 +381,7 @@ def main():
     ap.add_argument('--cli', action='store_true', help='also run follow_video.sh (ours, default mode) per target '
                     'and check its OUT.txt equals the cached run')
     ap.add_argument('--loso', action='store_true', help='leave-one-sequence-out check of the online re-id and '
-                    'continuity settings')
+                    'continuity settings and sort/low_max_gap')
     ap.add_argument('--loso-grid', default='', metavar='JSON',
                     help='another grid for --loso: a JSON list of dicts of TargetTracker keys')
     ap.add_argument('--losses', action='store_true', help='also print where recall is lost (per target and '
