@@ -2,6 +2,8 @@ import os
 
 import pytest
 
+pytest.importorskip('rospkg')   # the py38 stage's venv has no ROS: the lookup is tested in the main pytest stage
+
 from hf_common.bringup_paths import bringup_config, bringup_config_dir
 
 
