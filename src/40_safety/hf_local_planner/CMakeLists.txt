@@ -30,9 +30,9 @@ include_directories(include ${hf_param_check_INCLUDE_DIRS} ${hf_geometry_INCLUDE
 #catkin_lint: ignore duplicate_include_path
 add_library(${PROJECT_NAME}_core
   src/params.cpp src/distance_grid.cpp src/local_obstacles.cpp src/people_tracker.cpp src/walking_people.cpp
-  src/people_free_grid.cpp src/navigation_function.cpp src/nominal_controller.cpp src/trajectory_generator.cpp
+  src/people_free_grid.cpp src/people_margin.cpp src/navigation_function.cpp src/nominal_controller.cpp src/trajectory_generator.cpp
   src/collision_checker.cpp src/emergency_stop.cpp
-  src/critics/braking_feasibility_critic.cpp src/critics/command_tracking_critic.cpp src/critics/clearance_critic.cpp
+  src/critics/braking_feasibility_critic.cpp src/critics/command_tracking_critic.cpp src/critics/clearance_critic.cpp src/critics/centring_critic.cpp
   src/critics/progress_critic.cpp src/critics/recovery_critic.cpp
   src/planner.cpp src/node_params.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
@@ -86,6 +86,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_${PROJECT_NAME}_planner ${PROJECT_NAME}_core)
   catkin_add_gtest(test_${PROJECT_NAME}_scenarios test/test_scenarios.cpp)
   target_link_libraries(test_${PROJECT_NAME}_scenarios ${PROJECT_NAME}_safety_sim)
+  # the speed-scaled margin: narrow doors at a crawl, the margin at speed, the floor, people
+  catkin_add_gtest(test_${PROJECT_NAME}_speed_margin test/test_speed_margin.cpp)
+  target_link_libraries(test_${PROJECT_NAME}_speed_margin ${PROJECT_NAME}_safety_sim)
   # the parts of the planner, each alone
   foreach(part trajectory_generator navigation_function people_tracker emergency_stop critics)
     hf_add_gtest(test_${PROJECT_NAME}_${part} test/test_${part}.cpp LIBRARIES ${PROJECT_NAME}_core)

@@ -68,7 +68,13 @@ bool EmergencyStop::check(const RobotState& s, double v_out, double omega_out, c
   c.hy = dir * std::sin(s.yaw);
   c.cos_half = std::cos(p_.estop_half_angle);
   c.rf = p_.footprint_radius;
-  c.ring = c.rf + p_.stop_distance;
+  // With a speed-scaled margin the ring shrinks by the margin's factor, so that it stays inside what the
+  // planner keeps (stop_distance < safety_margin at speed) and a slow robot may pass a door jamb the
+  // planner lets it pass; at crawl speed a few cm stop it (the braking distance is below a millimetre).
+  double ring_scale = 1.0;
+  if (p_.speedScaledMargin())
+    ring_scale = p_.marginAt(std::max(std::fabs(s.v), std::fabs(v_out))) / p_.safety_margin;
+  c.ring = c.rf + p_.stop_distance * ring_scale;
   // the arc: braking keeps the curvature, as the planner's rollouts assume, and the planner only chooses
   // arcs it can brake on; a wall straight ahead that the arc turns away from is no reason to stop
   c.ahead = c.ring;

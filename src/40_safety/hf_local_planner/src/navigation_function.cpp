@@ -34,6 +34,7 @@ void NavigationFunction::fillCosts(const DistanceGrid& grid, const DistanceGrid*
   h_.assign(cells, kInf);
   blocked_.assign(cells, 0);
   const double R = p_.inflatedRadius();
+  const double R_hard = p_.footprint_radius + p_.marginAt(0.0);
   cost_.assign(cells, 1.0f);
   for (int iy = 0; iy < n_; ++iy)
     for (int ix = 0; ix < n_; ++ix) {
@@ -45,9 +46,11 @@ void NavigationFunction::fillCosts(const DistanceGrid& grid, const DistanceGrid*
       const double ds = people_free ? people_free->distance(x, y) + comp : d;
       blocked_[i] = ds < R;
       // blocked cells are traversable only at a high penalty; cells near obstacles cost more so the
-      // path keeps a buffer beyond the margin where there is room
+      // path keeps a buffer beyond the margin where there is room. With a speed-scaled margin the
+      // penalty starts at the smallest margin (R_hard): between it and R (a narrow door the robot passes
+      // slowly) the cost keeps rising toward the obstacle, so the path runs through the gap's middle.
       const double near = 1.0 + p_.nav_near_cost * std::max(0.0, 1.0 - (ds - R) / p_.nav_buffer);
-      if (ds < R)
+      if (ds < R_hard)
         cost_[i] = kBlockedCost;
       else if (d < R)
         cost_[i] = static_cast<float>(std::max(near, p_.nav_people_cost));

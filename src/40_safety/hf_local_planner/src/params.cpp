@@ -28,7 +28,15 @@ void declare(hf_param_check::Declarations<PlannerParams>& d) {
   d.add("footprint_radius", &PlannerParams::footprint_radius, kDefaults.footprint_radius, Range::positive(),
         "m, circular footprint (robot.yaml)");
   d.add("safety_margin", &PlannerParams::safety_margin, kDefaults.safety_margin, Range::nonNegative(),
-        "m, footprint inflation: no admissible trajectory (incl. its braking) comes closer");
+        "m, footprint inflation: no admissible trajectory (incl. its braking) comes closer; the margin at "
+        "speed (margin_full_speed and above) and to detected people at every speed");
+  d.add("safety_margin_min", &PlannerParams::safety_margin_min, kDefaults.safety_margin_min, Range::offOrClosed(0.01, 1.0),
+        "m, the margin to furniture and walls at a standstill: a rollout at speed |v| keeps safety_margin_min + "
+        "(safety_margin - safety_margin_min) * min(1, |v| / margin_full_speed), so the robot passes a narrow "
+        "door slowly; detected people keep safety_margin; the e-stop's stop_distance shrinks by the same "
+        "factor (0 = off: safety_margin at every speed; must not exceed safety_margin)");
+  d.add("margin_full_speed", &PlannerParams::margin_full_speed, kDefaults.margin_full_speed, Range::openClosed(0.0, 5.0),
+        "m/s, the speed at and above which the margin is the full safety_margin");
   d.add("control_period", &PlannerParams::control_period, kDefaults.control_period, Range::positive(),
         "s, planning cycle; the dynamic window is what the limits reach in one period");
   d.add("horizon", &PlannerParams::horizon, kDefaults.horizon, Range::positive(),
@@ -58,6 +66,9 @@ void declare(hf_param_check::Declarations<PlannerParams>& d) {
         "score weight: small change from the current velocity").live();
   d.add("clearance_cap", &PlannerParams::clearance_cap, kDefaults.clearance_cap, Range::openClosed(0.0, 5.0),
         "m, clearance above the margin beyond which scores saturate").live();
+  d.add("w_centring", &PlannerParams::w_centring, kDefaults.w_centring, Range::closed(0.0, 10.0),
+        "score weight: the rollout's smallest clearance between safety_margin_min and safety_margin "
+        "(a narrow gap is passed through its middle; 0 without a speed-scaled margin)").live();
   d.add("recovery_eps", &PlannerParams::recovery_eps, kDefaults.recovery_eps, Range::nonNegative(),
         "m, already inside the margin: admissible if the clearance never drops below min(margin, now - this) "
                     "and the rollout ends no closer than now");
@@ -160,6 +171,8 @@ std::string crossCheck(const PlannerParams& p) {
   if (p.stop_distance >= p.safety_margin && p.safety_margin > 0 && p.mode == PlannerMode::SAFER)
     return "stop_distance must be smaller than safety_margin (the planner keeps the margin, "
            "the e-stop is the last resort inside it)";
+  if (p.safety_margin_min > p.safety_margin && p.mode == PlannerMode::SAFER)
+    return "safety_margin_min must not exceed safety_margin (the margin rises with speed to safety_margin)";
   if (p.people_stop_window > p.people_velocity_window)
     return "people_stop_window must not exceed people_velocity_window (the detections kept)";
   return "";

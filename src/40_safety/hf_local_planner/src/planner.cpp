@@ -37,6 +37,7 @@ Planner::Planner(const PlannerParams& params)
       obstacles_(params_, gridHalfSize(params_, generator_)),
       people_(params_),
       walking_(params_),
+      people_margin_(params_),
       people_free_(params_),
       navigation_(params_),
       nominal_(params_),
@@ -44,10 +45,12 @@ Planner::Planner(const PlannerParams& params)
       estop_(params_),
       tracking_critic_(params_),
       clearance_critic_(params_),
+      centring_critic_(params_),
       progress_critic_(params_),
       recovery_critic_(params_),
       // the order of the terms in the score (reproducible to the last bit)
-      critics_{&braking_critic_, &tracking_critic_, &clearance_critic_, &progress_critic_, &recovery_critic_} {}
+      critics_{&braking_critic_, &tracking_critic_, &clearance_critic_, &centring_critic_, &progress_critic_,
+               &recovery_critic_} {}
 
 PlanOutput Planner::plan(const RobotState& s, const Request& r, double now) {
   const double t0 = nowMs();
@@ -135,9 +138,11 @@ bool Planner::brakeWithoutRequest(const RobotState& s, const Request& r, double 
 void Planner::prepareWorld(const RobotState& s, const Request& r, double now, Command* desired, PlanStatus* st) {
   nav_active_ = false;
   walking_.deactivate();
+  people_margin_.deactivate();
   if (params_.mode != PlannerMode::SAFER) return;
   obstacles_.prepareGrid(s.x, s.y);
   walking_.prepare(now, s.x, s.y, people_, obstacles_);
+  people_margin_.prepare(now, people_, obstacles_, walking_);
   nav_people_ = people_free_.prepare(now, r, people_, obstacles_);
   if (nav_people_) st->people = people_free_.people();
   const double d_goal = std::hypot(r.x - s.x, r.y - s.y);
@@ -155,8 +160,9 @@ void Planner::prepareWorld(const RobotState& s, const Request& r, double now, Co
 
 ClearanceField Planner::clearanceField() const {
   // walking people are discs moving along the rollout's time; the rest is static
-  if (walking_.active()) return {&walking_.grid(), &walking_};
-  return {&obstacles_.grid(), nullptr};
+  const PeopleMargin* people = people_margin_.active() ? &people_margin_ : nullptr;
+  if (walking_.active()) return {&walking_.grid(), &walking_, people};
+  return {&obstacles_.grid(), nullptr, people};
 }
 
 void Planner::search(const RobotState& s, const Request& r, const Command& desired, const Window& W,

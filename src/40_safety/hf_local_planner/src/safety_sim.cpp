@@ -246,6 +246,13 @@ Result run(const Scenario& sc, const PlannerParams& params, double control_perio
       w = w1;
       const double clear = obstacle_distance(sc, tt, x, y) - p.footprint_radius;
       res.min_clearance = std::min(res.min_clearance, clear);
+      double fixed = 1e9, px, py;
+      for (const auto& sg : sc.walls) fixed = std::min(fixed, seg_dist(sg, x, y));
+      for (const auto& c : sc.pillars) fixed = std::min(fixed, std::hypot(x - c.x, y - c.y) - c.r);
+      res.min_margin_excess = std::min(res.min_margin_excess, fixed - p.footprint_radius - p.marginAt(std::fabs(v)));
+      if (person_at(sc, tt, &px, &py))
+        res.min_person_clearance =
+            std::min(res.min_person_clearance, std::hypot(x - px, y - py) - sc.person_radius - p.footprint_radius);
       if (clear < 0 && !in_contact) ++res.collisions;
       in_contact = clear < 0;
     }

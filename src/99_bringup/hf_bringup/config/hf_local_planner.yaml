@@ -8,7 +8,9 @@ emergency_stop: true          # independent e-stop (obstacle ahead inside stop d
 estop_braking: true           # e-stop distance += braking distance at the current speed + one period
 stop_distance: 0.10           # m from the footprint
 estop_half_angle: 1.5708      # rad around the direction of motion
-safety_margin: 0.20           # m, footprint inflation no admissible trajectory (incl. braking) enters (was 0.25; 0.15 leaves less than the map voxels' error above stop_distance: docs/evaluation.md round 10)
+safety_margin: 0.20           # m, footprint inflation no admissible trajectory (incl. braking) enters at speed and from people (was 0.25; 0.15 leaves less than the map voxels' error above stop_distance: docs/evaluation.md round 10)
+safety_margin_min: 0.05       # m, the margin to furniture and walls at a standstill, rising with speed to safety_margin: a 0.6 m robot passes a 1.05 m door (0.225 m each side) below ~0.5 m/s, a 0.8 m door at a crawl (docs/hf_local_planner.md)
+margin_full_speed: 0.6        # m/s, the full safety_margin at and above this speed
 control_period: 0.05          # s (20 Hz)
 horizon: 1.5                  # s rollout
 command_hold: 0.5             # s = the base's cmd_vel timeout (hf_sim.yaml cmd_timeout): a command stays safe if the planner dies
@@ -23,6 +25,7 @@ w_clearance: 0.6
 w_ttc: 0.6
 w_smoothness: 0.1
 clearance_cap: 1.0            # m
+w_centring: 0.6               # score: clearance between safety_margin_min and safety_margin (through a narrow door's middle)
 recovery_eps: 0.02            # m, inside the margin: allowed dip below the current clearance
 recovery_min_clearance: 0.05  # m, inside the margin: hard clearance floor
 w_recovery: 1.0               # score: clearance regained (inside the margin only)

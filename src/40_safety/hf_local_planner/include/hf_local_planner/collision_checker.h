@@ -4,6 +4,7 @@
 
 #include "hf_local_planner/distance_grid.h"
 #include "hf_local_planner/params.h"
+#include "hf_local_planner/people_margin.h"
 #include "hf_local_planner/trajectory.h"
 #include "hf_local_planner/trajectory_generator.h"
 #include "hf_local_planner/walking_people.h"
@@ -13,10 +14,13 @@ namespace hf_local_planner {
 constexpr double kModelSlack = 0.01;  // m, the base's ramp vs the rollout model
 
 // What the rollouts must not meet this cycle.
+// With a speed-scaled margin (safety_margin_min < safety_margin) the static points are kept at the
+// rollout speed's margin, the people (walking discs and PeopleMargin's discs) at safety_margin.
 struct ClearanceField {
   const DistanceGrid* grid;       // the static obstacle points
   const WalkingPeople* walking;   // null: nobody walks
-  // distance from (x, y) to the nearest obstacle now, searched within limit
+  const PeopleMargin* people = nullptr;  // null: no standing person keeps the full margin
+  // distance from (x, y) to the nearest obstacle (people included) `t` s from now, searched within limit
   double distanceNow(double x, double y, double limit, double t) const;
 };
 

@@ -26,7 +26,14 @@ enum class PlannerMode { SAFER, PASSTHROUGH };
 struct PlannerParams {
   Limits limits;
   double footprint_radius = 0.30;  // m, circular footprint (robot.yaml)
-  double safety_margin = 0.25;     // m, inflation of the footprint for admissibility
+  double safety_margin = 0.25;     // m, inflation of the footprint for admissibility (at speed)
+  // The margin scales with the rollout's speed (SAFER / dwa-style speed-dependent clearance): from
+  // safety_margin_min at a standstill linearly to safety_margin at margin_full_speed and above. A robot
+  // that keeps 0.2 m to every door jamb cannot pass a 1.05 m door with a 0.6 m footprint; at crawl speed
+  // the braking-feasibility check still keeps the whole stopping arc (command_hold included) clear of
+  // the smaller margin. Detected people keep safety_margin at every speed. 0: off (safety_margin always).
+  double safety_margin_min = 0.0;   // m
+  double margin_full_speed = 0.6;   // m/s
   double control_period = 0.05;    // s, one planning cycle (20 Hz)
   double horizon = 1.5;            // s, rollout length
   double command_hold = 0.0;       // s, how long the base keeps a command when no new one comes (its
@@ -43,6 +50,7 @@ struct PlannerParams {
   double w_ttc = 0.6;              // weight: time to contact along the rollout
   double w_smoothness = 0.1;       // weight: change from the current velocity
   double clearance_cap = 1.0;      // m, clearance beyond this scores the same
+  double w_centring = 0.0;         // weight: clearance between safety_margin_min and safety_margin (a gap's centre)
   double recovery_eps = 0.02;      // m, inside the margin: a trajectory may dip this much below the current clearance
   double recovery_min_clearance = 0.05;  // m, inside the margin: hard floor of the clearance (never closer)
   double w_recovery = 1.0;         // weight (inside the margin): clearance gained at the rollout's end
@@ -93,6 +101,15 @@ struct PlannerParams {
   PlannerMode mode = PlannerMode::SAFER;
 
   double inflatedRadius() const { return footprint_radius + safety_margin; }
+  // The margin scales with speed (safety_margin_min set and below safety_margin).
+  bool speedScaledMargin() const { return safety_margin_min > 0 && safety_margin > safety_margin_min; }
+  // The margin a motion at `speed` (m/s, |v|) keeps to static obstacles: safety_margin_min at 0, rising
+  // linearly to safety_margin at margin_full_speed; never below safety_margin_min, never above safety_margin.
+  double marginAt(double speed) const {
+    if (!speedScaledMargin()) return safety_margin;
+    const double f = speed >= margin_full_speed ? 1.0 : (speed > 0 ? speed / margin_full_speed : 0.0);
+    return safety_margin_min + (safety_margin - safety_margin_min) * f;
+  }
 };
 
 using ParamError = hf_param_check::ParamError;

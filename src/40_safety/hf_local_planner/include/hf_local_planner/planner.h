@@ -10,7 +10,8 @@
 //   NominalController  the command without obstacles (request or goal controller)
 //   TrajectoryGenerator the dynamic window, the sampled commands and their rollouts
 //   CollisionChecker   a rollout against the obstacles and walking people
-//   critics            braking feasibility, command tracking, clearance, progress, recovery
+//   PeopleMargin       detected people as discs that keep the full margin (speed-scaled margin)
+//   critics            braking feasibility, command tracking, clearance, centring, progress, recovery
 //   EmergencyStop      the independent corridor check on the final command
 #pragma once
 
@@ -19,6 +20,7 @@
 
 #include "hf_local_planner/collision_checker.h"
 #include "hf_local_planner/critics/braking_feasibility_critic.h"
+#include "hf_local_planner/critics/centring_critic.h"
 #include "hf_local_planner/critics/clearance_critic.h"
 #include "hf_local_planner/critics/command_tracking_critic.h"
 #include "hf_local_planner/critics/progress_critic.h"
@@ -30,6 +32,7 @@
 #include "hf_local_planner/nominal_controller.h"
 #include "hf_local_planner/params.h"
 #include "hf_local_planner/people_free_grid.h"
+#include "hf_local_planner/people_margin.h"
 #include "hf_local_planner/people_tracker.h"
 #include "hf_local_planner/trajectory_generator.h"
 #include "hf_local_planner/types.h"
@@ -112,6 +115,7 @@ class Planner {
   LocalObstacles obstacles_;
   PeopleTracker people_;
   WalkingPeople walking_;
+  PeopleMargin people_margin_;
   PeopleFreeGrid people_free_;
   NavigationFunction navigation_;
   NominalController nominal_;
@@ -120,6 +124,7 @@ class Planner {
   BrakingFeasibilityCritic braking_critic_;
   CommandTrackingCritic tracking_critic_;
   ClearanceCritic clearance_critic_;
+  CentringCritic centring_critic_;
   ProgressCritic progress_critic_;
   RecoveryCritic recovery_critic_;
   std::vector<const TrajectoryCritic*> critics_;  // in scoring order

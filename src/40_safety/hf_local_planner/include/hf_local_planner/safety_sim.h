@@ -47,6 +47,11 @@ struct Result {
   std::string name;
   int collisions = 0;              // contact episodes of the footprint with an obstacle
   double min_clearance = 1e9;      // m, footprint -> nearest obstacle surface, over the run
+  // m, min over the run of the footprint's clearance to walls and pillars minus the margin the planner
+  // keeps at the base's speed then (PlannerParams::marginAt(|v|)); >= 0 (minus the sampling slack): the
+  // robot never was closer than its speed allows
+  double min_margin_excess = 1e9;
+  double min_person_clearance = 1e9;  // m, footprint -> the person's surface, over the run
   double max_speed_ratio = 0;      // max over commands of |v| / limit and |omega| / limit
   double max_accel_ratio = 0;      // max over commands of the change vs the measured velocity / (limit * dt)
   unsigned interventions = 0, estops = 0, cycles = 0;
