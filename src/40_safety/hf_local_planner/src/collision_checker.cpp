@@ -27,6 +27,8 @@ struct CollisionChecker::Walk {
 };
 
 namespace {
+constexpr double kBandDip = 0.005;  // m, inside the speed's margin (outside the smallest): the ripple allowed
+
 // Never plan to get closer than the margin. Already inside it (recovery): never closer than
 // min(margin, now - recovery_eps) and never below the hard floor recovery_min_clearance; below the
 // floor itself, never closer than now. The eps lets the robot move along an obstacle (the distance
@@ -51,14 +53,22 @@ void CollisionChecker::rollOut(const RobotState& s, double v, double omega, cons
     const double D0s = rg.segmentDistance(s.x, s.y, s.x, s.y, Rcp + 0.5);
     double D0p = field.walking ? field.walking->distance(s.x, s.y, 0.0) : kInf;
     if (field.people) D0p = std::min(D0p, field.people->distance(s.x, s.y));
-    // Static points: the recovery rule (a dip along the obstacle) only inside the smallest margin. Between
-    // it and this speed's margin the rollout is simply too fast for where the robot is: it must slow down
-    // (a slower rollout's margin fits), never move fast inside the margin its speed needs.
+    // Static points. Already inside the margin of the rollout's speed but outside the smallest one (the
+    // robot moved fast when an obstacle came into view, or it is braking next to a door jamb): a command
+    // no faster than the clearance now allows may move along or away, never closer (a dip of kBandDip for
+    // the ripple of sampled surfaces, and the rollout ends no closer: RecoveryCritic); a faster one is out
+    // (contact now). So the robot never speeds up inside the margin its speed needs. Inside the smallest
+    // margin the recovery rule (recovery_eps, the floor).
     const double Rc_min = p_.footprint_radius + p_.safety_margin_min + kModelSlack;
     w.Rc = Rcs;
-    w.th = D0s >= Rc_min ? Rcs : contactThreshold(Rcs, D0s, floor_d, p_.recovery_eps);
+    if (D0s >= Rcs)
+      w.th = Rcs;
+    else if (D0s >= Rc_min)
+      w.th = std::fabs(v) <= p_.speedForMargin(D0s - p_.footprint_radius - kModelSlack) ? D0s - kBandDip : Rcs;
+    else
+      w.th = contactThreshold(Rcs, D0s, floor_d, p_.recovery_eps);
     w.thp = contactThreshold(Rcp, D0p, floor_d, p_.recovery_eps);
-    traj->recovering = D0s < Rc_min || D0p < Rcp;
+    traj->recovering = D0s < Rcs || D0p < Rcp;
   } else {
     w.Rc = w.R + kModelSlack;  // checked radius (slack for the base's ramp vs the model)
     w.th = contactThreshold(w.Rc, D0, floor_d, p_.recovery_eps);

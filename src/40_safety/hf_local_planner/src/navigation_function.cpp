@@ -48,8 +48,11 @@ void NavigationFunction::fillCosts(const DistanceGrid& grid, const DistanceGrid*
       // blocked cells are traversable only at a high penalty; cells near obstacles cost more so the
       // path keeps a buffer beyond the margin where there is room. With a speed-scaled margin the
       // penalty starts at the smallest margin (R_hard): between it and R (a narrow door the robot passes
-      // slowly) the cost keeps rising toward the obstacle, so the path runs through the gap's middle.
-      const double near = 1.0 + p_.nav_near_cost * std::max(0.0, 1.0 - (ds - R) / p_.nav_buffer);
+      // slowly) the cost rises linearly from the margin's to the penalty, so the path runs through the
+      // gap's middle and a detour through a wide gap beats a squeeze through a narrow one.
+      double near = 1.0 + p_.nav_near_cost * std::max(0.0, 1.0 - (ds - R) / p_.nav_buffer);
+      if (ds < R && R > R_hard)  // a gap the robot passes only slowly: toward the obstacle penalty
+        near = 1.0 + p_.nav_near_cost + (kBlockedCost - 1.0 - p_.nav_near_cost) * (R - ds) / (R - R_hard);
       if (ds < R_hard)
         cost_[i] = kBlockedCost;
       else if (d < R)

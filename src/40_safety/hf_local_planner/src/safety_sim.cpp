@@ -187,6 +187,7 @@ Result run(const Scenario& sc, const PlannerParams& params, double control_perio
   const double lidar_period = 1.0 / lidar_rate;
   double next_scan = 0, t = 0;
   bool in_contact = false;
+  double prev_fixed_clear = 1e9;
   std::mt19937 rng(static_cast<unsigned>(std::hash<std::string>()(sc.name)));
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
@@ -249,7 +250,10 @@ Result run(const Scenario& sc, const PlannerParams& params, double control_perio
       double fixed = 1e9, px, py;
       for (const auto& sg : sc.walls) fixed = std::min(fixed, seg_dist(sg, x, y));
       for (const auto& c : sc.pillars) fixed = std::min(fixed, std::hypot(x - c.x, y - c.y) - c.r);
-      res.min_margin_excess = std::min(res.min_margin_excess, fixed - p.footprint_radius - p.marginAt(std::fabs(v)));
+      const double fixed_clear = fixed - p.footprint_radius;
+      if (i + c > 0 && (fixed_clear - prev_fixed_clear) / h < -0.05)
+        res.min_margin_excess = std::min(res.min_margin_excess, fixed_clear - p.marginAt(std::fabs(v)));
+      prev_fixed_clear = fixed_clear;
       if (person_at(sc, tt, &px, &py))
         res.min_person_clearance =
             std::min(res.min_person_clearance, std::hypot(x - px, y - py) - sc.person_radius - p.footprint_radius);

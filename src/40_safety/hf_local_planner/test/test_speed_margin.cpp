@@ -1,7 +1,7 @@
 // The speed-scaled margin (safety_margin_min .. safety_margin over 0 .. margin_full_speed) in closed loop:
 // the 0.6 m robot passes a 0.80 m and a 1.05 m door slowly (a constant 0.20 m margin leaves it 0.025 m at
-// a 1.05 m door), it is never closer to a wall than its speed's margin, never below the minimum padding,
-// and a detected person keeps the full margin at every speed.
+// a 1.05 m door), it never closes in on a wall with less than its speed's margin, never comes below the
+// minimum padding, and a detected person keeps the full margin at every speed.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -81,7 +81,7 @@ TEST(SpeedMargin, PassesNarrowDoorsSlowly) {
       EXPECT_TRUE(r.passed) << "ended at " << r.final_x << "," << r.final_y;
       EXPECT_EQ(r.collisions, 0);
       EXPECT_EQ(r.estops, 0u);
-      // at the door the clearance is (width - 0.6) / 2 at best: the speed there is what that margin allows
+      // approaching the jambs it is as slow as the clearance there allows
       EXPECT_GE(r.min_margin_excess, -kSampling);
       EXPECT_GE(r.min_clearance, p.safety_margin_min - kSampling);
       EXPECT_LT(std::fabs(r.y_at_pass), 0.15);  // through the middle
@@ -99,7 +99,7 @@ TEST(SpeedMargin, ConstantMarginStopsAtTheDoor) {
 }
 
 // (2) at speed the full margin: every built-in scenario (walls, doorways, pillars, corridor, person)
-// keeps its outcome, and the robot is never closer to a wall than the margin of the speed it drives.
+// keeps its outcome, and the robot never closes in on a wall with less than the margin of its speed.
 TEST(SpeedMargin, NeverCloserThanTheSpeedsMargin) {
   const PlannerParams p = scaledParams(sim::loop_params().goal_max_v);
   for (const auto& sc : sim::scenarios()) {

@@ -110,6 +110,12 @@ struct PlannerParams {
     const double f = speed >= margin_full_speed ? 1.0 : (speed > 0 ? speed / margin_full_speed : 0.0);
     return safety_margin_min + (safety_margin - safety_margin_min) * f;
   }
+  // The highest speed whose margin is at most `margin` (its inverse; 0 below safety_margin_min).
+  double speedForMargin(double margin) const {
+    if (!speedScaledMargin() || margin >= safety_margin) return 1e9;
+    if (!(margin > safety_margin_min)) return 0.0;
+    return margin_full_speed * (margin - safety_margin_min) / (safety_margin - safety_margin_min);
+  }
 };
 
 using ParamError = hf_param_check::ParamError;

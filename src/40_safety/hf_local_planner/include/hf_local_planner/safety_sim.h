@@ -47,9 +47,10 @@ struct Result {
   std::string name;
   int collisions = 0;              // contact episodes of the footprint with an obstacle
   double min_clearance = 1e9;      // m, footprint -> nearest obstacle surface, over the run
-  // m, min over the run of the footprint's clearance to walls and pillars minus the margin the planner
-  // keeps at the base's speed then (PlannerParams::marginAt(|v|)); >= 0 (minus the sampling slack): the
-  // robot never was closer than its speed allows
+  // m, min over the run, while the robot closes in on a wall or pillar (its clearance falling faster than
+  // 0.05 m/s), of that clearance minus the margin the planner keeps at the base's speed then
+  // (PlannerParams::marginAt(|v|)); >= 0 (minus the sampling slack): it never approached an obstacle
+  // with less than its speed's margin (moving along or away inside it is allowed)
   double min_margin_excess = 1e9;
   double min_person_clearance = 1e9;  // m, footprint -> the person's surface, over the run
   double max_speed_ratio = 0;      // max over commands of |v| / limit and |omega| / limit
