@@ -9,7 +9,7 @@ namespace hf_local_planner {
 
 double ClearanceField::distanceNow(double x, double y, double limit, double t) const {
   double d = std::min(grid->segmentDistance(x, y, x, y, limit), walking ? walking->distance(x, y, t) : kInf);
-  if (people) d = std::min(d, people->distance(x, y));
+  if (people) d = std::min(d, people->distance(x, y, limit));
   return d;
 }
 
@@ -52,7 +52,7 @@ void CollisionChecker::rollOut(const RobotState& s, double v, double omega, cons
     const double Rcs = p_.footprint_radius + p_.marginAt(std::max(std::fabs(s.v), std::fabs(v))) + kModelSlack;
     const double D0s = rg.segmentDistance(s.x, s.y, s.x, s.y, Rcp + 0.5);
     double D0p = field.walking ? field.walking->distance(s.x, s.y, 0.0) : kInf;
-    if (field.people) D0p = std::min(D0p, field.people->distance(s.x, s.y));
+    if (field.people) D0p = std::min(D0p, field.people->distance(s.x, s.y, Rcp + 0.5));
     // Static points. Already inside the margin of the rollout's speed but outside the smallest one (the
     // robot moved fast when an obstacle came into view, or it is braking next to a door jamb): a command
     // no faster than the clearance now allows may move along or away, never closer (a dip of kBandDip for
@@ -135,7 +135,7 @@ void CollisionChecker::checkStep(Walk& w, double step, double dtheta, double h, 
            sagitta;
     }
     if (w.split && w.field.people)
-      dp = std::min(dp, w.field.people->segmentDistance(w.px, w.py, w.x, w.y) - sagitta);
+      dp = std::min(dp, w.field.people->segmentDistance(w.px, w.py, w.x, w.y, step, w.thp + 0.05) - sagitta);
     bool hit = false;
     if (w.split) {
       e.min_clearance = std::min(e.min_clearance, std::min(dclear, dp) - w.R);

@@ -19,7 +19,7 @@ constexpr double kModelSlack = 0.01;  // m, the base's ramp vs the rollout model
 struct ClearanceField {
   const DistanceGrid* grid;       // the static obstacle points
   const WalkingPeople* walking;   // null: nobody walks
-  const PeopleMargin* people = nullptr;  // null: no standing person keeps the full margin
+  const PeopleMargin* people = nullptr;  // null: no detected person's points keep the full margin
   // distance from (x, y) to the nearest obstacle (people included) `t` s from now, searched within limit
   double distanceNow(double x, double y, double limit, double t) const;
 };

@@ -10,7 +10,7 @@
 //   NominalController  the command without obstacles (request or goal controller)
 //   TrajectoryGenerator the dynamic window, the sampled commands and their rollouts
 //   CollisionChecker   a rollout against the obstacles and walking people
-//   PeopleMargin       detected people as discs that keep the full margin (speed-scaled margin)
+//   PeopleMargin       detected people's points (own grid) keep the full margin (speed-scaled margin)
 //   critics            braking feasibility, command tracking, clearance, centring, progress, recovery
 //   EmergencyStop      the independent corridor check on the final command
 #pragma once
