@@ -245,8 +245,12 @@ class TestPlannerNode(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.with_map = rospy.get_param('~with_map', False)
-        # the clearance floors are the margin the node runs with, not a copy of the yaml's value
+        # the clearance floors are the margin the node runs with, not a copy of the yaml's value: with a
+        # speed-scaled margin the one it keeps at a standstill (safety_margin_min), where it stops
         cls.margin = float(rospy.get_param('/local_planner/safety_margin'))
+        margin_min = float(rospy.get_param('/local_planner/safety_margin_min', 0.0))
+        if 0 < margin_min < cls.margin:
+            cls.margin = margin_min
         cls.loop = Loop(cls.with_map)
         # wait for the planner to be up
         end = rospy.Time.now() + rospy.Duration(30.0)
