@@ -51,7 +51,9 @@ core:
   # SortTracker overrides (iou_threshold, min_hits, ...); see docs. ByteTrack: detections below high_score
   # (= hf_perception's person_score_threshold) only extend tracks; min_score = its low_score_threshold;
   # low_max_gap: they also re-attach confirmed tracks missed for up to 1 s (real video, leave-one-sequence-out)
-  sort: {min_score: 0.03, high_score: 0.11, low_max_gap: 1.0}
+  # 0 on the robot: at 1.0 s the rendered demo (ROS, fisheye at walking pace) re-attached the target's track to
+  # another person's low-score box within 7 s of walking and lost the target for good (docs/hf_tracking.md)
+  sort: {min_score: 0.03, high_score: 0.11, low_max_gap: 0.0}
   cameras:
     fisheye: {model: equidistant, focal_px: 262.0, rate_hz: 15.0}   # robot.yaml
     rgbd: {model: pinhole, focal_px: 457.0, rate_hz: 15.0}          # 640 px, 70 deg HFOV
